@@ -1,0 +1,23 @@
+# lc_acc: ACC following state machine and longitudinal arbiter.
+# Units and ranges: src/lc_acc/lc_acc/core.py (AccParams). Bringup sets period_s,
+# acc.lane_width_m, acc.lanes and acc.ego_length_m from the scenario.
+lc_acc:
+  ros__parameters:
+    objects_topic: /sensing/objects
+    acc:
+      time_gap_s: 1.5              # h of eq. 2.2.4 [s], one of the options below
+      time_gap_options_s: [1.0, 1.5, 2.2]
+      ctg_lambda: 0.4              # lambda of eq. 2.2.7 [1/s]
+      cruise_omega: 0.5            # cruise PI bandwidth [rad/s]
+      approach_omega: 0.3          # transitional controller bandwidth [rad/s]
+      d_max_time_s: 3.0            # T of d_max = T v [s] (Table 2.2)
+      d_tol_m: 10.0                # d_tol [m] (section 2.3)
+      v_tol_mps: 0.4               # V_tol [m/s] (section 2.3)
+      a_max_mps2: 2.0              # ISO 15622
+      a_min_mps2: -3.5             # ISO 15622
+      jerk_high_speed_mps3: 2.5    # ISO 15622, above 20 m/s
+      jerk_low_speed_mps3: 5.0     # ISO 15622, below 5 m/s
+      emergency_ttc_s: 1.5
+      emergency_a_min_mps2: -8.0
+      lc_lateral_tol_m: 0.3        # E14 tolerance [m]
+      mpc_timeout_periods: 2

@@ -1,0 +1,8 @@
+#!/usr/bin/env python3
+"""Run one highway scenario through the lc_* node graph; see --help and README.md."""
+import sys
+
+from lc_bringup.launch import main
+
+if __name__ == "__main__":
+    sys.exit(main())

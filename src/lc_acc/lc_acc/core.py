@@ -1,0 +1,193 @@
+"""ACC core and longitudinal arbiter: one ``update()`` per control period, no messaging.
+
+Per step: select the lead, compute the events of Table 2.3, advance the FSM, run
+the controller of the state (section 2.2), never above the cruise command (so the
+ego never exceeds the set speed), apply the comfort limits (acceleration, jerk),
+and convert to the single net force the plant applies.  In LANE_CHANGE the MPC's
+force is forwarded while it is fresh; otherwise the arbiter falls back to its own
+laws, following the nearer of the leads in the current and the target lane.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lc_common.params import param
+from lc_common.vehicle import VehicleParams
+
+from .controllers import (CruisePI, accel_to_force, approach_accel, ctg_accel, force_to_accel,
+                          jerk_limit_mps3, rate_limit, ttc_s)
+from .fsm import AccFsm, AccState, events
+
+
+@dataclass(frozen=True)
+class AccParams:
+    time_gap_s: float = param(1.5, "s", 0.8, 2.2, "h of eq. 2.2.4, the driver's time gap (one of the options)")
+    time_gap_options_s: list = param([1.0, 1.5, 2.2], "s", 0.8, 2.2, "selectable time gaps, cycled by buttons[2]")
+    ctg_lambda: float = param(0.4, "1/s", 0.01, 5.0, "lambda of eq. 2.2.7, spacing error decay rate")
+    cruise_omega: float = param(0.5, "rad/s", 0.05, 5.0, "cruise PI bandwidth (Kp = 2w, Ki = w^2)")
+    approach_omega: float = param(0.3, "rad/s", 0.05, 5.0, "transitional PD bandwidth (Kp = w^2, Kd = 2w)")
+    d_max_time_s: float = param(3.0, "s", 0.5, 10.0, "T of d_max = T * V_x (Table 2.2)")
+    d_tol_m: float = param(10.0, "m", 0.0, 100.0, "d_tol of d_set+ = L_des + d_tol")
+    v_tol_mps: float = param(0.4, "m/s", 0.01, 5.0, "V_tol of event E3")
+    a_max_mps2: float = param(2.0, "m/s^2", 0.1, 5.0, "comfort acceleration bound (ISO 15622)")
+    a_min_mps2: float = param(-3.5, "m/s^2", -10.0, -0.1, "comfort deceleration bound (ISO 15622)")
+    jerk_high_speed_mps3: float = param(2.5, "m/s^3", 0.1, 50.0, "jerk bound above 20 m/s (ISO 15622)")
+    jerk_low_speed_mps3: float = param(5.0, "m/s^3", 0.1, 50.0, "jerk bound below 5 m/s (ISO 15622)")
+    emergency_ttc_s: float = param(1.5, "s", 0.1, 10.0, "TTC to the lead below which emergency braking is allowed")
+    emergency_a_min_mps2: float = param(-8.0, "m/s^2", -12.0, -0.1, "deceleration bound in emergency mode")
+    lc_lateral_tol_m: float = param(0.3, "m", 0.01, 2.0, "E14: |y - y_target| below this ends the lane change")
+    mpc_timeout_periods: int = param(2, "", 1, 100, "MPC command older than this many periods is stale")
+    lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane width: lane k centred at (k + 0.5) w")
+    lanes: int = param(2, "", 1, 6, "number of lanes (0 = rightmost)")
+    ego_length_m: float = param(4.8, "m", 2.0, 25.0, "ego length, for bumper gaps")
+
+    def check(self) -> None:
+        if self.a_min_mps2 < self.emergency_a_min_mps2:
+            raise ValueError("emergency_a_min_mps2: must not be weaker than a_min_mps2")
+        if not any(abs(self.time_gap_s - h) < 1e-9 for h in self.time_gap_options_s):
+            raise ValueError("time_gap_s: must be one of time_gap_options_s")
+        if len(self.time_gap_options_s) < 3:
+            raise ValueError("time_gap_options_s: at least three selectable time gaps")
+
+
+@dataclass(frozen=True)
+class Lead:
+    id: int
+    gap_m: float      # bumper to bumper
+    v_mps: float
+
+
+def select_lead(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int, lane_width_m: float) -> Lead | None:
+    """The nearest vehicle ahead (rear bumper ahead of the ego's front bumper) in ``lane``."""
+    if objects.size == 0:
+        return None
+    lanes = np.floor(objects["y"] / lane_width_m).astype(int)
+    gap = (objects["x"] - 0.5 * objects["length"]) - (x_ego + 0.5 * ego_length_m)
+    # a vehicle alongside (gap < 0 but its front ahead of our front) still blocks the lane
+    ahead = (lanes == lane) & (objects["x"] + 0.5 * objects["length"] > x_ego + 0.5 * ego_length_m)
+    if not ahead.any():
+        return None
+    j = np.flatnonzero(ahead)[np.argmin(gap[ahead])]
+    return Lead(int(objects["id"][j]), float(max(gap[j], 0.0)), float(objects["vx"][j]))
+
+
+@dataclass
+class AccInput:
+    t_s: float
+    x_m: float
+    y_m: float
+    v_mps: float
+    set_speed_mps: float
+    objects: np.ndarray | None      # None: no valid object data this step
+    left: bool = False
+    right: bool = False
+    gap_button: bool = False
+    mpc_force_n: float | None = None
+    mpc_age_s: float = math.inf
+
+
+@dataclass
+class AccOutput:
+    state: AccState
+    event: str | None
+    a_des_mps2: float
+    force_n: float
+    source: str                      # cruise | approach | follow | mpc | fallback | hold
+    lead: Lead | None
+    emergency: bool
+    warnings: list = field(default_factory=list)
+
+
+class AccCore:
+    def __init__(self, p: AccParams, vehicle: VehicleParams, period_s: float):
+        self.p, self.vehicle, self.dt = p, vehicle, period_s
+        self.fsm = AccFsm()
+        self.pi = CruisePI(p.cruise_omega)
+        self.a_prev = 0.0
+        self.h = p.time_gap_s
+        self.target_lane: int | None = None
+        self._ind_prev = (False, False)
+        self._gap_btn_prev = False
+
+    def lane_of(self, y_m: float) -> int:
+        return int(min(max(math.floor(y_m / self.p.lane_width_m), 0), self.p.lanes - 1))
+
+    def _lane_change_command(self, inp: AccInput, warnings: list) -> bool:
+        rising_l = inp.left and not self._ind_prev[0]
+        rising_r = inp.right and not self._ind_prev[1]
+        self._ind_prev = (inp.left, inp.right)
+        if not (rising_l or rising_r):
+            return False
+        target = self.lane_of(inp.y_m) + (1 if rising_l else -1)
+        if not 0 <= target < self.p.lanes:
+            warnings.append(f"indicator towards lane {target}, which does not exist: ignored")
+            return False
+        if self.fsm.state is not AccState.LANE_CHANGE:
+            self.target_lane = target
+        return True
+
+    def update(self, inp: AccInput) -> AccOutput:
+        p, warnings = self.p, []
+        if inp.gap_button and not self._gap_btn_prev:
+            opts = p.time_gap_options_s
+            i = min(range(len(opts)), key=lambda k: abs(opts[k] - self.h))
+            self.h = opts[(i + 1) % len(opts)]
+        self._gap_btn_prev = inp.gap_button
+        lane = self.lane_of(inp.y_m)
+        have_objects = inp.objects is not None
+        objs = inp.objects if have_objects else np.zeros(0, dtype=[("x", "f8")])
+        lead = select_lead(objs, inp.x_m, p.ego_length_m, lane, p.lane_width_m) if have_objects else None
+        lc_cmd = self._lane_change_command(inp, warnings)
+        lc_done = (self.target_lane is not None
+                   and abs(inp.y_m - (self.target_lane + 0.5) * p.lane_width_m) < p.lc_lateral_tol_m)
+        ev = events(lead.gap_m if lead else None, inp.v_mps, lead.v_mps if lead else None, self.h,
+                    p.d_max_time_s, p.d_tol_m, p.v_tol_mps, lc_cmd, lc_done)
+        event = self.fsm.update(ev)
+        state = self.fsm.state
+        if event == "E14":
+            self.target_lane = None
+
+        v = inp.v_mps
+        ttc = ttc_s(lead.gap_m, v, lead.v_mps) if lead else math.inf
+        emergency = ttc < p.emergency_ttc_s
+        lo = p.emergency_a_min_mps2 if emergency else p.a_min_mps2
+        a_cruise = self.pi.update(inp.set_speed_mps, v, self.dt, self.a_prev, lo, p.a_max_mps2)
+        a, source = a_cruise, "cruise"
+        if state is AccState.APPROACH and lead:
+            a, source = min(a_cruise, approach_accel(lead.gap_m, v, lead.v_mps, self.h, p.approach_omega)), "approach"
+        elif state is AccState.FOLLOW and lead:
+            a, source = min(a_cruise, ctg_accel(lead.gap_m, v, lead.v_mps, self.h, p.ctg_lambda)), "follow"
+        elif state is AccState.LANE_CHANGE:
+            fresh = inp.mpc_force_n is not None and inp.mpc_age_s <= p.mpc_timeout_periods * self.dt + 1e-9
+            if fresh:
+                a, source = force_to_accel(self.vehicle, inp.mpc_force_n, v), "mpc"
+            else:
+                # own laws, against the nearer lead of the current and the target lane
+                a, source = a_cruise, "fallback"
+                leads = [lead]
+                if have_objects and self.target_lane is not None and self.target_lane != lane:
+                    leads.append(select_lead(objs, inp.x_m, p.ego_length_m, self.target_lane, p.lane_width_m))
+                for ld in filter(None, leads):
+                    a = min(a, ctg_accel(ld.gap_m, v, ld.v_mps, self.h, p.ctg_lambda))
+                    emergency = emergency or ttc_s(ld.gap_m, v, ld.v_mps) < p.emergency_ttc_s
+                warnings.append("no fresh /mpc/cmd in LANE_CHANGE: own following/cruise law in charge")
+        if not have_objects:
+            # no valid object data: never accelerate toward a gap we cannot see
+            a, source = min(a, 0.0, self.a_prev), "hold"
+        lo = p.emergency_a_min_mps2 if emergency else p.a_min_mps2
+        a = min(max(a, lo), p.a_max_mps2)
+        j = jerk_limit_mps3(v, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * self.dt
+        if emergency and a < self.a_prev:
+            a = max(a, self.a_prev - 4.0 * j)  # braking may build up faster, but not as a step
+        else:
+            a = rate_limit(a, self.a_prev, j)
+        if source == "mpc":
+            force = inp.mpc_force_n if abs(a - force_to_accel(self.vehicle, inp.mpc_force_n, v)) < 1e-12 \
+                else accel_to_force(self.vehicle, a, v)
+        else:
+            force = accel_to_force(self.vehicle, a, v)
+        self.a_prev = a
+        return AccOutput(state, event, a, force, source, lead, emergency, warnings)

@@ -1,0 +1,83 @@
+"""The vehicle-following state machine of thesis section 2.3 (Fig. 2.6, Tables 2.2-2.3).
+
+States CRUISE, APPROACH, FOLLOW, LANE_CHANGE.  Events, on the bumper gap e to the
+lead (the nearest vehicle ahead in the ego's lane) and the speeds V_x (ego), V_p
+(lead):
+
+* E1: e <= d_max and V_x > V_p                      (enter area B: approach)
+* E2: e > d_max and V_x <= V_p, or no lead at all   (back to cruise)
+* E3: e <= d_set+ and |V_x - V_p| < V_tol           (area C: follow; AND, see D5)
+* E4: lane change commanded (rising edge of an indicator towards an existing lane)
+* E14: lane change finished: |y - y_target| < tol   (thesis Table 3.2's E14)
+
+with d_max = T * V_x (T = 3 s) and d_set+ = h * V_x + d_tol (eq. 2.2.4 on bumper gaps).
+``update()`` checks the global exits first (E4, then E14 or E2), then one branch per
+state, and returns the event that caused a transition (or None).
+"""
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+
+class AccState(enum.Enum):
+    CRUISE = "CRUISE"
+    APPROACH = "APPROACH"
+    FOLLOW = "FOLLOW"
+    LANE_CHANGE = "LANE_CHANGE"
+
+
+@dataclass(frozen=True)
+class Events:
+    e1: bool = False
+    e2: bool = False
+    e3: bool = False
+    e4: bool = False
+    e14: bool = False
+
+
+def events(gap_m: float | None, v_ego: float, v_lead: float | None, h_s: float, t_dmax_s: float,
+           d_tol_m: float, v_tol_mps: float, lc_command: bool, lc_done: bool) -> Events:
+    """Table 2.3's events (plus E14) from the current measurements."""
+    if gap_m is None or v_lead is None:
+        return Events(e2=True, e4=lc_command, e14=lc_done)
+    d_max = t_dmax_s * v_ego
+    d_set_plus = h_s * v_ego + d_tol_m
+    return Events(
+        e1=gap_m <= d_max and v_ego > v_lead,
+        e2=gap_m > d_max and v_ego <= v_lead,
+        e3=gap_m <= d_set_plus and abs(v_ego - v_lead) < v_tol_mps,
+        e4=lc_command,
+        e14=lc_done,
+    )
+
+
+class AccFsm:
+    def __init__(self) -> None:
+        self.state = AccState.CRUISE
+
+    def update(self, ev: Events) -> str | None:
+        """Advance one step; returns the name of the event that fired a transition."""
+        s = self.state
+        # global exits first
+        if ev.e4 and s is not AccState.LANE_CHANGE:
+            self.state = AccState.LANE_CHANGE
+            return "E4"
+        if s is AccState.LANE_CHANGE:
+            if ev.e14:
+                self.state = AccState.CRUISE
+                return "E14"
+            return None
+        if ev.e2 and s is not AccState.CRUISE:
+            self.state = AccState.CRUISE
+            return "E2"
+        # one branch per state
+        if s is AccState.CRUISE:
+            if ev.e1:
+                self.state = AccState.APPROACH
+                return "E1"
+        elif s is AccState.APPROACH:
+            if ev.e3:
+                self.state = AccState.FOLLOW
+                return "E3"
+        return None

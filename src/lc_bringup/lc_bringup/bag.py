@@ -1,0 +1,178 @@
+"""rosbag2 directories with one MCAP file: writing (recorder) and reading (summary, report).
+
+The MCAP uses profile ``ros2``, ``cdr`` message encoding and full ``ros2msg``
+schemas (the message definition followed by every nested definition, as
+rosbag2 writes them), so ``ros2 bag info``, Foxglove and the ``rosbags`` library
+read it.  ``metadata.yaml`` (rosbag2 version 9) is written when the bag closes.
+"""
+from __future__ import annotations
+
+import importlib
+import json
+import re
+import sys
+from pathlib import Path
+
+import yaml
+from mcap.reader import make_reader
+from mcap.writer import CompressionType, Writer
+
+PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
+              "uint32", "int64", "uint64", "string", "wstring"}
+_SEP = "=" * 80
+
+
+def share_dir() -> Path:
+    """Where the pip-installed ROS packages keep their interface files."""
+    return Path(sys.prefix) / "share"
+
+
+def msg_class(type_name: str):
+    """'sensor_msgs/msg/PointCloud2' -> the Python message class."""
+    pkg, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+def _msg_text(pkg: str, name: str) -> str:
+    return (share_dir() / pkg / "msg" / f"{name}.msg").read_text(encoding="utf-8")
+
+
+def _deps(pkg: str, text: str) -> list[tuple[str, str]]:
+    out = []
+    for line in text.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        tokens = line.split()
+        ftype = tokens[0]
+        if len(tokens) > 1 and "=" in line:
+            continue  # a constant such as "uint8 INT8 = 1"
+        base = re.sub(r"\[.*\]$", "", ftype)
+        base = re.sub(r"<=\d+$", "", base)
+        if base in PRIMITIVES:
+            continue
+        if "/" in base:
+            parts = base.split("/")
+            out.append((parts[0], parts[-1]))
+        else:
+            out.append((pkg, base))
+    return out
+
+
+def full_definition(type_name: str) -> str:
+    """The ros2msg schema text: the definition and all nested ones, depth first, each once."""
+    pkg, _, name = type_name.split("/")
+    main = _msg_text(pkg, name)
+    seen, parts, stack = {(pkg, name)}, [], list(reversed(_deps(pkg, main)))
+    while stack:
+        dep = stack.pop()
+        if dep in seen:
+            continue
+        seen.add(dep)
+        text = _msg_text(*dep)
+        parts.append(f"{_SEP}\nMSG: {dep[0]}/{dep[1]}\n{text}")
+        stack.extend(reversed(_deps(dep[0], text)))
+    return "\n".join([main.rstrip("\n")] + [p.rstrip("\n") for p in parts]) + "\n"
+
+
+def type_hash(type_name: str) -> str:
+    pkg, _, name = type_name.split("/")
+    try:
+        info = json.loads((share_dir() / pkg / "msg" / f"{name}.json").read_text(encoding="utf-8"))
+        for h in info["type_hashes"]:
+            if h["type_name"] == type_name:
+                return h["hash_string"]
+    except (OSError, KeyError, ValueError):
+        pass
+    return ""
+
+
+def qos_dict(transient_local: bool, depth: int) -> dict:
+    """An offered QoS profile in rosbag2 metadata version 9 form."""
+    inf = {"sec": 9223372036, "nsec": 854775807}
+    return {"history": "keep_last", "depth": depth, "reliability": "reliable",
+            "durability": "transient_local" if transient_local else "volatile",
+            "deadline": inf, "lifespan": inf, "liveliness": "automatic",
+            "liveliness_lease_duration": inf, "avoid_ros_namespace_conventions": False}
+
+
+class BagWriter:
+    """One rosbag2 directory: ``<dir>/metadata.yaml`` and ``<dir>/<name>_0.mcap``."""
+
+    def __init__(self, directory: str):
+        self.dir = Path(directory)
+        self.dir.mkdir(parents=True, exist_ok=False)
+        self.file_name = f"{self.dir.name}_0.mcap"
+        self._fh = open(self.dir / self.file_name, "wb")
+        self._w = Writer(self._fh, compression=CompressionType.ZSTD, chunk_size=1 << 20)
+        self._w.start(profile="ros2", library="lc_highway recorder")
+        self.topics: dict[str, dict] = {}
+        self.t_min: int | None = None
+        self.t_max = 0
+        self.closed = False
+
+    def add_topic(self, name: str, type_name: str, transient_local: bool = False) -> None:
+        if name in self.topics:
+            return
+        schema = self._w.register_schema(name=type_name, encoding="ros2msg",
+                                         data=full_definition(type_name).encode())
+        ch = self._w.register_channel(topic=name, message_encoding="cdr", schema_id=schema)
+        self.topics[name] = {"type": type_name, "channel": ch, "count": 0, "transient_local": transient_local}
+
+    def write(self, name: str, log_time_ns: int, data: bytes) -> None:
+        t = self.topics[name]
+        self._w.add_message(channel_id=t["channel"], log_time=log_time_ns, publish_time=log_time_ns,
+                            data=data, sequence=t["count"])
+        t["count"] += 1
+        self.t_min = log_time_ns if self.t_min is None else min(self.t_min, log_time_ns)
+        self.t_max = max(self.t_max, log_time_ns)
+
+    def counts(self) -> dict[str, int]:
+        return {k: v["count"] for k, v in self.topics.items()}
+
+    def close(self) -> None:
+        if self.closed:
+            return
+        self.closed = True
+        self._w.finish()
+        self._fh.close()
+        start = self.t_min or 0
+        duration = max(0, self.t_max - start)
+        total = sum(t["count"] for t in self.topics.values())
+        meta = {"rosbag2_bagfile_information": {
+            "version": 9,
+            "storage_identifier": "mcap",
+            "duration": {"nanoseconds": duration},
+            "starting_time": {"nanoseconds_since_epoch": start},
+            "message_count": total,
+            "topics_with_message_count": [
+                {"topic_metadata": {"name": name, "type": t["type"], "serialization_format": "cdr",
+                                    "offered_qos_profiles": [qos_dict(t["transient_local"], 1 if t["transient_local"] else 200)],
+                                    "type_description_hash": type_hash(t["type"])},
+                 "message_count": t["count"]}
+                for name, t in sorted(self.topics.items())],
+            "compression_format": "",
+            "compression_mode": "",
+            "relative_file_paths": [self.file_name],
+            "files": [{"path": self.file_name, "starting_time": {"nanoseconds_since_epoch": start},
+                       "duration": {"nanoseconds": duration}, "message_count": total}],
+            "custom_data": None,
+            "ros_distro": "jazzy",
+        }}
+        (self.dir / "metadata.yaml").write_text(yaml.safe_dump(meta, sort_keys=False), encoding="utf-8")
+
+
+def read_bag(directory: str, topics: set[str] | None = None):
+    """Yield (topic, log_time_ns, message) from a bag directory (or an .mcap path)."""
+    from rclpy.serialization import deserialize_message
+    path = Path(directory)
+    files = sorted(path.glob("*.mcap")) if path.is_dir() else [path]
+    classes: dict[str, type] = {}
+    for f in files:
+        with open(f, "rb") as fh:
+            reader = make_reader(fh)
+            for schema, channel, message in reader.iter_messages(topics=list(topics) if topics else None):
+                cls = classes.get(schema.name)
+                if cls is None:
+                    cls = classes[schema.name] = msg_class(schema.name)
+                yield channel.topic, message.log_time, deserialize_message(message.data, cls)

@@ -1,0 +1,45 @@
+"""The node graph that bringup starts: which processes, which parameters, which topics.
+
+One entry per node: the module run as ``python -m``, its params file under
+bringup/params/, whether it gets the shared vehicle description, and the topics
+it publishes (the recorder must hear all of them from t = 0).  lc_perception,
+lc_maneuver, lc_planner and lc_mpc join here as their issues land.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[3]
+PARAMS_DIR = REPO / "bringup" / "params"
+VEHICLE_PARAMS = PARAMS_DIR / "vehicle.yaml"
+
+COMMON_TOPICS = ("/diagnostics", "/lockstep/ready", "/rosout")
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    name: str
+    module: str
+    vehicle: bool
+    publishes: tuple[str, ...]
+
+    @property
+    def params_file(self) -> Path:
+        return PARAMS_DIR / f"{self.name}.yaml"
+
+
+SIM = NodeSpec("lc_sim", "lc_sim.node", True,
+               ("/clock", "/vehicle/odom", "/driver/input", "/sensing/objects", "/sim/ground_truth",
+                "/viz/scene", "/sim/result"))
+ACC = NodeSpec("lc_acc", "lc_acc.node", True, ("/control/cmd", "/acc/state"))
+RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", False, ())
+
+CONTROLLERS = (ACC,)
+
+
+def all_topics(nodes) -> list[str]:
+    out = set(COMMON_TOPICS)
+    for n in nodes:
+        out.update(n.publishes)
+    return sorted(out)

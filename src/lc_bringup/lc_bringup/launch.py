@@ -1,0 +1,231 @@
+"""run_highway: start the node graph for one scenario, run it, shut it down, summarise.
+
+Every node is its own process (``python -m <module> --ros-args ...``) in its own
+session, so a Ctrl-C reaches only this launcher, which then stops the graph in
+order: the simulator first (it publishes its final state), the controllers, and
+the recorder last (it drains what is in flight and closes the bag).  Children get
+SIGTERM if the launcher dies (PR_SET_PDEATHSIG), so no orphan is left.
+
+Exit codes: 0 run complete and expectations met, 1 collision or failed
+expectation, 2 bad input (scenario or parameters), 3 the graph did not start.
+"""
+from __future__ import annotations
+
+import argparse
+import ctypes
+import datetime as _dt
+import fcntl
+import json
+import os
+import random
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from lc_common.params import load_yaml
+from lc_common.rosnode import ros_environment
+from lc_sim import scenario as scn
+
+from . import graph
+
+DOMAIN_LOCK_DIR = Path(tempfile.gettempdir()) / "lc_highway_domains"
+STOP_TIMEOUT_S = 15.0
+
+
+def _pdeathsig() -> None:  # runs in the child between fork and exec
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+def _domain_port_free(domain: int) -> bool:
+    """Fast DDS unicast metatraffic port of participant 0 in ``domain`` is free on loopback."""
+    port = 7400 + 250 * domain + 10
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        try:
+            s.bind(("127.0.0.1", port))
+        except OSError:
+            return False
+    return True
+
+
+def claim_domain() -> tuple[int, object | None]:
+    """ROS_DOMAIN_ID from the environment, or a free one held by a lock file for this run."""
+    if os.environ.get("ROS_DOMAIN_ID"):
+        return int(os.environ["ROS_DOMAIN_ID"]), None
+    DOMAIN_LOCK_DIR.mkdir(exist_ok=True)
+    start = random.SystemRandom().randrange(1, 101)
+    for i in range(100):
+        d = 1 + (start + i) % 100
+        fh = open(DOMAIN_LOCK_DIR / f"{d}.lock", "w")
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.close()
+            continue
+        if _domain_port_free(d):
+            return d, fh
+        fh.close()
+    raise RuntimeError("no free ROS domain in 1..100")
+
+
+def default_out(name: str) -> Path:
+    stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+    base = Path.cwd() / "runs" / f"{name}-{stamp}"
+    out, n = base, 1
+    while out.exists():
+        n += 1
+        out = base.with_name(f"{base.name}-{n}")
+    return out
+
+
+class Graph:
+    """The child processes of one run."""
+
+    def __init__(self, out: Path, env: dict[str, str]):
+        self.out, self.env = out, env
+        self.procs: dict[str, subprocess.Popen] = {}
+        (out / "logs").mkdir(parents=True, exist_ok=True)
+
+    def start(self, spec: graph.NodeSpec, overrides: dict[str, object]) -> None:
+        cmd = [sys.executable, "-m", spec.module, "--ros-args"]
+        if spec.params_file.exists():
+            cmd += ["--params-file", str(spec.params_file)]
+        if spec.vehicle:
+            cmd += ["--params-file", str(graph.VEHICLE_PARAMS)]
+        for k, v in overrides.items():
+            cmd += ["-p", f"{k}:={_ros_value(v)}"]
+        log = open(self.out / "logs" / f"{spec.name}.log", "w")
+        self.procs[spec.name] = subprocess.Popen(cmd, env=self.env, stdout=log, stderr=subprocess.STDOUT,
+                                                 stdin=subprocess.DEVNULL, start_new_session=True,
+                                                 preexec_fn=_pdeathsig)
+
+    def stop(self, name: str, timeout: float = STOP_TIMEOUT_S) -> int | None:
+        p = self.procs.get(name)
+        if p is None:
+            return None
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+            try:
+                p.wait(timeout)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+        return p.returncode
+
+    def exited(self) -> dict[str, int]:
+        return {n: p.returncode for n, p in self.procs.items() if p.poll() is not None}
+
+    def kill_all(self) -> None:
+        for p in self.procs.values():
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+
+
+def _ros_value(v: object) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return v if v else "''"
+    return repr(v)
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    ap = argparse.ArgumentParser(prog="run_highway.py", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scenario", default="thesis_ch2", help="scenario NAME (bringup/scenarios) or PATH")
+    ap.add_argument("--out", help="run directory (default runs/<scenario>-<timestamp>/)")
+    ap.add_argument("--realtime", action="store_true", help="pace the simulation to the wall clock")
+    ap.add_argument("--no-record", action="store_true", help="do not record a bag (no report either)")
+    ap.add_argument("--seed", type=int, default=-1, help="random seed (default: the scenario's)")
+    ap.add_argument("--quiet", action="store_true", help="print only the summary line")
+    return ap.parse_args(argv)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    try:
+        sc = scn.load(args.scenario)
+        sim_params = load_yaml(str(graph.SIM.params_file), "lc_sim")
+    except scn.ScenarioError as exc:
+        print(f"run_highway: bad scenario: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.out) if args.out else default_out(sc.name)
+    if out.exists() and any(out.iterdir()):
+        print(f"run_highway: --out {out}: directory exists and is not empty", file=sys.stderr)
+        return 2
+    domain, lock = claim_domain()
+    env = ros_environment()
+    env["ROS_DOMAIN_ID"] = str(domain)
+    env.setdefault("RCUTILS_LOGGING_BUFFERED_STREAM", "1")
+    stats = out / "stats"
+    tick = float(sim_params.get("tick_s", 0.05))
+    controllers = list(graph.CONTROLLERS)
+    expected = [c.name for c in controllers] + ([] if args.no_record else [graph.RECORDER.name])
+    g = Graph(out, env)
+    t_wall = time.perf_counter()
+    interrupted = False
+    sim_code = None
+    try:
+        if not args.no_record:
+            g.start(graph.RECORDER, {"bag_dir": str(out / "bag"), "stats_dir": str(stats),
+                                     "topics": ",".join(graph.all_topics([graph.SIM] + controllers))})
+        g.start(graph.ACC, {"stats_dir": str(stats), "use_sim_time": True, "period_s": tick,
+                            "acc.lane_width_m": sc.lane_width_m, "acc.lanes": sc.lanes,
+                            "acc.ego_length_m": sc.ego.length_m,
+                            **({"acc.time_gap_s": sc.time_gap_s} if sc.time_gap_s else {})})
+        g.start(graph.SIM, {"scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),
+                            "seed": args.seed, "realtime": args.realtime, "expected_nodes": ",".join(expected)})
+        if not args.quiet:
+            print(f"run_highway: {sc.name} ({sc.duration_s:g} s) on ROS domain {domain} -> {out}")
+        while True:
+            codes = g.exited()
+            if "lc_sim" in codes:
+                sim_code = codes["lc_sim"]
+                break
+            dead = {n: c for n, c in codes.items() if n != "lc_sim"}
+            if dead:
+                print(f"run_highway: node(s) exited early: {dead}; see {out / 'logs'}", file=sys.stderr)
+                sim_code = g.stop("lc_sim")
+                break
+            time.sleep(0.05)
+    except KeyboardInterrupt:
+        interrupted = True
+        print("run_highway: interrupted, stopping the graph", file=sys.stderr)
+        sim_code = g.stop("lc_sim")
+    finally:
+        for c in controllers:
+            g.stop(c.name)
+        g.stop(graph.RECORDER.name)
+        g.kill_all()
+        if lock is not None:
+            lock.close()
+    wall = time.perf_counter() - t_wall
+
+    from .summary import build_summary, load_series  # only after the run: keeps start-up light
+    series, bag_error = None, None
+    if not args.no_record:
+        try:
+            series = load_series(out / "bag")
+        except Exception as exc:  # noqa: BLE001 - a damaged bag still gets a summary
+            bag_error = f"could not read the bag: {exc}"
+    summary = build_summary(sc, series, stats, wall_s=wall, sim_code=sim_code, interrupted=interrupted,
+                            recorded=not args.no_record, domain=domain, proc_codes=g.exited(),
+                            bag_error=bag_error)
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    if summary["series_ok"]:
+        from .report import write_report
+        write_report(series, out / "report.png", sc, summary)
+    code = summary["exit_code"]
+    print(f"run_highway: {summary['headline']} (exit {code}); {out}")
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

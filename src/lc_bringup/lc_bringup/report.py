@@ -1,0 +1,94 @@
+"""report.png: the figures a reader of the thesis looks for, from a run's bag.
+
+Panels: speeds of ego and lead (Fig. 2.8), ego lateral position (Fig. 2.9), gap
+to the lead against the desired gap (Fig. 2.10), longitudinal positions
+(Fig. 2.11), ego acceleration and jerk against the comfort limits, and the ACC
+state timeline with the driver's indicator.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+STATE_ORDER = ["CRUISE", "APPROACH", "FOLLOW", "LANE_CHANGE"]
+
+
+def write_report(s: dict, png: Path, sc, summary: dict, time_gap_s: float = 1.5) -> None:
+    """Draw the run's series (``summary.load_series``) into ``png``."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t, ego = s["t"], s["ego"]
+    fig, axes = plt.subplots(3, 2, figsize=(15, 11), sharex=True)
+    fig.suptitle(f"{sc.name}: {summary['headline']}", fontsize=13)
+
+    ax = axes[0, 0]
+    ax.plot(t, ego["vx"], label="ego", lw=2)
+    ax.plot(t, s["v_lead"], label="lead (nearest ahead, ego lane)", lw=1.5)
+    drv = np.array([(d[0], d[2]) for d in s["driver"]]) if s["driver"] else np.zeros((0, 2))
+    if len(drv):
+        ax.plot(drv[:, 0], drv[:, 1], "k--", lw=1, label="set speed")
+    ax.set_ylabel("speed [m/s]")
+    ax.set_title("Longitudinal velocity (cf. Fig. 2.8)")
+    ax.legend(loc="lower right")
+
+    ax = axes[0, 1]
+    ax.plot(t, ego["y"], lw=2, label="ego y")
+    for k in range(sc.lanes):
+        ax.axhline((k + 0.5) * sc.lane_width_m, color="grey", ls=":", lw=1)
+    for k in range(sc.lanes + 1):
+        ax.axhline(k * sc.lane_width_m, color="k", lw=0.8)
+    ax.set_ylabel("lateral position y [m]")
+    ax.set_title("Ego lateral position (cf. Fig. 2.9); dotted: lane centres")
+
+    ax = axes[1, 0]
+    ax.plot(t, s["gap"], lw=2, label="bumper gap to lead")
+    ax.plot(t, time_gap_s * ego["vx"], "k--", lw=1, label=f"desired gap h*v (h = {time_gap_s} s)")
+    ax.plot(t, 3.0 * ego["vx"], ":", color="grey", lw=1, label="d_max = 3 s * v")
+    ax.set_ylabel("gap [m]")
+    ax.set_title("Inter-vehicle distance (cf. Fig. 2.10)")
+    ax.legend(loc="upper right")
+
+    ax = axes[1, 1]
+    ax.plot(t, ego["x"], lw=2, label="ego")
+    for vid, o in s["others"].items():
+        ax.plot(t, o["x"], lw=1, label=f"vehicle {vid} (lane {int(np.nanmax(o['lane']))})")
+    ax.set_ylabel("x [m]")
+    ax.set_title("Longitudinal positions (cf. Fig. 2.11)")
+    ax.legend(loc="upper left", fontsize=8)
+
+    ax = axes[2, 0]
+    ax.plot(t, ego["ax"], lw=1.5, label="ego acceleration")
+    dt = np.diff(t)
+    ax.plot(t[1:], np.diff(ego["ax"]) / np.where(dt > 0, dt, np.nan), lw=0.8, alpha=0.7, label="jerk [m/s^3]")
+    for lim in (2.0, -3.5):
+        ax.axhline(lim, color="r", ls="--", lw=0.8)
+    ax.set_ylabel("[m/s^2], [m/s^3]")
+    ax.set_xlabel("time [s]")
+    ax.set_title("Acceleration and jerk (dashed: ISO 15622 comfort bounds)")
+    ax.legend(loc="lower right")
+
+    ax = axes[2, 1]
+    if s["states"]:
+        st_t = np.array([x[0] for x in s["states"]])
+        st_v = np.array([STATE_ORDER.index(x[1]) if x[1] in STATE_ORDER else -1 for x in s["states"]])
+        ax.step(st_t, st_v, where="post", lw=2, label="ACC state")
+    if len(drv):
+        ind = np.array([(d[0], d[3] - d[4]) for d in s["driver"]])
+        ax.step(ind[:, 0], ind[:, 1] * 0.4 - 0.8, where="post", color="orange", lw=1.2,
+                label="indicator (up: left, down: right)")
+    ax.set_yticks(range(len(STATE_ORDER)))
+    ax.set_yticklabels(STATE_ORDER)
+    ax.set_ylim(-1.4, len(STATE_ORDER) - 0.5)
+    ax.set_xlabel("time [s]")
+    ax.set_title("ACC state machine (Fig. 2.6) and driver indicator")
+    ax.legend(loc="upper left", fontsize=8)
+
+    for a in axes.flat:
+        a.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(png, dpi=90)
+    plt.close(fig)

@@ -1,0 +1,155 @@
+"""After a run: time series from the bag, summary.json, and the scenario's expectations."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from lc_common.cloud import TRUTH_FIELDS, decode
+from lc_common.rosnode import stamp_ns
+
+from .bag import read_bag
+
+SERIES_TOPICS = {"/sim/ground_truth", "/acc/state", "/control/cmd", "/driver/input"}
+
+
+def load_series(bag_dir: Path) -> dict:
+    """Ego and traffic states per tick, ACC states, commands and driver inputs from a bag."""
+    truth_t, rows, states, cmds, driver = [], [], [], [], []
+    for topic, t_log, msg in read_bag(str(bag_dir), SERIES_TOPICS):
+        if topic == "/sim/ground_truth":
+            truth_t.append(stamp_ns(msg.header.stamp) * 1e-9)
+            rows.append(decode(msg, TRUTH_FIELDS))
+        elif topic == "/acc/state":
+            states.append((t_log * 1e-9, msg.data))
+        elif topic == "/control/cmd":
+            cmds.append((stamp_ns(msg.header.stamp) * 1e-9, msg.wrench.force.x))
+        elif topic == "/driver/input":
+            driver.append((stamp_ns(msg.header.stamp) * 1e-9, msg.axes[0], msg.axes[1], msg.buttons[0], msg.buttons[1]))
+    order = np.argsort(truth_t, kind="stable")
+    t = np.asarray(truth_t)[order]
+    rows = [rows[i] for i in order]
+    ego = np.array([r[r["id"] == 0][0] for r in rows]) if rows else np.zeros(0)
+    ids = sorted({int(i) for r in rows for i in r["id"] if i != 0})
+    others = {}
+    for vid in ids:
+        sel = [r[r["id"] == vid] for r in rows]
+        others[vid] = {k: np.array([s[k][0] if len(s) else np.nan for s in sel]) for k in ("x", "y", "vx", "lane", "length")}
+    # true bumper gap to the lead (nearest ahead in the ego's lane) and the lead's speed
+    gap = np.full(len(t), np.nan)
+    v_lead = np.full(len(t), np.nan)
+    lead_id = np.full(len(t), -1)
+    for k, r in enumerate(rows):
+        e = r[r["id"] == 0][0]
+        o = r[(r["id"] != 0) & (r["lane"] == e["lane"])]
+        g = (o["x"] - 0.5 * o["length"]) - (e["x"] + 0.5 * e["length"])
+        ahead = o["x"] > e["x"]
+        if ahead.any():
+            j = np.flatnonzero(ahead)[np.argmin(g[ahead])]
+            gap[k], v_lead[k], lead_id[k] = g[j], o["vx"][j], o["id"][j]
+    return {"t": t, "ego": ego, "others": others, "gap": gap, "v_lead": v_lead, "lead_id": lead_id,
+            # stable sorts on time only: messages of one tick keep their recorded order
+            "states": sorted(states, key=lambda x: x[0]), "cmds": sorted(cmds, key=lambda x: x[0]),
+            "driver": sorted(driver, key=lambda x: x[0])}
+
+
+def collapse(seq):
+    out = []
+    for s in seq:
+        if not out or out[-1] != s:
+            out.append(s)
+    return out
+
+
+def metrics(s: dict) -> dict:
+    t, ego = s["t"], s["ego"]
+    if len(t) < 3:
+        return {}
+    ax = ego["ax"]
+    dt = np.diff(t)
+    jerk = np.diff(ax) / np.where(dt > 0, dt, np.nan)
+    closing = ego["vx"] - s["v_lead"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ttc = np.where(closing > 1e-6, s["gap"] / closing, np.inf)
+        tgap = np.where(ego["vx"] > 0.5, s["gap"] / ego["vx"], np.inf)
+
+    def _min(a):
+        a = a[np.isfinite(a)]
+        return float(a.min()) if a.size else None
+
+    return {"max_speed_mps": float(ego["vx"].max()), "max_accel_mps2": float(ax.max()),
+            "min_accel_mps2": float(ax.min()), "max_jerk_mps3": float(np.nanmax(np.abs(jerk))),
+            "min_gap_m": _min(s["gap"]), "min_ttc_s": _min(ttc), "min_time_gap_s": _min(tgap),
+            "final_lane": int(ego["lane"][-1]), "final_speed_mps": float(ego["vx"][-1]),
+            "acc_states": collapse([st for _, st in s["states"]])}
+
+
+def check_expectations(expect: dict, m: dict, collision) -> dict:
+    """Each expectation of the scenario: expected, actual, ok."""
+    res = {}
+    for key, want in expect.items():
+        if key == "no_collision":
+            got, ok = collision, (collision is None) == bool(want)
+        elif key == "acc_states":
+            got = m.get("acc_states")
+            ok = got == list(want)
+        elif key in ("max_speed_mps", "max_accel_mps2", "max_jerk_mps3"):
+            got = m.get(key)
+            ok = got is not None and got <= want
+        elif key in ("min_accel_mps2", "min_gap_m"):
+            got = m.get(key)
+            ok = got is not None and got >= want
+        elif key == "final_lane":
+            got = m.get(key)
+            ok = got == want
+        else:
+            got, ok = None, False
+        res[key] = {"expected": want, "actual": got, "ok": bool(ok)}
+    return res
+
+
+def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_code, interrupted: bool,
+                  recorded: bool, domain: int, proc_codes: dict, bag_error: str | None = None) -> dict:
+    nodes = {}
+    for f in sorted(stats_dir.glob("*.json")) if stats_dir.exists() else []:
+        nodes[f.stem] = json.loads(f.read_text())
+    sim = nodes.get("lc_sim", {})
+    published: dict[str, int] = {}
+    for n in nodes.values():
+        for topic, c in n.get("published", {}).items():
+            published[topic] = published.get(topic, 0) + c
+    rec = nodes.get("lc_recorder", {}).get("recorded", {})
+    counts = {t: {"published": c, "recorded": rec.get(t) if recorded else None} for t, c in sorted(published.items())}
+    lost = {t: v for t, v in counts.items() if recorded and v["recorded"] != v["published"]}
+    m = metrics(series) if series is not None else ({"error": bag_error} if bag_error else {})
+    series_ok = series is not None and bool(m)
+    collision = sim.get("collision")
+    expectations = check_expectations(sc.expect, m, collision) if series_ok else {}
+    if sim_code == 2 or 2 in proc_codes.values():
+        code, headline = 2, "bad input"
+    elif collision is not None or sim_code == 1:
+        code = 1
+        headline = (f"COLLISION at t = {collision['t_s']:.2f} s between "
+                    f"{'ego' if collision['a'] == 0 else 'vehicle %d' % collision['a']} and vehicle {collision['b']}"
+                    if collision else "simulation failed")
+    elif sim_code not in (0, None) or interrupted:
+        code, headline = (3 if sim_code == 3 else 1), ("interrupted" if interrupted else f"simulator exited {sim_code}")
+    elif any(not e["ok"] for e in expectations.values()):
+        code = 1
+        headline = "expectation failed: " + ", ".join(k for k, e in expectations.items() if not e["ok"])
+    else:
+        code, headline = 0, f"ok, {sim.get('sim_duration_s', 0):.1f} s simulated"
+    rtf = sim.get("real_time_factor")
+    if code == 0 and rtf:
+        headline += f" at {rtf:.1f}x real time"
+    return {"scenario": sc.name, "scenario_file": sc.path, "exit_code": code, "headline": headline,
+            "interrupted": interrupted, "sim_exit_code": sim_code, "ros_domain_id": domain,
+            "sim_duration_s": sim.get("sim_duration_s"), "wall_time_s": wall_s,
+            "sim_wall_time_s": sim.get("wall_time_s"), "real_time_factor": rtf,
+            "collision": collision, "late_answers": sim.get("late_answers"),
+            "message_counts": counts, "lost_messages": lost, "metrics": m, "expectations": expectations,
+            "acc_transitions": nodes.get("lc_acc", {}).get("transitions"),
+            "diagnostics": {n: v.get("diagnostics", {}) for n, v in nodes.items()},
+            "node_exit_codes": proc_codes, "series_ok": series_ok,
+            "dt_s": sc.dt_s}

@@ -1,0 +1,1 @@
+"""Shared plumbing of the lc_* nodes: validated parameters, object clouds, node base."""

@@ -1,0 +1,243 @@
+"""What every lc_* node shares: QoS, counted publishers, diagnostics, the
+lock-step readiness handshake, parameter loading and a uniform ``main()``.
+
+Kept deliberately small: nodes stay thin (messages in, core ``update()``, messages
+out) and all the algorithmic code lives in the ROS-free cores.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import signal
+import sys
+from pathlib import Path
+from typing import Any, Callable
+
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from .params import ParamError, build
+
+#: Reliable, volatile, deep history: lock-step sends one sample per tick, and the
+#: recorder must lose nothing even when it is briefly slower than the graph.
+QOS_DATA = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+#: Latched: one sample per writer, delivered to late joiners (readiness, static scene).
+QOS_LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+READY_TOPIC = "/lockstep/ready"
+DIAG_TOPIC = "/diagnostics"
+DIAG_PERIOD_S = 1.0  # one diagnostic per key per simulated second at most
+
+
+def dds_profile_path() -> str:
+    """The shipped Fast DDS profile that keeps every socket on 127.0.0.1."""
+    return str(Path(__file__).with_name("dds") / "fastdds_localhost.xml")
+
+
+def ros_environment(base: dict[str, str] | None = None) -> dict[str, str]:
+    """Environment for a node process: loopback-only DDS unless the user chose a profile."""
+    env = dict(os.environ if base is None else base)
+    env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
+    if "FASTRTPS_DEFAULT_PROFILES_FILE" not in env and "FASTDDS_DEFAULT_PROFILES_FILE" not in env:
+        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = dds_profile_path()
+    # In a venv nothing sets the ament prefix; ament_index needs it (share/ lives in sys.prefix).
+    env.setdefault("AMENT_PREFIX_PATH", sys.prefix)
+    return env
+
+
+def stamp_ns(stamp) -> int:
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def to_stamp(msg_time_cls, t_ns: int):
+    s = msg_time_cls()
+    s.sec, s.nanosec = divmod(int(t_ns), 1_000_000_000)
+    return s
+
+
+class CountedPublisher:
+    """A publisher that counts what it sent (the recorder-loss test compares counts)."""
+
+    def __init__(self, pub):
+        self.pub, self.count = pub, 0
+
+    def publish(self, msg) -> None:
+        self.pub.publish(msg)
+        self.count += 1
+
+    @property
+    def topic(self) -> str:
+        return self.pub.topic_name
+
+
+class LcNode(Node):
+    """Base class: parameters into a dataclass, counted publishers, diagnostics, readiness."""
+
+    def __init__(self, name: str, params_cls: type | None = None, **kw):
+        super().__init__(name, **kw)
+        self._pubs: list[CountedPublisher] = []
+        self._ready_inputs: list = []
+        self._ready_sent = False
+        self._diag_last: dict[str, int] = {}
+        self.diag_counts: dict[str, int] = {}
+        self.now_ns = 0  # latest simulation time seen in inputs
+        self.declare_parameter("stats_dir", "")
+        self.params = self._load_params(params_cls) if params_cls else None
+        from diagnostic_msgs.msg import DiagnosticArray
+        from std_msgs.msg import String
+        self._diag_pub = self.publisher(DiagnosticArray, DIAG_TOPIC)
+        self._ready_pub = self.publisher(String, READY_TOPIC, QOS_LATCHED)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._ready_timer = self.create_timer(0.02, self._check_ready, clock=steady)
+
+    # -- parameters -----------------------------------------------------------------
+    def _load_params(self, cls: type, prefix: str = "") -> Any:
+        values = {}
+        for f in dataclasses.fields(cls):
+            default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+            values[f.name] = self.declare_parameter(prefix + f.name, default).value
+        return build(cls, values, owner=f"{self.get_name()}.{prefix}".rstrip("."))
+
+    def refuse_unknown_parameters(self) -> None:
+        """A key in the params file that no dataclass declares is an error, not a silent no-op."""
+        declared = set(self._parameters)
+        for name, value in self._parameter_overrides.items():
+            if name not in declared and name != "use_sim_time":
+                raise ParamError(self.get_name(), name, value.value, "unknown parameter (misspelt key?)")
+
+    def load_params(self, cls: type, prefix: str) -> Any:
+        """A second parameter group, e.g. ``vehicle.`` -> VehicleParams."""
+        return self._load_params(cls, prefix)
+
+    # -- publishing -------------------------------------------------------------------
+    def publisher(self, msg_type, topic: str, qos: QoSProfile = QOS_DATA) -> CountedPublisher:
+        pub = CountedPublisher(self.create_publisher(msg_type, topic, qos))
+        self._pubs.append(pub)
+        return pub
+
+    def subscription(self, msg_type, topic: str, callback: Callable, qos: QoSProfile = QOS_DATA,
+                     required: bool = True):
+        """Subscribe; a ``required`` input must be matched before the node reports ready."""
+        sub = self.create_subscription(msg_type, topic, self._guard(callback, topic), qos)
+        if required:
+            self._ready_inputs.append(sub)
+        return sub
+
+    def _guard(self, callback: Callable, topic: str) -> Callable:
+        # No exception escapes a callback: a bug in one message must not stop the car.
+        def wrapped(msg):
+            try:
+                callback(msg)
+            except Exception as exc:  # noqa: BLE001 - reported, counted, node keeps running
+                self.warn(f"callback:{topic}", f"{type(exc).__name__}: {exc}", level=2)
+        return wrapped
+
+    # -- diagnostics ------------------------------------------------------------------
+    def warn(self, key: str, message: str, level: int = 1, values: dict | None = None) -> None:
+        """Count a problem and publish it on /diagnostics (at most once per key per sim second)."""
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+        from builtin_interfaces.msg import Time
+        self.diag_counts[key] = self.diag_counts.get(key, 0) + 1
+        last = self._diag_last.get(key)
+        if last is not None and self.now_ns - last < DIAG_PERIOD_S * 1e9 and self.now_ns >= last:
+            return
+        self._diag_last[key] = self.now_ns
+        arr = DiagnosticArray()
+        arr.header.stamp = to_stamp(Time, self.now_ns)
+        st = DiagnosticStatus()
+        st.level = bytes([level])
+        st.name = f"{self.get_name()}: {key}"
+        st.message = message
+        st.hardware_id = self.get_name()
+        kv = {"count": str(self.diag_counts[key])}
+        kv.update({k: str(v) for k, v in (values or {}).items()})
+        st.values = [KeyValue(key=k, value=v) for k, v in kv.items()]
+        arr.status = [st]
+        self._diag_pub.publish(arr)
+        log = self.get_logger().error if level >= 2 else self.get_logger().warning
+        log(f"{key}: {message}", throttle_duration_sec=1.0)
+
+    # -- lock-step readiness ----------------------------------------------------------
+    def _check_ready(self) -> None:
+        if self._ready_sent:
+            return
+        if all(s.get_publisher_count() > 0 for s in self._ready_inputs):
+            from std_msgs.msg import String
+            msg = String()
+            msg.data = json.dumps({"node": self.get_name(),
+                                   "inputs": sorted({s.topic_name for s in self._ready_inputs})})
+            self._ready_pub.publish(msg)
+            self._ready_sent = True
+            self._ready_timer.cancel()
+
+    # -- shutdown ---------------------------------------------------------------------
+    def stats_extra(self) -> dict:
+        """Node-specific figures for the run summary (overridden by nodes that have some)."""
+        return {}
+
+    def finish(self) -> None:
+        """Wait until every sample was acknowledged, then write the publish counts."""
+        for p in self._pubs:
+            try:
+                p.pub.wait_for_all_acked(rclpy.duration.Duration(seconds=2.0))
+            except Exception:  # noqa: BLE001 - context may already be gone on SIGTERM
+                pass
+        stats_dir = self.get_parameter("stats_dir").value
+        if stats_dir:
+            counts: dict[str, int] = {}
+            for p in self._pubs:
+                counts[p.topic] = counts.get(p.topic, 0) + p.count
+            out = {"node": self.get_name(), "published": counts, "diagnostics": self.diag_counts}
+            out.update(self.stats_extra())
+            Path(stats_dir).mkdir(parents=True, exist_ok=True)
+            Path(stats_dir, f"{self.get_name()}.json").write_text(json.dumps(out, indent=1))
+
+
+def run(make_node: Callable[[], LcNode], loop: Callable[[LcNode], int] | None = None) -> int:
+    """Uniform ``main()``: build the node, spin until SIGINT/SIGTERM, flush, exit cleanly.
+
+    A ParamError stops the node with exit code 2 and the parameter named on stderr.
+    ``loop(node)`` replaces plain spinning (the simulator drives its own lock-step loop)
+    and returns the exit code.
+    """
+    for key, value in ros_environment().items():
+        os.environ.setdefault(key, value)
+    rclpy.init(args=sys.argv, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    stop = {"flag": False}
+
+    def on_signal(signum, frame):  # noqa: ARG001
+        stop["flag"] = True
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    node = None
+    code = 0
+    try:
+        node = make_node()
+        node.refuse_unknown_parameters()
+        node.stop_requested = lambda: stop["flag"]
+        if loop is not None:
+            code = loop(node)
+        else:
+            executor = rclpy.executors.SingleThreadedExecutor()
+            executor.add_node(node)
+            while not stop["flag"] and rclpy.ok():
+                executor.spin_once(timeout_sec=0.05)
+            executor.remove_node(node)
+    except ParamError as exc:
+        print(f"{exc}", file=sys.stderr)
+        code = 2
+    finally:
+        if node is not None:
+            node.finish()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return code

@@ -1,0 +1,1 @@
+"""Lane-change maneuver decision state machine (thesis ch. 3) - issue 5, not implemented yet."""

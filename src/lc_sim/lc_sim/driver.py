@@ -1,0 +1,124 @@
+"""Driver model: holds the set speed, keeps the lane, and changes lane when scripted
+or when the system advises it, steering a doublet like Fig. 2.7 of the thesis.
+
+A human steers a lane change closed loop: we model it as tracking the minimum-jerk
+lateral path y_ref(tau) = y0 + dy * q(g * tau / T_lc), q(s) = 10 s^3 - 15 s^4 + 6 s^5,
+with the feed-forward steering that produces y_ref'' (a smooth doublet, the shape of
+Fig. 2.7) plus a critically damped correction.  For the heading rate
+psi' = (r/delta) * delta (kinematic r/delta = v/L, understeering bicycle v/(L + K v^2))
+and y'' ~ v psi', the feed-forward is delta_ff = y_ref'' / (v * r/delta).
+The steer gain g is the driver's pace against the nominal duration T_lc:
+g > 1 over-steers (the lateral motion runs ahead, the doublet is g^2 larger),
+g < 1 under-steers.  The indicator goes on ``signal_s`` before steering and off
+once the car is settled in the target lane.
+"""
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+
+from lc_common.vehicle import VehicleParams
+
+from .models import yaw_rate_gain
+from .scenario import DriverSpec
+
+
+class Phase(enum.Enum):
+    KEEP = "keep"        # lane keeping, no intention
+    SIGNAL = "signal"    # indicator on, about to steer
+    STEER = "steer"      # open-loop doublet of Fig. 2.7
+    SETTLE = "settle"    # lane keeping on the target lane, indicator still on
+
+
+@dataclass
+class DriverOutput:
+    steer_wheel_rad: float
+    front_wheel_rad: float
+    set_speed_mps: float
+    left: bool
+    right: bool
+
+
+LANE_KEEP_OMEGA = 0.8       # rad/s, natural frequency of the lane-keeping loop
+SETTLED_Y_M = 0.15          # indicator off within this of the target centre ...
+SETTLED_VY_MPS = 0.1        # ... and this lateral speed
+
+
+class Driver:
+    def __init__(self, spec: DriverSpec, vehicle: VehicleParams, model: str, lane: int,
+                 lane_width_m: float, lanes: int, set_speed_mps: float):
+        self.spec, self.p, self.model = spec, vehicle, model
+        self.w, self.lanes = lane_width_m, lanes
+        self.lane = lane
+        self.target = lane
+        self.set_speed = set_speed_mps
+        self.phase = Phase.KEEP
+        self.t_phase = 0.0
+        self.y_start = 0.0
+        self.advice_since: float | None = None
+        self.advice_side = 0
+        self.changes = 0
+
+    def on_advice(self, t: float, advised: bool, side: int) -> None:
+        """The system's advice (side +1 left, -1 right); acted on after the reaction time."""
+        if advised and side != 0:
+            if self.advice_since is None or side != self.advice_side:
+                self.advice_since, self.advice_side = t, side
+        else:
+            self.advice_since = None
+
+    def _want_change(self, t: float) -> int:
+        if self.phase is not Phase.KEEP:
+            return 0
+        s = self.spec
+        if s.lane_change == "at_time" and self.changes == 0 and t >= s.at_s:
+            return 1 if s.direction == "left" else -1
+        if (s.lane_change == "on_advice" and self.advice_since is not None
+                and t - self.advice_since >= s.reaction_s):
+            return self.advice_side
+        return 0
+
+    def _track(self, y: float, psi: float, v: float, y_ref: float, vy_ref: float, ay_ref: float) -> float:
+        """Front wheel angle giving y'' = ay_ref - w^2 (y - y_ref) - 2 w (y' - vy_ref)."""
+        v = max(v, 1.0)
+        ay = ay_ref - LANE_KEEP_OMEGA ** 2 * (y - y_ref) - 2 * LANE_KEEP_OMEGA * (v * math.sin(psi) - vy_ref)
+        return ay / (v * yaw_rate_gain(self.p, self.model, v))
+
+    def _reference(self, tau: float) -> tuple[float, float, float]:
+        """Minimum-jerk lateral path (position, speed, acceleration) at time tau into the steer."""
+        g, T = self.spec.steer_gain, self.spec.duration_s
+        s = min(max(g * tau / T, 0.0), 1.0)
+        dy = (self.target - self.lane) * self.w
+        q = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
+        dq = (30 * s ** 2 - 60 * s ** 3 + 30 * s ** 4) * g / T
+        ddq = (60 * s - 180 * s ** 2 + 120 * s ** 3) * (g / T) ** 2
+        return self.y_start + dy * q, dy * dq, dy * ddq
+
+    def update(self, t: float, y: float, psi: float, v: float, vy_map: float) -> DriverOutput:
+        side = self._want_change(t)
+        if side:
+            target = self.lane + side
+            if 0 <= target < self.lanes:
+                self.target, self.phase, self.t_phase = target, Phase.SIGNAL, t
+        s = self.spec
+        if self.phase is Phase.SIGNAL and t - self.t_phase >= s.signal_s:
+            self.phase, self.t_phase = Phase.STEER, t
+            self.y_start = (self.lane + 0.5) * self.w
+        if self.phase is Phase.STEER:
+            tau = t - self.t_phase
+            delta = self._track(y, psi, v, *self._reference(tau))
+            if s.steer_gain * tau >= s.duration_s:
+                self.phase = Phase.SETTLE
+        else:
+            keep = self.target if self.phase is Phase.SETTLE else self.lane
+            delta = self._track(y, psi, v, (keep + 0.5) * self.w, 0.0, 0.0)
+        if self.phase is Phase.SETTLE:
+            e = y - (self.target + 0.5) * self.w
+            if abs(e) < SETTLED_Y_M and abs(vy_map) < SETTLED_VY_MPS:
+                self.phase, self.lane, self.changes = Phase.KEEP, self.target, self.changes + 1
+                self.advice_since = None
+        signalling = self.phase in (Phase.SIGNAL, Phase.STEER, Phase.SETTLE)
+        left = signalling and self.target > self.lane
+        right = signalling and self.target < self.lane
+        return DriverOutput(delta * self.p.steering_ratio, delta, self.set_speed, left, right)

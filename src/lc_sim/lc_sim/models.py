@@ -1,0 +1,75 @@
+"""Ego vehicle plant models of thesis chapter 2.1 (Zhang, OSU 2015).
+
+* Longitudinal point mass, eq. 2.1.1:  c*u = F = m*x'' + b*x'
+* Lateral point mass, eq. 2.1.2:       x' = Vs cos(Theta), y' = Vs sin(Theta), Theta' = u
+* Linear bicycle model, eq. 2.1.3-2.1.4 with the parameters of Table 2.1
+
+Both lateral models share the longitudinal eq. 2.1.1 for the speed along the
+vehicle's axis and are integrated together with a fixed-step RK4.  The input of
+eq. 2.1.2 is a heading rate; we derive it from the driver's steering angle with
+the kinematic relation Theta' = Vs * delta / L (docs/thesis-deviations.md, D1),
+so that both models are driven by the same steering wheel angle.
+"""
+from __future__ import annotations
+
+import math
+import numpy as np
+
+from lc_common.vehicle import VehicleParams
+
+
+# State vector indices: position, heading, speed along the body axis, body lateral
+# speed and yaw rate (the last two are only dynamic in the bicycle model).
+X, Y, PSI, V, VY, R = range(6)
+MIN_BICYCLE_SPEED_MPS = 1.0  # eq. 2.1.3-2.1.4 divide by u; below this use kinematics
+
+
+def longitudinal_accel(p: VehicleParams, v: float, force_n: float) -> float:
+    """x'' from eq. 2.1.1: (c*u - b*x') / m."""
+    return (p.transmission_c * force_n - p.damping_n_s_per_m * v) / p.mass_kg
+
+
+def derivative(p: VehicleParams, model: str, s: np.ndarray, force_n: float, delta_rad: float) -> np.ndarray:
+    """ds/dt for ``model`` in {'point_mass', 'bicycle'}; ``delta_rad`` is the front wheel angle."""
+    v = s[V]
+    ds = np.zeros(6)
+    ds[V] = longitudinal_accel(p, v, force_n)
+    if v <= 0.0 and ds[V] < 0.0:
+        ds[V] = 0.0  # brakes hold a stopped car; they do not drive it backwards
+    c, sn = math.cos(s[PSI]), math.sin(s[PSI])
+    if model == "bicycle" and v > MIN_BICYCLE_SPEED_MPS:
+        kf, kr, a, b, m, iz = p.kf_n_per_rad, p.kr_n_per_rad, p.a_m, p.b_m, p.mass_kg, p.iz_kgm2
+        vy, r = s[VY], s[R]
+        # eq. 2.1.3 and 2.1.4 (T_f and R_f neglected, as in the thesis)
+        ds[VY] = -(kf + kr) / (m * v) * vy - ((a * kf - b * kr) / (m * v) + v) * r + kf / m * delta_rad
+        ds[R] = -(a * kf - b * kr) / (iz * v) * vy - (a * a * kf + b * b * kr) / (iz * v) * r + a * kf / iz * delta_rad
+        ds[X] = v * c - vy * sn
+        ds[Y] = v * sn + vy * c
+        ds[PSI] = r
+    else:
+        # eq. 2.1.2, heading rate from the kinematic steering relation (D1)
+        ds[X] = v * c
+        ds[Y] = v * sn
+        ds[PSI] = v * math.tan(delta_rad) / p.wheelbase_m
+    return ds
+
+
+def rk4_step(p: VehicleParams, model: str, s: np.ndarray, force_n: float, delta_rad: float, dt: float) -> np.ndarray:
+    """One fixed RK4 step with the inputs held over the step (zero-order hold)."""
+    k1 = derivative(p, model, s, force_n, delta_rad)
+    k2 = derivative(p, model, s + 0.5 * dt * k1, force_n, delta_rad)
+    k3 = derivative(p, model, s + 0.5 * dt * k2, force_n, delta_rad)
+    k4 = derivative(p, model, s + dt * k3, force_n, delta_rad)
+    out = s + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    out[V] = max(out[V], 0.0)
+    if model != "bicycle" or out[V] <= MIN_BICYCLE_SPEED_MPS:
+        # no slip states in the kinematic regime: lateral body speed 0, yaw rate = heading rate
+        out[VY] = 0.0
+        out[R] = out[V] * math.tan(delta_rad) / p.wheelbase_m
+    return out
+
+
+def yaw_rate_gain(p: VehicleParams, model: str, v: float) -> float:
+    """Steady-state yaw rate per front wheel angle, r/delta [1/s]."""
+    k = p.understeer_s2_per_m if model == "bicycle" else 0.0
+    return v / (p.wheelbase_m + k * v * v)

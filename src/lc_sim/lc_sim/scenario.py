@@ -1,0 +1,258 @@
+"""Scenario files: schema, validation and loading (docs/scenarios.md).
+
+A scenario is refused before anything starts when it is malformed: unknown
+key, wrong type, value out of range, vehicles overlapping at t = 0, lane out
+of range.  The error names the file, the key (as a dotted path) and the reason.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+
+class ScenarioError(ValueError):
+    def __init__(self, path: str, key: str, reason: str):
+        self.path, self.key, self.reason = path, key, reason
+        super().__init__(f"{path}: {key}: {reason}")
+
+
+# Schema: key -> (type, required, lo, hi).  Types: float, int, str, bool, "choice:a|b", dict, list.
+_NUM = (int, float)
+SCHEMA: dict[str, Any] = {
+    "name": (str, True),
+    "description": (str, False),
+    "duration_s": (float, True, 0.1, 3600.0),
+    "dt_s": (float, False, 0.001, 0.1),
+    "seed": (int, False, 0, 2**31 - 1),
+    "road": ({"lanes": (int, True, 1, 6), "lane_width_m": (float, True, 2.5, 5.0)}, True),
+    "ego": ({
+        "lane": (int, True, 0, 5), "x_m": (float, False, -1e4, 1e4), "v_mps": (float, True, 0.0, 60.0),
+        "set_speed_mps": (float, True, 0.0, 60.0), "length_m": (float, False, 2.0, 25.0),
+        "width_m": (float, False, 1.0, 3.5), "lateral_model": ("choice:point_mass|bicycle", False),
+        "time_gap_s": (float, False, 0.8, 3.0),
+    }, True),
+    "vehicles": ([{
+        "lane": (int, True, 0, 5), "x_m": (float, True, -1e4, 1e4), "v_mps": (float, True, 0.0, 60.0),
+        "accel_mps2": (float, False, -10.0, 5.0), "speed_profile": ("profile", False),
+        "length_m": (float, False, 2.0, 25.0), "width_m": (float, False, 1.0, 3.5),
+    }], False),
+    "driver": ({
+        "lane_change": ("choice:on_advice|at_time|never", True), "at_s": (float, False, 0.0, 3600.0),
+        "direction": ("choice:left|right", False), "reaction_s": (float, False, 0.0, 5.0),
+        "steer_gain": (float, False, 0.3, 2.0), "duration_s": (float, False, 2.0, 12.0),
+        "signal_s": (float, False, 0.0, 5.0),
+    }, False),
+    "sensor": ({
+        "noise_pos_m": (float, False, 0.0, 5.0), "noise_vel_mps": (float, False, 0.0, 5.0),
+        "dropout_p": (float, False, 0.0, 1.0), "range_m": (float, False, 1.0, 1000.0),
+    }, False),
+    "expect": ({
+        "no_collision": (bool, False), "acc_states": ("strlist", False),
+        "max_speed_mps": (float, False, 0.0, 100.0), "max_accel_mps2": (float, False, 0.0, 20.0),
+        "min_accel_mps2": (float, False, -20.0, 0.0), "max_jerk_mps3": (float, False, 0.0, 100.0),
+        "final_lane": (int, False, 0, 5), "min_gap_m": (float, False, 0.0, 1000.0),
+    }, False),
+}
+
+
+def _check(path: str, key: str, value: Any, spec: tuple) -> Any:
+    kind = spec[0]
+    if isinstance(kind, dict):
+        if not isinstance(value, dict):
+            raise ScenarioError(path, key, f"must be a mapping, got {type(value).__name__}")
+        return _check_map(path, key, value, kind)
+    if isinstance(kind, list):
+        if not isinstance(value, list):
+            raise ScenarioError(path, key, f"must be a list, got {type(value).__name__}")
+        return [_check(path, f"{key}[{i}]", v, (kind[0], True)) for i, v in enumerate(value)]
+    if kind is bool:
+        if not isinstance(value, bool):
+            raise ScenarioError(path, key, "must be true or false")
+        return value
+    if kind in (float, int):
+        if isinstance(value, bool) or not isinstance(value, _NUM):
+            raise ScenarioError(path, key, f"must be a number, got {value!r}")
+        if kind is int and not float(value).is_integer():
+            raise ScenarioError(path, key, f"must be a whole number, got {value!r}")
+        value = kind(value)
+        if not math.isfinite(value):
+            raise ScenarioError(path, key, "must be finite")
+        lo, hi = spec[2], spec[3]
+        if value < lo or value > hi:
+            raise ScenarioError(path, key, f"{value} is out of range [{lo}, {hi}]")
+        return value
+    if kind is str:
+        if not isinstance(value, str) or not value:
+            raise ScenarioError(path, key, "must be a non-empty string")
+        return value
+    if kind == "strlist":
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            raise ScenarioError(path, key, "must be a list of strings")
+        return value
+    if kind.startswith("choice:"):
+        choices = kind[7:].split("|")
+        if value not in choices:
+            raise ScenarioError(path, key, f"must be one of {choices}, got {value!r}")
+        return value
+    if kind == "profile":
+        if not isinstance(value, list) or not value:
+            raise ScenarioError(path, key, "must be a non-empty list of [t_s, v_mps] pairs")
+        out = []
+        for i, pt in enumerate(value):
+            if (not isinstance(pt, list) or len(pt) != 2
+                    or not all(isinstance(c, _NUM) and not isinstance(c, bool) and math.isfinite(c) for c in pt)):
+                raise ScenarioError(path, f"{key}[{i}]", "must be a pair [t_s, v_mps] of numbers")
+            if pt[1] < 0 or pt[1] > 60:
+                raise ScenarioError(path, f"{key}[{i}]", f"speed {pt[1]} is out of range [0, 60]")
+            if out and pt[0] <= out[-1][0]:
+                raise ScenarioError(path, f"{key}[{i}]", "times must be strictly increasing")
+            if pt[0] < 0:
+                raise ScenarioError(path, f"{key}[{i}]", "time must be >= 0")
+            out.append((float(pt[0]), float(pt[1])))
+        return out
+    raise AssertionError(kind)
+
+
+def _check_map(path: str, prefix: str, doc: dict, schema: dict) -> dict:
+    for k in doc:
+        if k not in schema:
+            where = f"{prefix}.{k}" if prefix else str(k)
+            raise ScenarioError(path, where, f"unknown key (allowed: {', '.join(schema)})")
+    out = {}
+    for k, spec in schema.items():
+        where = f"{prefix}.{k}" if prefix else k
+        if k not in doc:
+            if spec[1]:
+                raise ScenarioError(path, where, "required key is missing")
+            continue
+        out[k] = _check(path, where, doc[k], spec)
+    return out
+
+
+@dataclass(frozen=True)
+class VehicleSpec:
+    id: int
+    lane: int
+    x_m: float
+    v_mps: float
+    length_m: float = 4.8
+    width_m: float = 1.8
+    accel_mps2: float | None = None
+    speed_profile: tuple = ()
+
+
+@dataclass(frozen=True)
+class DriverSpec:
+    lane_change: str = "never"
+    at_s: float = 0.0
+    direction: str = "left"
+    reaction_s: float = 1.0
+    steer_gain: float = 1.0
+    duration_s: float = 5.0
+    signal_s: float = 1.0
+
+
+@dataclass(frozen=True)
+class SensorSpec:
+    noise_pos_m: float = 0.0
+    noise_vel_mps: float = 0.0
+    dropout_p: float = 0.0
+    range_m: float = 200.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    path: str
+    duration_s: float
+    dt_s: float
+    lanes: int
+    lane_width_m: float
+    ego: VehicleSpec
+    set_speed_mps: float
+    vehicles: tuple
+    driver: DriverSpec
+    sensor: SensorSpec
+    description: str = ""
+    seed: int = 0
+    lateral_model: str | None = None
+    time_gap_s: float | None = None
+    expect: dict = field(default_factory=dict)
+
+    def lane_center_m(self, lane: int) -> float:
+        """Lane k (0 = rightmost) is centred at y = (k + 0.5) * lane_width."""
+        return (lane + 0.5) * self.lane_width_m
+
+
+def parse(doc: Any, path: str) -> Scenario:
+    """Validate a loaded YAML document; ScenarioError on the first problem."""
+    if not isinstance(doc, dict):
+        raise ScenarioError(path, "<root>", "must be a mapping of scenario keys")
+    d = _check_map(path, "", doc, SCHEMA)
+    lanes = d["road"]["lanes"]
+    e = d["ego"]
+    ego = VehicleSpec(0, e["lane"], e.get("x_m", 0.0), e["v_mps"], e.get("length_m", 4.8), e.get("width_m", 1.8))
+    vehicles = []
+    for i, v in enumerate(d.get("vehicles", [])):
+        key = f"vehicles[{i}]"
+        if "accel_mps2" in v and "speed_profile" in v:
+            raise ScenarioError(path, key, "give accel_mps2 or speed_profile, not both")
+        prof = tuple(v.get("speed_profile", ()))
+        if prof and prof[0][0] == 0.0 and abs(prof[0][1] - v["v_mps"]) > 1e-9:
+            raise ScenarioError(path, f"{key}.speed_profile[0]", "speed at t = 0 must equal v_mps")
+        vehicles.append(VehicleSpec(i + 1, v["lane"], v["x_m"], v["v_mps"], v.get("length_m", 4.8),
+                                    v.get("width_m", 1.8), v.get("accel_mps2"), prof))
+    for key, veh in [("ego.lane", ego)] + [(f"vehicles[{i}].lane", v) for i, v in enumerate(vehicles)]:
+        if veh.lane >= lanes:
+            raise ScenarioError(path, key, f"lane {veh.lane} does not exist on a {lanes}-lane road (0..{lanes - 1})")
+    width = d["road"]["lane_width_m"]
+    for key, veh in [("ego.width_m", ego)] + [(f"vehicles[{i}].width_m", v) for i, v in enumerate(vehicles)]:
+        if veh.width_m >= width:
+            raise ScenarioError(path, key, f"{veh.width_m} m does not fit a {width} m lane")
+    everyone = [("ego", ego)] + [(f"vehicles[{i}]", v) for i, v in enumerate(vehicles)]
+    for i, (ka, a) in enumerate(everyone):
+        for kb, b in everyone[i + 1:]:
+            if a.lane == b.lane and abs(a.x_m - b.x_m) < 0.5 * (a.length_m + b.length_m):
+                raise ScenarioError(path, kb, f"overlaps {ka} at t = 0 (lane {a.lane}, x {a.x_m} vs {b.x_m})")
+    drv = DriverSpec(**d.get("driver", {}))
+    if drv.lane_change == "at_time" and "at_s" not in d.get("driver", {}):
+        raise ScenarioError(path, "driver.at_s", "required when lane_change is at_time")
+    target = ego.lane + (1 if drv.direction == "left" else -1)
+    if drv.lane_change == "at_time" and not 0 <= target < lanes:
+        raise ScenarioError(path, "driver.direction", f"no lane to the {drv.direction} of lane {ego.lane}")
+    dt = d.get("dt_s", 0.01)
+    if d["duration_s"] < dt:
+        raise ScenarioError(path, "duration_s", "shorter than one step dt_s")
+    return Scenario(name=d["name"], path=path, duration_s=d["duration_s"], dt_s=dt, lanes=lanes,
+                    lane_width_m=width, ego=ego, set_speed_mps=e["set_speed_mps"], vehicles=tuple(vehicles),
+                    driver=drv, sensor=SensorSpec(**d.get("sensor", {})), description=d.get("description", ""),
+                    seed=d.get("seed", 0), lateral_model=e.get("lateral_model"), time_gap_s=e.get("time_gap_s"),
+                    expect=d.get("expect", {}))
+
+
+def scenario_dir() -> Path:
+    """bringup/scenarios of this repository (the shipped catalogue)."""
+    return Path(__file__).resolve().parents[3] / "bringup" / "scenarios"
+
+
+def resolve(name_or_path: str) -> Path:
+    """A scenario NAME from the catalogue, or a PATH to a YAML file."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") or p.exists():
+        return p
+    return scenario_dir() / f"{name_or_path}.yaml"
+
+
+def load(name_or_path: str) -> Scenario:
+    path = resolve(name_or_path)
+    if not path.is_file():
+        raise ScenarioError(str(path), "<file>", "no such scenario file")
+    try:
+        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError as exc:
+        raise ScenarioError(str(path), "<yaml>", f"not valid YAML: {exc}".replace("\n", " ")) from None
+    return parse(doc, str(path))

@@ -1,0 +1,154 @@
+"""The simulated highway, ROS-free: ego plant, traffic, driver, sensor, collisions.
+
+``World.step(force_n)`` advances one fixed step ``dt`` with the longitudinal force
+held (zero-order hold) and the driver steering; the node calls it between
+lock-step ticks.  Everything random comes from one seeded generator, so the same
+scenario and seed give the same run.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from lc_common.cloud import SENSING_FIELDS, TRUTH_FIELDS, dtype_of
+
+from .driver import Driver, DriverOutput
+from lc_common.vehicle import VehicleParams
+
+from .models import PSI, R, V, VY, X, Y, longitudinal_accel, rk4_step
+from .scenario import Scenario, SensorSpec
+from .traffic import Traffic
+
+SENSING_DTYPE = dtype_of(SENSING_FIELDS)
+TRUTH_DTYPE = dtype_of(TRUTH_FIELDS)
+
+
+@dataclass
+class Collision:
+    t_s: float
+    a: int
+    b: int
+
+    def __str__(self) -> str:
+        who = "ego" if self.a == 0 else f"vehicle {self.a}"
+        return f"collision at t = {self.t_s:.2f} s between {who} and vehicle {self.b}"
+
+
+def rect_corners(x, y, psi, length, width) -> np.ndarray:
+    """(4, 2) corners of a rectangle centred at (x, y) with heading psi."""
+    c, s = math.cos(psi), math.sin(psi)
+    hl, hw = 0.5 * length, 0.5 * width
+    local = np.array([[hl, hw], [hl, -hw], [-hl, -hw], [-hl, hw]])
+    rot = np.array([[c, -s], [s, c]])
+    return local @ rot.T + np.array([x, y])
+
+
+def rects_overlap(ca: np.ndarray, cb: np.ndarray) -> bool:
+    """Separating-axis test of two convex quadrilaterals given by their corners."""
+    for corners in (ca, cb):
+        for i in range(2):
+            edge = corners[i + 1] - corners[i]
+            axis = np.array([-edge[1], edge[0]])
+            pa, pb = ca @ axis, cb @ axis
+            if pa.max() < pb.min() or pb.max() < pa.min():
+                return False
+    return True
+
+
+class World:
+    def __init__(self, sc: Scenario, vehicle: VehicleParams, lateral_model: str, seed: int):
+        self.sc, self.p = sc, vehicle
+        self.model = sc.lateral_model or lateral_model
+        self.dt = sc.dt_s
+        self.n_steps = int(round(sc.duration_s / sc.dt_s))
+        self.k = 0
+        self.s = np.zeros(6)
+        self.s[X], self.s[Y], self.s[V] = sc.ego.x_m, sc.lane_center_m(sc.ego.lane), sc.ego.v_mps
+        self.a_ego = 0.0
+        self.traffic = Traffic(sc.vehicles, sc.dt_s, self.n_steps, sc.lane_width_m)
+        self.driver = Driver(sc.driver, vehicle, self.model, sc.ego.lane, sc.lane_width_m, sc.lanes,
+                             sc.set_speed_mps)
+        self.drv = self.driver.update(0.0, self.s[Y], 0.0, self.s[V], 0.0)
+        self.rng = np.random.default_rng(seed)
+        self.collision: Collision | None = None
+
+    @property
+    def t(self) -> float:
+        return self.k * self.dt
+
+    @property
+    def done(self) -> bool:
+        return self.k >= self.n_steps or self.collision is not None
+
+    def ego_lane(self) -> int:
+        return int(min(max(math.floor(self.s[Y] / self.sc.lane_width_m), 0), self.sc.lanes - 1))
+
+    def ego_velocity_map(self) -> tuple[float, float]:
+        c, sn = math.cos(self.s[PSI]), math.sin(self.s[PSI])
+        return self.s[V] * c - self.s[VY] * sn, self.s[V] * sn + self.s[VY] * c
+
+    def step(self, force_n: float) -> None:
+        """Advance one dt with ``force_n`` held and the driver steering."""
+        if self.done:
+            return
+        vy_map = self.ego_velocity_map()[1]
+        self.drv: DriverOutput = self.driver.update(self.t, self.s[Y], self.s[PSI], self.s[V], vy_map)
+        self.a_ego = longitudinal_accel(self.p, self.s[V], force_n)
+        self.s = rk4_step(self.p, self.model, self.s, force_n, self.drv.front_wheel_rad, self.dt)
+        self.k += 1
+        self._check_collisions()
+
+    def _check_collisions(self) -> None:
+        tr, k = self.traffic, self.k
+        if tr.n == 0:
+            return
+        xs, ys = tr.x[k], tr.y
+        # broad phase, vectorised: bounding circles
+        r_ego = 0.5 * math.hypot(self.sc.ego.length_m, self.sc.ego.width_m)
+        r_tr = 0.5 * np.hypot(tr.length, tr.width)
+        near = np.hypot(xs - self.s[X], ys - self.s[Y]) < r_ego + r_tr
+        if near.any():
+            ce = rect_corners(self.s[X], self.s[Y], self.s[PSI], self.sc.ego.length_m, self.sc.ego.width_m)
+            for j in np.flatnonzero(near):
+                if rects_overlap(ce, rect_corners(xs[j], ys[j], 0.0, tr.length[j], tr.width[j])):
+                    self.collision = Collision(self.t, 0, int(tr.ids[j]))
+                    return
+        # traffic against traffic: same lane, overlapping extents (they never leave their lane)
+        order = np.lexsort((xs, tr.lane))
+        for i, j in zip(order[:-1], order[1:]):
+            if tr.lane[i] == tr.lane[j] and xs[j] - xs[i] < 0.5 * (tr.length[i] + tr.length[j]):
+                self.collision = Collision(self.t, int(tr.ids[i]), int(tr.ids[j]))
+                return
+
+    def ground_truth(self) -> np.ndarray:
+        """Every vehicle including the ego (id 0), true state, map frame."""
+        tr, k = self.traffic, self.k
+        out = np.zeros(tr.n + 1, dtype=TRUTH_DTYPE)
+        vx, vy = self.ego_velocity_map()
+        out[0] = (0, self.s[X], self.s[Y], vx, vy, self.a_ego, self.sc.ego.length_m, self.sc.ego.width_m,
+                  self.ego_lane())
+        if tr.n:
+            out["id"][1:], out["x"][1:], out["y"][1:] = tr.ids, tr.x[k], tr.y
+            out["vx"][1:], out["ax"][1:] = tr.v[k], tr.a[k]
+            out["length"][1:], out["width"][1:], out["lane"][1:] = tr.length, tr.width, tr.lane
+        return out
+
+    def detections(self, sensor: SensorSpec) -> np.ndarray:
+        """Object-level detections of the traffic: range-limited, noisy, with dropouts."""
+        tr, k = self.traffic, self.k
+        n = tr.n
+        # draws happen for every vehicle every call, so the random stream does not depend on geometry
+        keep_draw = self.rng.random(n)
+        noise = self.rng.standard_normal((n, 4))
+        dx, dy = tr.x[k] - self.s[X], tr.y - self.s[Y]
+        keep = (np.hypot(dx, dy) <= sensor.range_m) & (keep_draw >= sensor.dropout_p)
+        out = np.zeros(int(keep.sum()), dtype=SENSING_DTYPE)
+        out["id"] = tr.ids[keep]
+        out["x"] = tr.x[k][keep] + sensor.noise_pos_m * noise[keep, 0]
+        out["y"] = tr.y[keep] + sensor.noise_pos_m * noise[keep, 1]
+        out["vx"] = tr.v[k][keep] + sensor.noise_vel_mps * noise[keep, 2]
+        out["vy"] = sensor.noise_vel_mps * noise[keep, 3]
+        out["length"], out["width"] = tr.length[keep], tr.width[keep]
+        return out
