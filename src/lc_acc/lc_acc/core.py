@@ -177,17 +177,18 @@ class AccCore:
         if not have_objects:
             # no valid object data: never accelerate toward a gap we cannot see
             a, source = min(a, 0.0, self.a_prev), "hold"
-        lo = p.emergency_a_min_mps2 if emergency else p.a_min_mps2
-        a = min(max(a, lo), p.a_max_mps2)
-        j = jerk_limit_mps3(v, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * self.dt
-        if emergency and a < self.a_prev:
-            a = max(a, self.a_prev - 4.0 * j)  # braking may build up faster, but not as a step
-        else:
-            a = rate_limit(a, self.a_prev, j)
         if source == "mpc":
-            force = inp.mpc_force_n if abs(a - force_to_accel(self.vehicle, inp.mpc_force_n, v)) < 1e-12 \
-                else accel_to_force(self.vehicle, a, v)
+            # forwarded as it is: the MPC enforces its own force, force-rate and speed
+            # constraints (eq. 5.1.14-5.1.15); the arbiter only chooses who is in charge
+            force = inp.mpc_force_n
         else:
+            lo = p.emergency_a_min_mps2 if emergency else p.a_min_mps2
+            a = min(max(a, lo), p.a_max_mps2)
+            j = jerk_limit_mps3(v, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * self.dt
+            if emergency and a < self.a_prev:
+                a = max(a, self.a_prev - 4.0 * j)  # braking may build up faster, but not as a step
+            else:
+                a = rate_limit(a, self.a_prev, j)
             force = accel_to_force(self.vehicle, a, v)
         self.a_prev = a
         return AccOutput(state, event, a, force, source, lead, emergency, warnings)

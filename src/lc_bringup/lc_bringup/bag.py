@@ -116,8 +116,12 @@ class BagWriter:
             return
         schema = self._w.register_schema(name=type_name, encoding="ros2msg",
                                          data=full_definition(type_name).encode())
-        ch = self._w.register_channel(topic=name, message_encoding="cdr", schema_id=schema)
-        self.topics[name] = {"type": type_name, "channel": ch, "count": 0, "transient_local": transient_local}
+        qos = [qos_dict(transient_local, 1 if transient_local else 200)]
+        # rosbag2's MCAP plugin keeps the offered QoS and the type hash on the channel too;
+        # readers (rosbags) match channels to metadata.yaml topics on them
+        ch = self._w.register_channel(topic=name, message_encoding="cdr", schema_id=schema, metadata={
+            "offered_qos_profiles": yaml.safe_dump(qos, sort_keys=False), "topic_type_hash": type_hash(type_name)})
+        self.topics[name] = {"type": type_name, "channel": ch, "count": 0, "qos": qos}
 
     def write(self, name: str, log_time_ns: int, data: bytes) -> None:
         t = self.topics[name]
@@ -147,7 +151,7 @@ class BagWriter:
             "message_count": total,
             "topics_with_message_count": [
                 {"topic_metadata": {"name": name, "type": t["type"], "serialization_format": "cdr",
-                                    "offered_qos_profiles": [qos_dict(t["transient_local"], 1 if t["transient_local"] else 200)],
+                                    "offered_qos_profiles": t["qos"],
                                     "type_description_hash": type_hash(t["type"])},
                  "message_count": t["count"]}
                 for name, t in sorted(self.topics.items())],

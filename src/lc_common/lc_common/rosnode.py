@@ -21,15 +21,28 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from .params import ParamError, build
 
-#: Reliable, volatile, deep history: lock-step sends one sample per tick, and the
-#: recorder must lose nothing even when it is briefly slower than the graph.
-QOS_DATA = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
+#: Publishers: reliable, deep history, transient-local.  Lock-step sends one sample
+#: per tick; the recorder must lose nothing even if its reader is matched by a
+#: writer a few ticks after the start (DDS matching is not symmetric in time):
+#: transient-local hands it the writer's history on matching.
+QOS_PUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: Controller subscriptions: reliable, volatile (a restarted node must not replay
+#: old ticks into its controller).
+QOS_SUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.VOLATILE)
 #: Latched: one sample per writer, delivered to late joiners (readiness, static scene).
 QOS_LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+#: Readers of latched topics: many writers (one per node) share one instance of a
+#: keyless topic, so the reader history must hold one sample per writer.
+QOS_LATCHED_SUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 READY_TOPIC = "/lockstep/ready"
 DIAG_TOPIC = "/diagnostics"
@@ -117,12 +130,12 @@ class LcNode(Node):
         return self._load_params(cls, prefix)
 
     # -- publishing -------------------------------------------------------------------
-    def publisher(self, msg_type, topic: str, qos: QoSProfile = QOS_DATA) -> CountedPublisher:
+    def publisher(self, msg_type, topic: str, qos: QoSProfile = QOS_PUB) -> CountedPublisher:
         pub = CountedPublisher(self.create_publisher(msg_type, topic, qos))
         self._pubs.append(pub)
         return pub
 
-    def subscription(self, msg_type, topic: str, callback: Callable, qos: QoSProfile = QOS_DATA,
+    def subscription(self, msg_type, topic: str, callback: Callable, qos: QoSProfile = QOS_SUB,
                      required: bool = True):
         """Subscribe; a ``required`` input must be matched before the node reports ready."""
         sub = self.create_subscription(msg_type, topic, self._guard(callback, topic), qos)

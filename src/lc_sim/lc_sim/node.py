@@ -28,7 +28,7 @@ from visualization_msgs.msg import MarkerArray
 
 from lc_common.cloud import encode
 from lc_common.params import param
-from lc_common.rosnode import QOS_LATCHED, READY_TOPIC, LcNode, run, stamp_ns, to_stamp
+from lc_common.rosnode import QOS_LATCHED, QOS_LATCHED_SUB, READY_TOPIC, LcNode, run, stamp_ns, to_stamp
 
 from . import scenario as scn
 from lc_common.vehicle import VehicleParams
@@ -71,7 +71,7 @@ class SimNode(LcNode):
         self.pub_viz = self.publisher(MarkerArray, "/viz/scene")
         self.pub_result = self.publisher(String, "/sim/result", QOS_LATCHED)
         self.ready_nodes: dict[str, list[str]] = {}
-        self.create_subscription(String, READY_TOPIC, self._on_ready, QOS_LATCHED)
+        self.create_subscription(String, READY_TOPIC, self._on_ready, QOS_LATCHED_SUB)
         self.answers = {t: {"stamp": -1, "force": 0.0, "late": 0, "missing": 0}
                         for t in filter(None, (s.strip() for s in p.answer_topics.split(",")))}
         self.answer_subs = [self.subscription(WrenchStamped, t, self._answer_cb(t), required=False)

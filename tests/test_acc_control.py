@@ -1,0 +1,178 @@
+"""ACC controllers and arbiter against closed forms, in closed loop with the plant."""
+import math
+
+import numpy as np
+import pytest
+
+from lc_acc.controllers import accel_to_force, ctg_accel, jerk_limit_mps3, string_gain
+from lc_acc.core import AccCore, AccInput, AccParams, select_lead
+from lc_acc.fsm import AccState
+from lc_common.cloud import SENSING_FIELDS, dtype_of
+from lc_common.params import build
+from lc_common.vehicle import VehicleParams
+from lc_sim.models import V, X, rk4_step
+
+VEH = VehicleParams()
+DT = 0.05
+
+
+def objects(*rows):
+    """rows: (id, x, y, vx)."""
+    a = np.zeros(len(rows), dtype=dtype_of(SENSING_FIELDS))
+    for i, (vid, x, y, vx) in enumerate(rows):
+        a[i] = (vid, x, y, vx, 0.0, 4.8, 1.8)
+    return a
+
+
+def test_ctg_spacing_error_decays_exponentially():
+    """eq. 2.2.7 with a = u: delta' = -lambda delta, so delta(t) = delta0 exp(-lambda t)."""
+    h, lam, v_lead, dt = 1.5, 0.4, 20.0, 1e-3
+    gap, v = 35.0, 22.0          # delta0 = 1.5*22 - 35 = -2
+    delta0 = h * v - gap
+    for k in range(1, 10001):
+        a = ctg_accel(gap, v, v_lead, h, lam)
+        gap += (v_lead - v) * dt - 0.5 * a * dt * dt
+        v += a * dt
+        if k % 2500 == 0:
+            assert h * v - gap == pytest.approx(delta0 * math.exp(-lam * k * dt), abs=2e-3)
+
+
+def closed_loop_cruise(v0, v_set, plant, seconds=40.0):
+    core = AccCore(build(AccParams, {}), VEH, DT)
+    s = np.array([0, 1.85, 0, v0, 0, 0], dtype=float)
+    vs, acc = [], []
+    for _ in range(int(seconds / DT)):
+        out = core.update(AccInput(0.0, s[X], 1.85, s[V], v_set, objects()))
+        for _ in range(5):
+            s = rk4_step(plant, "point_mass", s, out.force_n, 0.0, 0.01)
+        vs.append(s[V])
+        acc.append(out.a_des_mps2)
+    return np.array(vs), np.array(acc)
+
+
+def test_cruise_reaches_set_speed_without_overshoot():
+    vs, acc = closed_loop_cruise(10.0, 25.0, VEH)
+    assert vs.max() <= 25.0 + 1e-6          # no overshoot at all (thesis 2.2.2)
+    assert vs[-1] == pytest.approx(25.0, abs=1e-3)
+    assert acc.max() <= 2.0 + 1e-9
+    jerk = np.diff(acc) / DT
+    assert np.all(np.abs(jerk) <= 5.0 + 1e-9)
+
+
+def test_cruise_integral_removes_model_mismatch():
+    """The plant's damping and transmission differ from what the ACC assumes: no steady-state error."""
+    plant = VehicleParams(damping_n_s_per_m=80.0, transmission_c=0.9)
+    vs, _ = closed_loop_cruise(20.0, 25.0, plant, seconds=60.0)
+    assert vs[-1] == pytest.approx(25.0, abs=0.01)
+    assert vs.max() <= 25.2                 # the thesis_ch2 acceptance bound
+
+
+def test_follow_settles_at_the_time_gap():
+    """Approach, then follow a 20 m/s lead: gap within 1 m of h*v, speed within V_tol."""
+    p = build(AccParams, {})
+    core = AccCore(p, VEH, DT)
+    s = np.array([0, 1.85, 0, 25.0, 0, 0], dtype=float)
+    x_lead, states = 70.0, []
+    for k in range(int(60 / DT)):
+        out = core.update(AccInput(k * DT, s[X], 1.85, s[V], 25.0, objects((1, x_lead, 1.85, 20.0))))
+        states.append(out.state)
+        for _ in range(5):
+            s = rk4_step(VEH, "point_mass", s, out.force_n, 0.0, 0.01)
+        x_lead += 20.0 * DT
+        gap = x_lead - 2.4 - (s[X] + 2.4)
+        assert gap > 0
+    assert [st for i, st in enumerate(states) if i == 0 or states[i - 1] != st] == \
+        [AccState.APPROACH, AccState.FOLLOW]
+    assert abs(gap - 1.5 * s[V]) < 1.0 and abs(s[V] - 20.0) < p.v_tol_mps
+
+
+def test_string_stability_hinf_norm():
+    """eq. 2.2.8: ||delta_i / delta_{i-1}||_inf <= 1 for the shipped gains, and the check can fail."""
+    p = build(AccParams, {})
+    w = np.logspace(-3, 2, 2000)
+    for h in p.time_gap_options_s:
+        gains = [string_gain(x, h, p.ctg_lambda, tau_s=DT) for x in w]
+        assert max(gains) <= 1.0 + 1e-9
+    # a slow actuator with a short time gap is string unstable (needs h >= 2 tau roughly)
+    assert max(string_gain(x, 0.8, 2.0, tau_s=0.6) for x in w) > 1.0
+
+
+def test_platoon_of_eight_does_not_amplify_spacing_errors():
+    """A lead brakes 25 -> 15 m/s and recovers; the spacing-error peak shrinks down the string."""
+    n, h = 8, 1.5
+    p = build(AccParams, {})
+    cores = [AccCore(p, VEH, DT) for _ in range(n)]
+    for c in cores:
+        c.fsm.state = AccState.FOLLOW
+    x = np.array([-(i * (h * 25.0 + 4.8)) for i in range(n + 1)], dtype=float)  # 0 = lead
+    v = np.full(n + 1, 25.0)
+    peaks = np.zeros(n)
+    for k in range(int(80 / DT)):
+        t = k * DT
+        a_lead = -2.0 if 5.0 <= t < 10.0 else (1.0 if 20.0 <= t < 30.0 else 0.0)
+        new_x, new_v = x.copy(), v.copy()
+        new_v[0] = v[0] + a_lead * DT
+        new_x[0] = x[0] + 0.5 * (v[0] + new_v[0]) * DT
+        for i in range(1, n + 1):
+            out = cores[i - 1].update(AccInput(t, x[i], 1.85, v[i], 25.0, objects((i - 1, x[i - 1], 1.85, v[i - 1]))))
+            s = np.array([x[i], 1.85, 0, v[i], 0, 0])
+            for _ in range(5):
+                s = rk4_step(VEH, "point_mass", s, out.force_n, 0.0, 0.01)
+            new_x[i], new_v[i] = s[X], s[V]
+        x, v = new_x, new_v
+        gaps = x[:-1] - x[1:] - 4.8
+        peaks = np.maximum(peaks, np.abs(h * v[1:] - gaps))
+    assert peaks[0] > 0.5                                  # the disturbance is real
+    assert np.all(np.diff(peaks) <= 1e-6), peaks           # and never amplified
+
+
+def test_no_object_data_never_accelerates():
+    core = AccCore(build(AccParams, {}), VEH, DT)
+    for _ in range(20):
+        out = core.update(AccInput(0.0, 0.0, 1.85, 20.0, 25.0, None))
+        assert out.a_des_mps2 <= 0.0 and out.source == "hold"
+
+
+def test_lane_change_forwards_fresh_mpc_and_falls_back_when_stale():
+    core = AccCore(build(AccParams, {}), VEH, DT)
+    obj = objects((1, 40.0, 1.85, 20.0))
+    core.update(AccInput(0.0, 0.0, 1.85, 20.0, 25.0, obj))
+    out = core.update(AccInput(0.05, 1.0, 1.85, 20.0, 25.0, obj, left=True, mpc_force_n=800.0, mpc_age_s=0.0))
+    assert out.state is AccState.LANE_CHANGE and out.event == "E4"
+    assert out.source == "mpc" and out.force_n == 800.0
+    out = core.update(AccInput(0.10, 2.0, 2.5, 20.0, 25.0, obj, left=True, mpc_force_n=800.0, mpc_age_s=0.2))
+    assert out.source == "fallback" and out.warnings
+    # the fallback follows the lead of the current lane: never more than its CTG command
+    assert out.a_des_mps2 <= ctg_accel(40.0 - 2.4 - (2.0 + 2.4), 20.0, 20.0, 1.5, 0.4) + 1e-9
+    out = core.update(AccInput(0.15, 3.0, 5.5, 20.0, 25.0, obj, left=True))
+    assert out.event == "E14" and out.state is AccState.CRUISE
+
+
+def test_indicator_towards_a_missing_lane_is_ignored():
+    core = AccCore(build(AccParams, {"lanes": 2}), VEH, DT)
+    out = core.update(AccInput(0.0, 0.0, 1.85, 20.0, 25.0, objects(), right=True))
+    assert out.state is AccState.CRUISE and "does not exist" in out.warnings[0]
+
+
+def test_emergency_braking_below_ttc_threshold():
+    core = AccCore(build(AccParams, {}), VEH, DT)
+    decels = []
+    for k in range(40):   # a stopped car 20 m ahead at 20 m/s: TTC 1 s
+        out = core.update(AccInput(k * DT, 0.0, 1.85, 20.0, 25.0, objects((1, 24.8, 1.85, 0.0))))
+        decels.append(out.a_des_mps2)
+    assert out.emergency and min(decels) < -3.5
+    assert min(decels) >= -8.0
+
+
+def test_lead_selection_on_hand_built_scenes():
+    obj = objects((1, 60.0, 1.85, 20.0), (2, 30.0, 1.85, 18.0), (3, 10.0, 5.55, 25.0), (4, -20.0, 1.85, 30.0))
+    lead = select_lead(obj, 0.0, 4.8, 0, 3.7)
+    assert lead.id == 2 and lead.gap_m == pytest.approx(30.0 - 4.8)
+    assert select_lead(obj, 0.0, 4.8, 1, 3.7).id == 3
+    assert select_lead(objects((4, -20.0, 1.85, 30.0)), 0.0, 4.8, 0, 3.7) is None
+
+
+def test_limits_as_pure_functions():
+    assert jerk_limit_mps3(25.0, 5.0, 2.5) == 2.5 and jerk_limit_mps3(3.0, 5.0, 2.5) == 5.0
+    assert jerk_limit_mps3(12.5, 5.0, 2.5) == pytest.approx(3.75)
+    assert accel_to_force(VEH, 1.0, 20.0) == pytest.approx(1569.0 + 25.0 * 20.0)

@@ -1,0 +1,65 @@
+"""The ACC state machine (Table 2.3, Fig. 2.6) over every state x event, and the
+event thresholds on hand-built measurements."""
+import pytest
+
+from lc_acc.fsm import AccFsm, AccState, Events, events
+
+C, A, F, L = AccState.CRUISE, AccState.APPROACH, AccState.FOLLOW, AccState.LANE_CHANGE
+NONE = Events()
+
+# (state, event set) -> (next state, event name reported)
+TABLE = [
+    (C, Events(e1=True), A, "E1"), (C, Events(e2=True), C, None), (C, Events(e3=True), C, None),
+    (C, Events(e4=True), L, "E4"), (C, Events(e14=True), C, None), (C, NONE, C, None),
+    (A, Events(e1=True), A, None), (A, Events(e2=True), C, "E2"), (A, Events(e3=True), F, "E3"),
+    (A, Events(e4=True), L, "E4"), (A, Events(e14=True), A, None), (A, NONE, A, None),
+    (F, Events(e1=True), F, None), (F, Events(e2=True), C, "E2"), (F, Events(e3=True), F, None),
+    (F, Events(e4=True), L, "E4"), (F, Events(e14=True), F, None), (F, NONE, F, None),
+    (L, Events(e1=True), L, None), (L, Events(e2=True), L, None), (L, Events(e3=True), L, None),
+    (L, Events(e4=True), L, None), (L, Events(e14=True), C, "E14"), (L, NONE, L, None),
+    # priorities: the global exits win
+    (C, Events(e1=True, e4=True), L, "E4"), (F, Events(e2=True, e4=True), L, "E4"),
+    (L, Events(e2=True, e14=True), C, "E14"), (A, Events(e2=True, e3=True), C, "E2"),
+]
+
+
+@pytest.mark.parametrize("state, ev, nxt, name", TABLE, ids=[f"{s.value}-{e}" for s, e, _, _ in TABLE])
+def test_state_by_event(state, ev, nxt, name):
+    fsm = AccFsm()
+    fsm.state = state
+    assert fsm.update(ev) == name
+    assert fsm.state is nxt
+
+
+def test_table_covers_every_state_and_event():
+    for s in AccState:
+        for field in ("e1", "e2", "e3", "e4", "e14"):
+            assert any(st is s and getattr(ev, field) and sum(vars(ev).values()) == 1 for st, ev, _, _ in TABLE)
+
+
+H, T_DMAX, DTOL, VTOL = 1.5, 3.0, 10.0, 0.4
+
+
+def ev(gap, v, vl, lc=False, done=False):
+    return events(gap, v, vl, H, T_DMAX, DTOL, VTOL, lc, done)
+
+
+def test_e1_needs_the_gap_inside_d_max_and_a_slower_lead():
+    assert ev(74.9, 25.0, 20.0).e1          # d_max = 75 m
+    assert not ev(75.1, 25.0, 20.0).e1
+    assert not ev(50.0, 25.0, 25.0).e1      # not slower
+
+
+def test_e2_far_and_not_slower_or_no_lead():
+    assert ev(80.0, 25.0, 25.0).e2 and ev(None, 25.0, None).e2
+    assert not ev(80.0, 25.0, 24.0).e2      # far but slower: stay
+    assert not ev(70.0, 25.0, 26.0).e2      # faster but inside d_max
+
+
+def test_e3_needs_gap_and_speed_both():
+    """D5: Table 2.3 says OR, the text and section 2.4 say AND; AND is what the design needs."""
+    d_set_plus = H * 20.0 + DTOL            # 40 m
+    assert ev(d_set_plus - 0.1, 20.0, 19.8).e3
+    assert not ev(d_set_plus - 0.1, 20.0, 15.0).e3   # close but still closing fast
+    assert not ev(d_set_plus + 20.0, 20.0, 19.9).e3  # matched speed but far
+    assert ev(20.0, 19.8, 20.0).e3                   # |V_x - V_p| < V_tol either sign

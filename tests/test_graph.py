@@ -1,0 +1,154 @@
+"""The real processes: bringup, lock-step, recorder, isolation, determinism, shutdown."""
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from lc_bringup.bag import read_bag
+from lc_bringup.summary import load_series
+
+from conftest import REPO, RUN_HIGHWAY, run_highway, summary_of
+
+pytestmark = pytest.mark.graph
+
+
+def _check_bag_with_rosbags(bag: Path) -> dict:
+    """Read the bag with the independent rosbags library; returns counts per topic."""
+    from rosbags.highlevel import AnyReader
+    counts = {}
+    with AnyReader([bag]) as reader:
+        for conn, _, raw in reader.messages():
+            counts[conn.topic] = counts.get(conn.topic, 0) + 1
+            if conn.topic == "/sim/ground_truth" and counts[conn.topic] == 1:
+                msg = reader.deserialize(raw, conn.msgtype)
+                assert [f.name for f in msg.fields][:3] == ["id", "x", "y"]
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert {t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]
+            if t["message_count"]} == counts
+    return counts
+
+
+def test_follow_short_end_to_end_and_nothing_lost(tmp_path):
+    out = tmp_path / "run"
+    proc = run_highway("--scenario", "follow_short", "--out", str(out))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    s = summary_of(out)
+    assert s["collision"] is None and s["late_answers"] == {"/control/cmd": 0}
+    assert s["metrics"]["acc_states"] == ["CRUISE", "APPROACH", "FOLLOW"]
+    # the recorder loses nothing: per-topic counts in the bag equal the published counts
+    counts = s["message_counts"]
+    for topic in ("/clock", "/vehicle/odom", "/sensing/objects", "/sim/ground_truth", "/driver/input",
+                  "/control/cmd", "/acc/state", "/viz/scene", "/lockstep/ready"):
+        assert counts[topic]["published"] > 0 and counts[topic]["recorded"] == counts[topic]["published"], topic
+    assert s["lost_messages"] == {}
+    ticks = int(round(25.0 / 0.05)) + 1  # ticks at 0, 0.05 .. 24.95 s plus the final state at 25 s
+    assert counts["/sim/ground_truth"]["published"] == ticks
+    assert counts["/control/cmd"]["published"] == ticks  # lc_acc answered every one
+    rb = _check_bag_with_rosbags(out / "bag")
+    assert rb["/sim/ground_truth"] == ticks
+    assert (out / "report.png").stat().st_size > 10_000
+
+
+def test_parallel_runs_are_isolated_and_identical(tmp_path):
+    """Two runs at once never see each other's topics, and the same scenario gives the same bag."""
+    outs = [tmp_path / "a", tmp_path / "b"]
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    procs = [subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "follow_short", "--out", str(o),
+                               "--quiet"], cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+             for o in outs]
+    for p in procs:
+        assert p.wait(300) == 0, p.stdout.read().decode()
+    sa, sb = summary_of(outs[0]), summary_of(outs[1])
+    assert sa["ros_domain_id"] != sb["ros_domain_id"]
+    for s in (sa, sb):  # a run that heard the other would have recorded twice as much
+        assert s["message_counts"]["/sim/ground_truth"]["recorded"] == 501
+    streams = []
+    for o in outs:
+        msgs = {"/sim/ground_truth": [], "/control/cmd": []}
+        for topic, t, msg in read_bag(str(o / "bag"), set(msgs)):
+            msgs[topic].append((t, bytes(msg.data) if topic == "/sim/ground_truth" else msg.wrench.force.x))
+        streams.append(msgs)
+    assert streams[0] == streams[1]
+
+
+def _sockets_of(pid: int) -> list[str]:
+    inodes = set()
+    for fd in Path(f"/proc/{pid}/fd").iterdir():
+        try:
+            target = os.readlink(fd)
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[8:-1])
+    addrs = []
+    for table in ("udp", "udp6", "tcp", "tcp6"):
+        for line in Path(f"/proc/{pid}/net/{table}").read_text().splitlines()[1:]:
+            cols = line.split()
+            if cols[9] in inodes:
+                addrs.append(cols[1].split(":")[0])
+    return addrs
+
+
+def _children_of_run(out: Path) -> list[int]:
+    pids = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                cmd = (d / "cmdline").read_bytes().decode(errors="replace")
+            except OSError:
+                continue
+            if str(out) in cmd and "run_highway.py" not in cmd:
+                pids.append(int(d.name))
+    return pids
+
+
+def test_loopback_only_ctrl_c_readable_bag_no_orphans(tmp_path):
+    out = tmp_path / "run"
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "thesis_ch2", "--out", str(out),
+                          "--realtime"], cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    deadline = time.time() + 60
+    while time.time() < deadline and not (out / "bag").exists():
+        time.sleep(0.2)
+    time.sleep(3.0)  # the graph is running now, in real time
+    kids = _children_of_run(out)
+    assert len(kids) == 3  # lc_sim, lc_acc, lc_recorder
+    addrs = [a for pid in kids for a in _sockets_of(pid)]
+    assert addrs, "the nodes should have UDP sockets"
+    assert set(addrs) <= {"0100007F", "00000000000000000000000001000000"}, addrs  # 127.0.0.1 / ::1 only
+    p.send_signal(signal.SIGINT)
+    assert p.wait(60) == 1  # interrupted: not a complete run
+    assert not _children_of_run(out)  # no orphan left
+    s = summary_of(out)
+    assert s["interrupted"] and s["lost_messages"] == {}
+    counts = _check_bag_with_rosbags(out / "bag")
+    assert 20 < counts["/sim/ground_truth"] < 200  # a few seconds at 20 Hz
+
+
+def test_thesis_ch2_default_scenario(tmp_path):
+    """Issue 3's acceptance on the default scenario, through the processes."""
+    out = tmp_path / "run"
+    proc = run_highway("--out", str(out))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    s = summary_of(out)
+    m = s["metrics"]
+    assert m["acc_states"] == ["CRUISE", "APPROACH", "FOLLOW", "LANE_CHANGE", "CRUISE"]
+    assert m["max_speed_mps"] <= 25.2 and m["final_speed_mps"] == pytest.approx(25.0, abs=0.05)
+    assert m["max_accel_mps2"] <= 2.0 + 1e-6 and m["min_accel_mps2"] >= -3.5 - 1e-6
+    ser = load_series(out / "bag")
+    t, ego = ser["t"], ser["ego"]
+    jerk = np.abs(np.diff(ego["ax"]) / np.diff(t))
+    v_mid = 0.5 * (ego["vx"][1:] + ego["vx"][:-1])
+    limit = np.interp(v_mid, [5.0, 20.0], [5.0, 2.5])
+    assert np.all(jerk <= limit + 0.05)
+    # steady following (the 10 s before the lane change): gap within 1 m of h*v, speed within V_tol
+    fol = (t > 50.0) & (t < 60.0)
+    assert np.all(np.abs(ser["gap"][fol] - 1.5 * ego["vx"][fol]) < 1.0)
+    assert np.all(np.abs(ego["vx"][fol] - ser["v_lead"][fol]) < 0.4)
+    assert m["final_lane"] == 1

@@ -1,0 +1,58 @@
+"""Parameter dataclasses: ranges, types, unknown names, cross-field rules; and a node
+started with a wrong value stops with a message naming the parameter."""
+import subprocess
+import sys
+
+import pytest
+
+from lc_acc.core import AccParams
+from lc_common.params import ParamError, build, load_yaml
+from lc_common.vehicle import VehicleParams
+from lc_common.rosnode import ros_environment
+
+from conftest import REPO
+
+
+def test_defaults_are_valid():
+    assert build(AccParams, {}).time_gap_s == 1.5
+    assert build(VehicleParams, {}).mass_kg == 1569.0  # Table 2.1
+
+
+@pytest.mark.parametrize("name, value, words", [
+    ("time_gap_s", 0.5, "[0.8, 2.2]"),        # never below 0.8 s
+    ("ctg_lambda", -1.0, "ctg_lambda"),
+    ("a_max_mps2", "fast", "must be a number"),
+    ("lanes", 2.5, "whole number"),
+    ("a_min_mps2", 1.0, "[-10.0, -0.1]"),     # a deceleration bound of the wrong sign
+    ("time_gapp_s", 1.5, "unknown parameter"),
+])
+def test_bad_values_name_the_parameter(name, value, words):
+    with pytest.raises(ParamError) as exc:
+        build(AccParams, {name: value}, owner="lc_acc")
+    assert f"lc_acc.{name}" in str(exc.value) and words in str(exc.value)
+
+
+def test_cross_field_rule():
+    with pytest.raises(ParamError, match=r"time_gap_s = 1.2: must be one of time_gap_options_s"):
+        build(AccParams, {"time_gap_s": 1.2})
+    with pytest.raises(ParamError, match="at least three"):
+        build(AccParams, {"time_gap_options_s": [1.5, 2.0], "time_gap_s": 1.5})
+
+
+def test_shipped_params_files_validate():
+    acc = load_yaml(str(REPO / "bringup/params/lc_acc.yaml"), "lc_acc")
+    build(AccParams, acc["acc"])
+    veh = load_yaml(str(REPO / "bringup/params/vehicle.yaml"), "any_node")
+    build(VehicleParams, veh["vehicle"])
+
+
+@pytest.mark.graph
+@pytest.mark.parametrize("override, words", [
+    ("acc.time_gap_s:=0.5", "lc_acc.acc.time_gap_s = 0.5"),
+    ("acc.no_such_gain:=1.0", "acc.no_such_gain"),
+])
+def test_node_stops_on_bad_parameter(override, words):
+    proc = subprocess.run([sys.executable, "-m", "lc_acc.node", "--ros-args", "-p", override],
+                          capture_output=True, text=True, timeout=60, env=ros_environment() | {"ROS_DOMAIN_ID": "101"})
+    assert proc.returncode == 2
+    assert words in proc.stderr

@@ -1,0 +1,82 @@
+"""Scenario validation: every shipped file loads; malformed ones are refused with the
+file, the key and the reason, and run_highway exits 2 before anything starts."""
+import copy
+
+import pytest
+
+from lc_sim import scenario as scn
+
+from conftest import REPO, run_highway
+
+GOOD = {
+    "name": "t", "duration_s": 10.0,
+    "road": {"lanes": 2, "lane_width_m": 3.7},
+    "ego": {"lane": 0, "x_m": 0.0, "v_mps": 20.0, "set_speed_mps": 25.0},
+    "vehicles": [{"lane": 0, "x_m": 50.0, "v_mps": 18.0}],
+    "driver": {"lane_change": "never"},
+}
+
+
+def _with(path, value):
+    doc = copy.deepcopy(GOOD)
+    node = doc
+    keys = path.split(".")
+    for k in keys[:-1]:
+        node = node[int(k)] if k.isdigit() else node[k]
+    last = keys[-1]
+    if value is KeyError:
+        del node[last]
+    else:
+        node[last] = value
+    return doc
+
+
+def test_shipped_scenarios_are_valid():
+    files = sorted((REPO / "bringup" / "scenarios").glob("*.yaml"))
+    assert files
+    for f in files:
+        sc = scn.load(str(f))
+        assert sc.name == f.stem
+
+
+def test_good_document_parses():
+    sc = scn.parse(GOOD, "good.yaml")
+    assert sc.vehicles[0].id == 1 and sc.lane_center_m(1) == pytest.approx(5.55)
+
+
+@pytest.mark.parametrize("path, value, key, words", [
+    ("ego.colour", "red", "ego.colour", "unknown key"),
+    ("duration_s", "long", "duration_s", "must be a number"),
+    ("vehicles.0.length_m", -4.0, "vehicles[0].length_m", "out of range"),
+    ("vehicles.0.x_m", 2.0, "vehicles[0]", "overlaps ego"),
+    ("vehicles.0.lane", 2, "vehicles[0].lane", "does not exist"),
+    ("ego.lane", 3, "ego.lane", "does not exist"),
+    ("road", KeyError, "road", "required key is missing"),
+    ("driver.lane_change", "sometimes", "driver.lane_change", "must be one of"),
+    ("vehicles.0.speed_profile", [[0, 18.0], [0, 10.0]], "vehicles[0].speed_profile[1]", "strictly increasing"),
+    ("vehicles.0.speed_profile", [[0, 12.0]], "vehicles[0].speed_profile[0]", "must equal v_mps"),
+])
+def test_malformed_documents_name_key_and_reason(path, value, key, words):
+    with pytest.raises(scn.ScenarioError) as exc:
+        scn.parse(_with(path, value), "bad.yaml")
+    assert exc.value.key == key
+    assert words in exc.value.reason
+    assert str(exc.value).startswith("bad.yaml: ")
+
+
+def test_at_time_needs_a_lane_to_change_into():
+    doc = _with("driver", {"lane_change": "at_time", "at_s": 1.0, "direction": "right"})
+    with pytest.raises(scn.ScenarioError, match="no lane to the right"):
+        scn.parse(doc, "x.yaml")
+
+
+@pytest.mark.graph
+def test_run_highway_refuses_a_bad_file_before_anything_starts(scenario_file, tmp_path):
+    bad = scenario_file(_with("vehicles.0.width_m", 9.0))
+    out = tmp_path / "run"
+    proc = run_highway("--scenario", str(bad), "--out", str(out), timeout=60)
+    assert proc.returncode == 2
+    assert str(bad) in proc.stderr and "vehicles[0].width_m" in proc.stderr
+    assert not out.exists()  # nothing written
+    proc = run_highway("--scenario", "no_such_scenario", "--out", str(out), timeout=60)
+    assert proc.returncode == 2 and "no such scenario file" in proc.stderr
