@@ -176,3 +176,22 @@ def test_limits_as_pure_functions():
     assert jerk_limit_mps3(25.0, 5.0, 2.5) == 2.5 and jerk_limit_mps3(3.0, 5.0, 2.5) == 5.0
     assert jerk_limit_mps3(12.5, 5.0, 2.5) == pytest.approx(3.75)
     assert accel_to_force(VEH, 1.0, 20.0) == pytest.approx(1569.0 + 25.0 * 20.0)
+
+
+def test_eq_2_2_1_as_written_overshoots_which_is_why_we_weight_the_setpoint():
+    """D3: PI on the error, u = Kp e + Ki int(e), on the integrating plant v' = u has a
+    closed-loop zero and overshoots a speed step; the I-P form with the same poles does not."""
+    w, dt = 0.5, 0.01
+    kp, ki = 2 * w, w * w
+
+    def run(form):
+        v, integ, vmax = 10.0, 0.0, 0.0
+        for _ in range(int(30 / dt)):
+            e = 25.0 - v
+            integ += e * dt
+            u = (kp * e + ki * integ) if form == "pi" else (ki * integ - kp * (v - 10.0))
+            v += u * dt
+            vmax = max(vmax, v)
+        return vmax
+    assert run("pi") > 25.0 + 0.5        # the textbook form overshoots by more than 0.5 m/s
+    assert run("ip") <= 25.0 + 1e-6

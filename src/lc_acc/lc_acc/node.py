@@ -29,6 +29,10 @@ from .core import AccCore, AccInput, AccParams
 class AccNodeParams:
     objects_topic: str = param("/sensing/objects", doc="object list the lead is selected from")
     period_s: float = param(0.05, "s", 0.005, 1.0, "control period (the simulator's tick_s)")
+    input_sync: str = param("exact", choices=("exact", "latest"),
+                            doc="exact: step when odom, objects and driver of one stamp are in (lock-step); "
+                                "latest: step on each object list with the newest odom and driver input")
+    stale_s: float = param(0.2, "s", 0.01, 5.0, "latest mode: odom/driver older than this are refused")
 
 
 class AccNode(LcNode):
@@ -38,6 +42,7 @@ class AccNode(LcNode):
         self.vehicle = self.load_params(VehicleParams, "vehicle.")
         self.core = AccCore(self.acc_params, self.vehicle, self.params.period_s)
         self.sync = StampSync(("odom", "objects", "driver"))
+        self.latest: dict[str, tuple[int, object]] = {}
         self.pub_cmd = self.publisher(WrenchStamped, "/control/cmd")
         self.pub_state = self.publisher(String, "/acc/state")
         self.subscription(Odometry, "/vehicle/odom", self.on_odom)
@@ -51,6 +56,9 @@ class AccNode(LcNode):
     # -- inputs: validate, then hand to the synchroniser ----------------------------------
     def _add(self, key: str, stamp, value) -> None:
         t_ns = stamp_ns(stamp)
+        if self.params.input_sync == "latest":
+            self._add_latest(key, t_ns, value)
+            return
         try:
             tick = self.sync.add(key, t_ns, value)
         except ValueError as exc:
@@ -58,6 +66,25 @@ class AccNode(LcNode):
             return
         if tick is not None:
             self.step(*tick)
+
+    def _add_latest(self, key: str, t_ns: int, value) -> None:
+        """Real-stack mode: every object list triggers a step with the newest other inputs."""
+        last = self.latest.get(key)
+        if last is not None and t_ns < last[0]:
+            self.warn(f"out_of_order:{key}", f"{key} stamped {t_ns} ns is older than the previous one")
+            return
+        self.latest[key] = (t_ns, value)
+        if key != "objects":
+            return
+        inputs = {"objects": value}
+        for k in ("odom", "driver"):
+            got = self.latest.get(k)
+            if got is None or (t_ns - got[0]) * 1e-9 > self.params.stale_s:
+                self.warn(f"stale:{k}", f"no {k} within {self.params.stale_s} s of the object list")
+                inputs[k] = None
+            else:
+                inputs[k] = got[1]
+        self.step(t_ns, inputs)
 
     def on_odom(self, msg: Odometry) -> None:
         vals = (msg.pose.pose.position.x, msg.pose.pose.position.y, msg.twist.twist.linear.x)
