@@ -33,7 +33,7 @@ SIM = NodeSpec("lc_sim", "lc_sim.node", True,
                ("/clock", "/vehicle/odom", "/driver/input", "/sensing/objects", "/sim/ground_truth",
                 "/viz/scene", "/sim/result"))
 ACC = NodeSpec("lc_acc", "lc_acc.node", True, ("/control/cmd", "/acc/state"))
-RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", False, ())
+RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", False, ("/recorder/progress",))
 
 CONTROLLERS = (ACC,)
 

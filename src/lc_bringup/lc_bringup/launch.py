@@ -175,7 +175,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if not args.no_record:
             g.start(graph.RECORDER, {"bag_dir": str(out / "bag"), "stats_dir": str(stats),
-                                     "topics": ",".join(graph.all_topics([graph.SIM] + controllers))})
+                                     "topics": ",".join(graph.all_topics([graph.SIM, graph.RECORDER] + controllers))})
         g.start(graph.ACC, {"stats_dir": str(stats), "use_sim_time": True, "period_s": tick,
                             "acc.lane_width_m": sc.lane_width_m, "acc.lanes": sc.lanes,
                             "acc.ego_length_m": sc.ego.length_m,

@@ -19,12 +19,15 @@ from dataclasses import dataclass
 import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Header
 
 from lc_common.params import param
 from lc_common.rosnode import LcNode, run
 
 from .bag import BagWriter, msg_class, share_dir
 
+PROGRESS_TOPIC = "/recorder/progress"
+PROGRESS_EVERY = 10  # /clock messages between two progress reports
 DRAIN_QUIET_S = 0.5
 DRAIN_MAX_S = 10.0
 
@@ -64,6 +67,7 @@ class RecorderNode(LcNode):
         self.subs: dict[str, object] = {}
         self.sim_ns = 0
         self.last_rx = time.perf_counter()
+        self.pub_progress = self.publisher(Header, PROGRESS_TOPIC)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(p.discovery_period_s, self.discover, clock=steady)
         self.discover()
@@ -99,12 +103,16 @@ class RecorderNode(LcNode):
             if stamped and len(data) >= 12:
                 sec, nsec = struct.unpack_from("<iI", data, 4)  # after the 4-byte CDR encapsulation
                 t = sec * 1_000_000_000 + nsec
-            if t > 0:
-                if name == "/clock":
-                    self.sim_ns = max(self.sim_ns, t)
-            else:
+            if t == 0 and name != "/clock":
                 t = self.sim_ns
             self.bag.write(name, t, data)
+            if name == "/clock":
+                self.sim_ns = max(self.sim_ns, t)
+                if self.bag.topics[name]["count"] % PROGRESS_EVERY == 0:
+                    # back-pressure for lc_sim: how far the bag has got, in sim time
+                    hdr = Header(frame_id="lc_recorder")
+                    hdr.stamp.sec, hdr.stamp.nanosec = divmod(t, 1_000_000_000)
+                    self.pub_progress.publish(hdr)
         return cb
 
     def _check_ready(self) -> None:

@@ -148,6 +148,7 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
             "sim_duration_s": sim.get("sim_duration_s"), "wall_time_s": wall_s,
             "sim_wall_time_s": sim.get("wall_time_s"), "real_time_factor": rtf,
             "collision": collision, "late_answers": sim.get("late_answers"),
+            "recorder_waits": sim.get("recorder_waits"),
             "message_counts": counts, "lost_messages": lost, "metrics": m, "expectations": expectations,
             "acc_transitions": nodes.get("lc_acc", {}).get("transitions"),
             "diagnostics": {n: v.get("diagnostics", {}) for n, v in nodes.items()},

@@ -28,7 +28,7 @@ from visualization_msgs.msg import MarkerArray
 
 from lc_common.cloud import encode
 from lc_common.params import param
-from lc_common.rosnode import QOS_LATCHED, QOS_LATCHED_SUB, READY_TOPIC, LcNode, run, stamp_ns, to_stamp
+from lc_common.rosnode import QOS_LATCHED, QOS_LATCHED_SUB, QOS_SUB, READY_TOPIC, LcNode, run, stamp_ns, to_stamp
 
 from . import scenario as scn
 from lc_common.vehicle import VehicleParams
@@ -50,6 +50,8 @@ class SimParams:
     expected_nodes: str = param("", doc="comma-separated nodes that must be ready before t = 0")
     answer_topics: str = param("/control/cmd", doc="comma-separated WrenchStamped topics awaited every tick")
     viz_period_s: float = param(0.1, "s", 0.01, 10.0, "period of /viz/scene")
+    recorder_max_lag_s: float = param(2.0, "s", 0.1, 60.0,
+                                      "sim time the recorder may lag behind before lc_sim waits for it")
 
 
 class SimNode(LcNode):
@@ -77,6 +79,9 @@ class SimNode(LcNode):
         self.answer_subs = [self.subscription(WrenchStamped, t, self._answer_cb(t), required=False)
                             for t in self.answers]
         self.subscription(DiagnosticStatus, "/maneuver/advice", self._on_advice, required=False)
+        self.recorder_ns = -1
+        self.recorder_waits = 0
+        self.create_subscription(Header, "/recorder/progress", self._on_progress, QOS_SUB)
         self.force_n = 0.0
         self.wall_start = 0.0
         self.wall_total = 0.0
@@ -85,6 +90,21 @@ class SimNode(LcNode):
     def _on_ready(self, msg: String) -> None:
         info = json.loads(msg.data)
         self.ready_nodes[info["node"]] = info.get("inputs", [])
+
+    def _on_progress(self, msg: Header) -> None:
+        self.recorder_ns = max(self.recorder_ns, stamp_ns(msg.stamp))
+
+    def wait_recorder(self, executor, t_ns: int) -> None:
+        """Back-pressure: never run more than recorder_max_lag_s ahead of the bag (loses nothing)."""
+        if "lc_recorder" not in self.ready_nodes:
+            return
+        lag_ns = int(self.params.recorder_max_lag_s * 1e9)
+        if t_ns - self.recorder_ns <= lag_ns:
+            return
+        self.recorder_waits += 1
+        deadline = time.perf_counter() + self.params.ack_timeout_s
+        while t_ns - self.recorder_ns > lag_ns and time.perf_counter() < deadline and not self.stop_requested():
+            executor.spin_once(timeout_sec=0.01)
 
     def _answer_cb(self, topic: str):
         def cb(msg: WrenchStamped) -> None:
@@ -154,7 +174,7 @@ class SimNode(LcNode):
                 "real_time_factor": (w.t / self.wall_total) if self.wall_total > 0 else None,
                 "collision": None if w.collision is None else vars(w.collision),
                 "late_answers": {t: a["late"] for t, a in self.answers.items()},
-                "steps": w.k, "tick_s": self.params.tick_s}
+                "steps": w.k, "tick_s": self.params.tick_s, "recorder_waits": self.recorder_waits}
 
 
 def loop(node: SimNode) -> int:
@@ -171,6 +191,7 @@ def loop(node: SimNode) -> int:
         executor.spin_once(timeout_sec=0.01)
     node.wall_start = time.perf_counter()
     while not w.done and not node.stop_requested():
+        node.wait_recorder(executor, int(round(w.t * 1e9)))
         node.publish_tick()
         t_ns = node.now_ns
         if p.realtime:
