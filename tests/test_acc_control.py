@@ -99,31 +99,12 @@ def test_string_stability_hinf_norm():
 
 def test_platoon_of_eight_does_not_amplify_spacing_errors():
     """A lead brakes 25 -> 15 m/s and recovers; the spacing-error peak shrinks down the string."""
-    n, h = 8, 1.5
-    p = build(AccParams, {})
-    cores = [AccCore(p, VEH, DT) for _ in range(n)]
-    for c in cores:
-        c.fsm.state = AccState.FOLLOW
-    x = np.array([-(i * (h * 25.0 + 4.8)) for i in range(n + 1)], dtype=float)  # 0 = lead
-    v = np.full(n + 1, 25.0)
-    peaks = np.zeros(n)
-    for k in range(int(80 / DT)):
-        t = k * DT
-        a_lead = -2.0 if 5.0 <= t < 10.0 else (1.0 if 20.0 <= t < 30.0 else 0.0)
-        new_x, new_v = x.copy(), v.copy()
-        new_v[0] = v[0] + a_lead * DT
-        new_x[0] = x[0] + 0.5 * (v[0] + new_v[0]) * DT
-        for i in range(1, n + 1):
-            out = cores[i - 1].update(AccInput(t, x[i], 1.85, v[i], 25.0, objects((i - 1, x[i - 1], 1.85, v[i - 1]))))
-            s = np.array([x[i], 1.85, 0, v[i], 0, 0])
-            for _ in range(5):
-                s = rk4_step(VEH, "point_mass", s, out.force_n, 0.0, 0.01)
-            new_x[i], new_v[i] = s[X], s[V]
-        x, v = new_x, new_v
-        gaps = x[:-1] - x[1:] - 4.8
-        peaks = np.maximum(peaks, np.abs(h * v[1:] - gaps))
-    assert peaks[0] > 0.5                                  # the disturbance is real
+    from lc_acc.platoon import simulate_platoon
+    r = simulate_platoon(n=8, h_s=1.5)
+    peaks = np.abs(r["delta"]).max(axis=0)
+    assert peaks[0] > 0.01                                 # the disturbance is measurable (ZOH, jerk limit)
     assert np.all(np.diff(peaks) <= 1e-6), peaks           # and never amplified
+    assert r["gap"].min() > 10.0                           # nobody comes close
 
 
 def test_no_object_data_never_accelerates():

@@ -152,3 +152,41 @@ def test_thesis_ch2_default_scenario(tmp_path):
     assert np.all(np.abs(ser["gap"][fol] - 1.5 * ego["vx"][fol]) < 1.0)
     assert np.all(np.abs(ego["vx"][fol] - ser["v_lead"][fol]) < 0.4)
     assert m["final_lane"] == 1
+
+
+def test_every_recorded_message_decodes_with_its_embedded_schema(tmp_path):
+    """What Foxglove does: parse each channel's ros2msg schema and decode the CDR with it."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    out = tmp_path / "run"
+    assert run_highway("--scenario", "follow_short", "--out", str(out)).returncode == 0
+    mcap_file = next((out / "bag").glob("*.mcap"))
+    seen = {}
+    with open(mcap_file, "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        assert reader.get_header().profile == "ros2"
+        for schema, channel, message, decoded in reader.iter_decoded_messages():
+            assert schema.encoding == "ros2msg" and channel.message_encoding == "cdr"
+            seen[channel.topic] = decoded
+    assert seen["/vehicle/odom"].child_frame_id == "base_link"
+    assert seen["/viz/scene"].markers[0].ns == "road"
+    assert seen["/control/cmd"].header.frame_id == "base_link"
+
+
+def test_collision_ends_the_run_with_exit_1(tmp_path, scenario_file):
+    """The driver steers left in front of a much faster car coming from behind (which the ACC,
+    looking ahead, cannot help): the plant detects the contact on the true rectangles."""
+    sc = scenario_file({
+        "name": "crash", "duration_s": 15.0, "road": {"lanes": 2, "lane_width_m": 3.7},
+        "ego": {"lane": 0, "x_m": 0.0, "v_mps": 20.0, "set_speed_mps": 20.0},
+        "vehicles": [{"lane": 1, "x_m": -50.0, "v_mps": 30.0}],
+        "driver": {"lane_change": "at_time", "at_s": 1.0, "direction": "left", "signal_s": 0.0},
+        "expect": {"no_collision": True}})
+    out = tmp_path / "run"
+    proc = run_highway("--scenario", str(sc), "--out", str(out))
+    assert proc.returncode == 1
+    assert "COLLISION" in proc.stdout and "between ego and vehicle 1" in proc.stdout
+    s = summary_of(out)
+    assert s["collision"]["a"] == 0 and s["collision"]["b"] == 1
+    assert 3.0 < s["collision"]["t_s"] < 6.0
+    assert s["lost_messages"] == {}

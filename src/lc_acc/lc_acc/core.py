@@ -189,6 +189,8 @@ class AccCore:
                 a = max(a, self.a_prev - 4.0 * j)  # braking may build up faster, but not as a step
             else:
                 a = rate_limit(a, self.a_prev, j)
+            if source == "hold":
+                a = min(a, 0.0)  # blind: stop accelerating now; comfort (jerk) comes second
             force = accel_to_force(self.vehicle, a, v)
         self.a_prev = a
         return AccOutput(state, event, a, force, source, lead, emergency, warnings)

@@ -32,7 +32,7 @@ class AccNodeParams:
     input_sync: str = param("exact", choices=("exact", "latest"),
                             doc="exact: step when odom, objects and driver of one stamp are in (lock-step); "
                                 "latest: step on each object list with the newest odom and driver input")
-    stale_s: float = param(0.2, "s", 0.01, 5.0, "latest mode: odom/driver older than this are refused")
+    stale_s: float = param(0.2, "s", 0.01, 5.0, "inputs older than this (against the node clock) are refused")
 
 
 class AccNode(LcNode):
@@ -56,6 +56,10 @@ class AccNode(LcNode):
     # -- inputs: validate, then hand to the synchroniser ----------------------------------
     def _add(self, key: str, stamp, value) -> None:
         t_ns = stamp_ns(stamp)
+        now = self.get_clock().now().nanoseconds
+        if now > 0 and now - t_ns > self.params.stale_s * 1e9:
+            self.warn(f"stale:{key}", f"{key} is {(now - t_ns) * 1e-9:.3f} s old (limit {self.params.stale_s} s)")
+            return
         if self.params.input_sync == "latest":
             self._add_latest(key, t_ns, value)
             return
