@@ -118,7 +118,8 @@ def test_loopback_only_ctrl_c_readable_bag_no_orphans(tmp_path):
         time.sleep(0.2)
     time.sleep(3.0)  # the graph is running now, in real time
     kids = _children_of_run(out)
-    assert len(kids) == 3  # lc_sim, lc_acc, lc_recorder
+    from lc_bringup import graph
+    assert len(kids) == len(graph.CONTROLLERS) + 2  # + lc_sim and lc_recorder
     addrs = [a for pid in kids for a in _sockets_of(pid)]
     assert addrs, "the nodes should have UDP sockets"
     assert set(addrs) <= {"0100007F", "00000000000000000000000001000000"}, addrs  # 127.0.0.1 / ::1 only
@@ -152,6 +153,9 @@ def test_thesis_ch2_default_scenario(tmp_path):
     assert np.all(np.abs(ser["gap"][fol] - 1.5 * ego["vx"][fol]) < 1.0)
     assert np.all(np.abs(ego["vx"][fol] - ser["v_lead"][fol]) < 0.4)
     assert m["final_lane"] == 1
+    # issue 4: with sensor noise on, lc_perception tracks vehicle a within 0.3 m/s RMS, never losing it
+    assert m["tracking"]["lead_speed_rms_error_mps"] < 0.3
+    assert m["tracking"]["lead_track_switches"] == 0 and m["tracking"]["lead_track_coverage"] > 0.99
 
 
 def test_every_recorded_message_decodes_with_its_embedded_schema(tmp_path):

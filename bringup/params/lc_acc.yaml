@@ -3,7 +3,7 @@
 # acc.lane_width_m, acc.lanes and acc.ego_length_m from the scenario.
 lc_acc:
   ros__parameters:
-    objects_topic: /sensing/objects
+    objects_topic: /perception/objects  # tracked objects from lc_perception (vehicle a from its roles)
     acc:
       time_gap_s: 1.5              # h of eq. 2.2.4 [s], one of the options below
       time_gap_options_s: [1.0, 1.5, 2.2]

@@ -74,6 +74,18 @@ def select_lead(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: in
     return Lead(int(objects["id"][j]), float(max(gap[j], 0.0)), float(objects["vx"][j]))
 
 
+ROLE_A = 1  # lc_perception's role code of vehicle a (nearest ahead in the ego lane)
+
+
+def lead_from_roles(objects: np.ndarray, x_ego: float, ego_length_m: float) -> Lead | None:
+    """Vehicle a as lc_perception marked it (so the ACC does not redo the selection)."""
+    a = objects[objects["role"] == ROLE_A]
+    if a.size == 0:
+        return None
+    gap = (a["x"][0] - 0.5 * a["length"][0]) - (x_ego + 0.5 * ego_length_m)
+    return Lead(int(a["id"][0]), float(max(gap, 0.0)), float(a["vx"][0]))
+
+
 @dataclass
 class AccInput:
     t_s: float
@@ -139,7 +151,12 @@ class AccCore:
         lane = self.lane_of(inp.y_m)
         have_objects = inp.objects is not None
         objs = inp.objects if have_objects else np.zeros(0, dtype=[("x", "f8")])
-        lead = select_lead(objs, inp.x_m, p.ego_length_m, lane, p.lane_width_m) if have_objects else None
+        if not have_objects:
+            lead = None
+        elif "role" in objs.dtype.names:
+            lead = lead_from_roles(objs, inp.x_m, p.ego_length_m)
+        else:
+            lead = select_lead(objs, inp.x_m, p.ego_length_m, lane, p.lane_width_m)
         lc_cmd = self._lane_change_command(inp, warnings)
         lc_done = (self.target_lane is not None
                    and abs(inp.y_m - (self.target_lane + 0.5) * p.lane_width_m) < p.lc_lateral_tol_m)

@@ -16,10 +16,10 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Joy, PointCloud2
 from std_msgs.msg import Header, String
 
-from lc_common.cloud import SENSING_FIELDS, CloudError, decode
+from lc_common.cloud import SENSING_FIELDS, UINT8, CloudError, decode
 from lc_common.params import param
 from lc_common.rosnode import LcNode, run, stamp_ns
-from lc_common.sync import StampSync
+from lc_common.sync import InputSync
 from lc_common.vehicle import VehicleParams
 
 from .core import AccCore, AccInput, AccParams
@@ -41,8 +41,7 @@ class AccNode(LcNode):
         self.acc_params = self.load_params(AccParams, "acc.")
         self.vehicle = self.load_params(VehicleParams, "vehicle.")
         self.core = AccCore(self.acc_params, self.vehicle, self.params.period_s)
-        self.sync = StampSync(("odom", "objects", "driver"))
-        self.latest: dict[str, tuple[int, object]] = {}
+        self.sync = InputSync(("odom", "objects", "driver"), "objects", self.params.input_sync, self.params.stale_s)
         self.pub_cmd = self.publisher(WrenchStamped, "/control/cmd")
         self.pub_state = self.publisher(String, "/acc/state")
         self.subscription(Odometry, "/vehicle/odom", self.on_odom)
@@ -55,39 +54,16 @@ class AccNode(LcNode):
 
     # -- inputs: validate, then hand to the synchroniser ----------------------------------
     def _add(self, key: str, stamp, value) -> None:
-        t_ns = stamp_ns(stamp)
-        now = self.get_clock().now().nanoseconds
-        if now > 0 and now - t_ns > self.params.stale_s * 1e9:
-            self.warn(f"stale:{key}", f"{key} is {(now - t_ns) * 1e-9:.3f} s old (limit {self.params.stale_s} s)")
+        res = self.sync.add(key, stamp_ns(stamp), value, self.get_clock().now().nanoseconds)
+        if res is None:
             return
-        if self.params.input_sync == "latest":
-            self._add_latest(key, t_ns, value)
+        if res[0] == "refused":
+            self.warn(res[1], res[2])
             return
-        try:
-            tick = self.sync.add(key, t_ns, value)
-        except ValueError as exc:
-            self.warn(f"out_of_order:{key}", str(exc))
-            return
-        if tick is not None:
-            self.step(*tick)
-
-    def _add_latest(self, key: str, t_ns: int, value) -> None:
-        """Real-stack mode: every object list triggers a step with the newest other inputs."""
-        last = self.latest.get(key)
-        if last is not None and t_ns < last[0]:
-            self.warn(f"out_of_order:{key}", f"{key} stamped {t_ns} ns is older than the previous one")
-            return
-        self.latest[key] = (t_ns, value)
-        if key != "objects":
-            return
-        inputs = {"objects": value}
+        _, t_ns, inputs = res
         for k in ("odom", "driver"):
-            got = self.latest.get(k)
-            if got is None or (t_ns - got[0]) * 1e-9 > self.params.stale_s:
-                self.warn(f"stale:{k}", f"no {k} within {self.params.stale_s} s of the object list")
-                inputs[k] = None
-            else:
-                inputs[k] = got[1]
+            if inputs[k] is None and k in inputs:
+                self.warn(f"missing:{k}", f"no valid {k} for the step at {t_ns * 1e-9:.3f} s")
         self.step(t_ns, inputs)
 
     def on_odom(self, msg: Odometry) -> None:
@@ -102,7 +78,8 @@ class AccNode(LcNode):
         try:
             if msg.header.frame_id != "map":
                 raise CloudError(f"frame '{msg.header.frame_id}', expected 'map'")
-            objs = decode(msg, SENSING_FIELDS)
+            fields = SENSING_FIELDS + ((("role", UINT8),) if any(f.name == "role" for f in msg.fields) else ())
+            objs = decode(msg, fields)
             if (objs["length"] <= 0).any() or (objs["vx"] < -0.5).any():
                 raise CloudError("negative length or speed")
         except CloudError as exc:

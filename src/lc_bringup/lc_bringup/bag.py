@@ -116,7 +116,7 @@ class BagWriter:
             return
         schema = self._w.register_schema(name=type_name, encoding="ros2msg",
                                          data=full_definition(type_name).encode())
-        qos = [qos_dict(transient_local, 1 if transient_local else 200)]
+        qos = [qos_dict(transient_local, 1000)]
         # rosbag2's MCAP plugin keeps the offered QoS and the type hash on the channel too;
         # readers (rosbags) match channels to metadata.yaml topics on them
         ch = self._w.register_channel(topic=name, message_encoding="cdr", schema_id=schema, metadata={

@@ -32,10 +32,12 @@ class NodeSpec:
 SIM = NodeSpec("lc_sim", "lc_sim.node", True,
                ("/clock", "/vehicle/odom", "/driver/input", "/sensing/objects", "/sim/ground_truth",
                 "/viz/scene", "/sim/result"))
+PERCEPTION = NodeSpec("lc_perception", "lc_perception.node", False, ("/perception/objects",))
 ACC = NodeSpec("lc_acc", "lc_acc.node", True, ("/control/cmd", "/acc/state"))
 RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", False, ("/recorder/progress",))
 
-CONTROLLERS = (ACC,)
+#: in start order: upstream first
+CONTROLLERS = (PERCEPTION, ACC)
 
 
 def all_topics(nodes) -> list[str]:

@@ -136,6 +136,17 @@ def _ros_value(v: object) -> str:
     return repr(v)
 
 
+def node_overrides(sc, tick_s: float) -> dict:
+    """Per controller node, the parameters bringup derives from the scenario."""
+    road = {"lane_width_m": sc.lane_width_m, "lanes": sc.lanes}
+    return {
+        graph.PERCEPTION: {f"tracker.{k}": v for k, v in road.items()},
+        graph.ACC: {"period_s": tick_s, "acc.ego_length_m": sc.ego.length_m,
+                    **{f"acc.{k}": v for k, v in road.items()},
+                    **({"acc.time_gap_s": sc.time_gap_s} if sc.time_gap_s else {})},
+    }
+
+
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(prog="run_highway.py", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -176,10 +187,8 @@ def main(argv: list[str] | None = None) -> int:
         if not args.no_record:
             g.start(graph.RECORDER, {"bag_dir": str(out / "bag"), "stats_dir": str(stats),
                                      "topics": ",".join(graph.all_topics([graph.SIM, graph.RECORDER] + controllers))})
-        g.start(graph.ACC, {"stats_dir": str(stats), "use_sim_time": True, "period_s": tick,
-                            "acc.lane_width_m": sc.lane_width_m, "acc.lanes": sc.lanes,
-                            "acc.ego_length_m": sc.ego.length_m,
-                            **({"acc.time_gap_s": sc.time_gap_s} if sc.time_gap_s else {})})
+        for spec, over in node_overrides(sc, tick).items():
+            g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **over})
         g.start(graph.SIM, {"scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),
                             "seed": args.seed, "realtime": args.realtime, "expected_nodes": ",".join(expected)})
         if not args.quiet:

@@ -99,11 +99,10 @@ class RecorderNode(LcNode):
     def _writer(self, name: str, stamped: bool):
         def cb(data: bytes) -> None:
             self.last_rx = time.perf_counter()
-            t = 0
             if stamped and len(data) >= 12:
                 sec, nsec = struct.unpack_from("<iI", data, 4)  # after the 4-byte CDR encapsulation
                 t = sec * 1_000_000_000 + nsec
-            if t == 0 and name != "/clock":
+            else:
                 t = self.sim_ns
             self.bag.write(name, t, data)
             if name == "/clock":

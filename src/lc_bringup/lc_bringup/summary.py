@@ -6,17 +6,19 @@ from pathlib import Path
 
 import numpy as np
 
-from lc_common.cloud import TRUTH_FIELDS, decode
+from lc_common.cloud import FLOAT64, TRUTH_FIELDS, UINT8, UINT32, decode
 from lc_common.rosnode import stamp_ns
 
 from .bag import read_bag
 
-SERIES_TOPICS = {"/sim/ground_truth", "/acc/state", "/control/cmd", "/driver/input"}
+SERIES_TOPICS = {"/sim/ground_truth", "/acc/state", "/control/cmd", "/driver/input", "/perception/objects"}
+PERCEPTION_SERIES = (("id", UINT32), ("x", FLOAT64), ("vx", FLOAT64), ("role", UINT8))
+ROLE_A = 1
 
 
 def load_series(bag_dir: Path) -> dict:
     """Ego and traffic states per tick, ACC states, commands and driver inputs from a bag."""
-    truth_t, rows, states, cmds, driver = [], [], [], [], []
+    truth_t, rows, states, cmds, driver, track_a = [], [], [], [], [], {}
     for topic, t_log, msg in read_bag(str(bag_dir), SERIES_TOPICS):
         if topic == "/sim/ground_truth":
             truth_t.append(stamp_ns(msg.header.stamp) * 1e-9)
@@ -25,6 +27,11 @@ def load_series(bag_dir: Path) -> dict:
             states.append((t_log * 1e-9, msg.data))
         elif topic == "/control/cmd":
             cmds.append((stamp_ns(msg.header.stamp) * 1e-9, msg.wrench.force.x))
+        elif topic == "/perception/objects":
+            o = decode(msg, PERCEPTION_SERIES)
+            a = o[o["role"] == ROLE_A]
+            if a.size:
+                track_a[stamp_ns(msg.header.stamp)] = (int(a["id"][0]), float(a["x"][0]), float(a["vx"][0]))
         elif topic == "/driver/input":
             driver.append((stamp_ns(msg.header.stamp) * 1e-9, msg.axes[0], msg.axes[1], msg.buttons[0], msg.buttons[1]))
     order = np.argsort(truth_t, kind="stable")
@@ -48,7 +55,14 @@ def load_series(bag_dir: Path) -> dict:
         if ahead.any():
             j = np.flatnonzero(ahead)[np.argmin(g[ahead])]
             gap[k], v_lead[k], lead_id[k] = g[j], o["vx"][j], o["id"][j]
+    # vehicle a as tracked by lc_perception, on the ground-truth ticks (nan where none)
+    ta = np.full((len(t), 3), np.nan)
+    for k, tt in enumerate(t):
+        got = track_a.get(int(round(tt * 1e9)))
+        if got is not None:
+            ta[k] = got
     return {"t": t, "ego": ego, "others": others, "gap": gap, "v_lead": v_lead, "lead_id": lead_id,
+            "track_a": ta,
             # stable sorts on time only: messages of one tick keep their recorded order
             "states": sorted(states, key=lambda x: x[0]), "cmds": sorted(cmds, key=lambda x: x[0]),
             "driver": sorted(driver, key=lambda x: x[0])}
@@ -78,7 +92,21 @@ def metrics(s: dict) -> dict:
         a = a[np.isfinite(a)]
         return float(a.min()) if a.size else None
 
-    return {"max_speed_mps": float(ego["vx"].max()), "max_accel_mps2": float(ax.max()),
+    # tracking of vehicle a: speed error against the true lead, and track losses
+    ta, same = s["track_a"], s["lead_id"] >= 0
+    err = ta[:, 2] - s["v_lead"]
+    have = same & np.isfinite(err)
+    tracking = {}
+    if have.any():
+        lead_ids = s["lead_id"]
+        switches = 0
+        for k in range(1, len(t)):
+            if have[k] and have[k - 1] and lead_ids[k] == lead_ids[k - 1] and ta[k, 0] != ta[k - 1, 0]:
+                switches += 1
+        tracking = {"lead_speed_rms_error_mps": float(np.sqrt(np.mean(err[have] ** 2))),
+                    "lead_track_coverage": float(have.sum() / max(1, same.sum())),
+                    "lead_track_switches": switches}
+    return {"tracking": tracking, "max_speed_mps": float(ego["vx"].max()), "max_accel_mps2": float(ax.max()),
             "min_accel_mps2": float(ax.min()), "max_jerk_mps3": float(np.nanmax(np.abs(jerk))),
             "min_gap_m": _min(s["gap"]), "min_ttc_s": _min(ttc), "min_time_gap_s": _min(tgap),
             "final_lane": int(ego["lane"][-1]), "final_speed_mps": float(ego["vx"][-1]),

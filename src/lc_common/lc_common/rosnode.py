@@ -25,14 +25,17 @@ from .params import ParamError, build
 #: per tick; the recorder must lose nothing even if its reader is matched by a
 #: writer a few ticks after the start (DDS matching is not symmetric in time):
 #: transient-local hands it the writer's history on matching.
-QOS_PUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200,
+QOS_PUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-#: Controller subscriptions: reliable, volatile (a restarted node must not replay
-#: old ticks into its controller).
+#: Subscriptions: transient-local too.  A node reports ready when its readers have
+#: matched their writers, but the writer side may match a moment later; a volatile
+#: reader would then miss the first ticks (seen: lc_acc missed tick 0 of
+#: lc_perception).  A node (re)started mid-run may get a writer's history: the
+#: input synchroniser refuses what is stale against the node clock.
 QOS_SUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200,
                      reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.VOLATILE)
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 #: Latched: one sample per writer, delivered to late joiners (readiness, static scene).
 QOS_LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE,

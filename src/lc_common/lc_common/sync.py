@@ -40,3 +40,51 @@ class StampSync:
         del self.pending[stamp_ns]
         self.last_done = stamp_ns
         return stamp_ns, slot
+
+
+class InputSync:
+    """The two ways a node gathers one step's inputs.
+
+    * ``exact`` (lock-step): a step runs when every key has arrived with the same stamp
+      (``StampSync``).
+    * ``latest`` (a real vehicle stack): every ``trigger`` message runs a step with the
+      newest message of every other key; one older than ``stale_s`` is passed as None.
+
+    In both modes a message older than ``stale_s`` against ``now_ns`` (the node clock,
+    0 = unknown) or older than its predecessor is refused: ``add`` then returns a
+    (key, reason) pair for the node to report, and never raises.
+    """
+
+    def __init__(self, keys: tuple[str, ...], trigger: str, mode: str, stale_s: float):
+        if mode not in ("exact", "latest"):
+            raise ValueError(f"input sync mode must be exact or latest, not {mode!r}")
+        self.keys, self.trigger, self.mode, self.stale_ns = keys, trigger, mode, int(stale_s * 1e9)
+        self.exact = StampSync(keys)
+        self.latest: dict[str, tuple[int, Any]] = {}
+
+    @property
+    def dropped(self) -> int:
+        return self.exact.dropped
+
+    def add(self, key: str, t_ns: int, value: Any, now_ns: int = 0):
+        """Returns ("step", stamp, inputs), ("refused", key, reason) or None (wait for more)."""
+        if now_ns > 0 and now_ns - t_ns > self.stale_ns:
+            return ("refused", f"stale:{key}", f"{key} is {(now_ns - t_ns) * 1e-9:.3f} s old "
+                                               f"(limit {self.stale_ns * 1e-9:g} s)")
+        if self.mode == "exact":
+            try:
+                tick = self.exact.add(key, t_ns, value)
+            except ValueError as exc:
+                return ("refused", f"out_of_order:{key}", str(exc))
+            return None if tick is None else ("step", tick[0], tick[1])
+        last = self.latest.get(key)
+        if last is not None and t_ns < last[0]:
+            return ("refused", f"out_of_order:{key}", f"{key} stamped {t_ns} ns is older than the previous one")
+        self.latest[key] = (t_ns, value)
+        if key != self.trigger:
+            return None
+        inputs = {}
+        for k in self.keys:
+            got = self.latest.get(k)
+            inputs[k] = None if got is None or t_ns - got[0] > self.stale_ns else got[1]
+        return ("step", t_ns, inputs)

@@ -53,5 +53,16 @@
         </defaultUnicastLocatorList>
       </rtps>
     </participant>
+    <!-- Reliable writers announce what they have every 50 ms instead of every 3 s, so a
+         sample lost in a full socket or shared-memory buffer is repaired long before the
+         writer's history (1000 samples) moves on, even at 20x real time. -->
+    <data_writer profile_name="lc_default_writer" is_default_profile="true">
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
   </profiles>
 </dds>

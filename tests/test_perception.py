@@ -1,0 +1,196 @@
+"""lc_perception core: Kalman filters (thesis 4.2.1), association, track management,
+lanes and roles, prediction with covariance."""
+import numpy as np
+import pytest
+
+from lc_common.cloud import SENSING_FIELDS, dtype_of
+from lc_common.params import build
+from lc_perception import kalman as kf
+from lc_perception.tracker import (ROLE_A, ROLE_LEFT_AHEAD, ROLE_LEFT_BEHIND, ROLE_NONE, ROLE_RIGHT_AHEAD,
+                                   Tracker, TrackerParams, assign_roles)
+
+DT = 0.05
+SENS = dtype_of(SENSING_FIELDS)
+
+
+def dets(rows):
+    a = np.zeros(len(rows), dtype=SENS)
+    for i, (x, y, vx, vy) in enumerate(rows):
+        a[i] = (1000 + i, x, y, vx, vy, 4.8, 1.8)
+    return a
+
+
+def test_covariance_propagation_is_A_P_At_not_At_P_A():
+    """D13: eq. 4.2.4 prints A^T P A; the covariance of A X is A P A^T (Monte Carlo)."""
+    rng = np.random.default_rng(1)
+    A = kf.transition(kf.CV, 0.5)
+    P = np.diag([4.0, 1.0, 0.25, 0.09])
+    samples = rng.multivariate_normal(np.zeros(4), P, size=200_000) @ A.T
+    emp = np.cov(samples.T)
+    _, P_ours = kf.predict(np.zeros((1, 4)), P[None], A, np.zeros((4, 4)))
+    np.testing.assert_allclose(P_ours[0], emp, rtol=0.02, atol=0.01)
+    assert np.abs(A.T @ P @ A - emp).max() > 0.3   # the printed form is measurably wrong
+
+
+@pytest.mark.parametrize("model, accel", [("cv", 0.0), ("ca", 0.0), ("ca", -2.0)])
+def test_filter_converges_and_is_consistent(model, accel):
+    """Error shrinks below the sensor noise and the NEES matches its chi-square mean (4 dof)."""
+    p = build(TrackerParams, {"motion_model": model, "q_long": 0.5 if model == "ca" else 0.2})
+    rng = np.random.default_rng(7)
+    runs, nees, errs = 40, [], []
+    for _ in range(runs):
+        tr = Tracker(p)
+        x0, v0 = 50.0, 25.0
+        for k in range(200):
+            t = k * DT
+            x = x0 + v0 * t + 0.5 * accel * t * t
+            v = v0 + accel * t
+            z = [x + 0.3 * rng.standard_normal(), 5.55 + 0.3 * rng.standard_normal(),
+                 v + 0.2 * rng.standard_normal(), 0.2 * rng.standard_normal()]
+            tr.step(int(round(t * 1e9)), dets([z]))
+        m = tr.m
+        e = np.array([x - tr.x[0, m.ix], v - tr.x[0, m.ivx], 5.55 - tr.x[0, m.iy], 0.0 - tr.x[0, m.ivy]])
+        idx = [m.ix, m.ivx, m.iy, m.ivy]
+        nees.append(e @ np.linalg.inv(tr.P[0][np.ix_(idx, idx)]) @ e)
+        errs.append(e)
+    errs = np.array(errs)
+    assert np.sqrt(np.mean(errs[:, 0] ** 2)) < 0.3 and np.sqrt(np.mean(errs[:, 1] ** 2)) < 0.2
+    # 40 runs of a 4-dof chi-square: the mean lies in [2.9, 5.2] with 99 % probability
+    assert 2.5 < np.mean(nees) < 5.5, np.mean(nees)
+
+
+def test_covariance_grows_during_dropout_and_shrinks_after():
+    tr = Tracker(build(TrackerParams, {}))
+    var = []
+    for k in range(120):
+        z = dets([(50 + 25 * k * DT, 1.85, 25.0, 0.0)]) if not 40 <= k < 44 else dets([])
+        tr.step(int(round(k * DT * 1e9)), z)
+        var.append(tr.P[0, tr.m.ix, tr.m.ix])
+    assert len(tr.ids) == 1                       # 4 misses < n_delete: the track survived
+    assert var[39] < var[40] < var[41] < var[42] < var[43]
+    assert var[50] < var[43]
+
+
+def test_tracks_are_deleted_after_n_misses_and_tentatives_at_once():
+    tr = Tracker(build(TrackerParams, {"n_confirm": 3, "n_delete": 5}))
+    for k in range(10):
+        tr.step(int(k * 5e7), dets([(50 + 1.25 * k, 1.85, 25.0, 0.0)]))
+    tr.step(int(10 * 5e7), dets([(500.0, 5.55, 20.0, 0.0)]))   # a clutter point, no target
+    assert len(tr.ids) == 2 and tr.confirmed().sum() == 1
+    tr.step(int(11 * 5e7), dets([]))
+    assert len(tr.ids) == 1                                     # the tentative one is gone
+    for k in range(12, 16):
+        tr.step(int(k * 5e7), dets([]))
+    assert len(tr.ids) == 0                                     # 5 consecutive misses
+
+
+def test_association_survives_two_crossing_targets_in_adjacent_lanes():
+    """A faster car overtakes a slower one in the next lane; detections come shuffled
+    with meaningless ids: each track must stay on its own car."""
+    rng = np.random.default_rng(3)
+    tr = Tracker(build(TrackerParams, {}))
+    owner = {}
+    for k in range(300):
+        t = k * DT
+        cars = [(0.0 + 30.0 * t, 1.85, 30.0), (40.0 + 22.0 * t, 5.55, 22.0)]  # cross at t = 5 s
+        rows = [(x + 0.3 * rng.standard_normal(), y + 0.3 * rng.standard_normal(),
+                 v + 0.2 * rng.standard_normal(), 0.2 * rng.standard_normal()) for x, y, v in cars]
+        order = rng.permutation(2)
+        tr.step(int(round(t * 1e9)), dets([rows[i] for i in order]))
+        objs = tr.objects()
+        for o in objs:
+            car = 0 if abs(o["y"] - 1.85) < abs(o["y"] - 5.55) else 1
+            owner.setdefault(int(o["id"]), set()).add(car)
+    assert len(owner) == 2 and all(len(c) == 1 for c in owner.values())
+
+
+def test_lane_assignment_has_hysteresis():
+    tr = Tracker(build(TrackerParams, {"lane_hysteresis_m": 0.3}))
+    lanes = []
+    for k, y in enumerate([1.85] * 5 + [3.8, 3.9, 3.95, 4.1, 4.2] + [3.5, 3.3]):
+        tr.step(int(k * 5e7), dets([(50.0 + k, y, 20.0, 0.0)]))
+        lanes.append(int(tr.lane[0]))
+    # the estimate lags the measurements a little; once past 3.7 + 0.3 m it switches to lane 1,
+    # and coming back it stays in lane 1 until it is 0.3 m into lane 0
+    assert lanes[:5] == [0] * 5 and lanes[-1] == 1 and 1 in lanes and lanes.index(1) >= 7
+
+
+def test_roles_on_a_hand_built_scene():
+    #           a        left ahead  left behind  right ahead  further ahead in ego lane  behind in ego lane
+    x = np.array([40.0, 10.0, -15.0, 60.0, 90.0, -30.0, 25.0])
+    lane = np.array([1, 2, 2, 0, 1, 1, 2])
+    roles = assign_roles(x, lane, ego_x=0.0, ego_lane=1)
+    assert roles.tolist() == [ROLE_A, ROLE_LEFT_AHEAD, ROLE_LEFT_BEHIND, ROLE_RIGHT_AHEAD, ROLE_NONE,
+                              ROLE_NONE, ROLE_NONE]
+
+
+def test_prediction_with_covariance_over_the_lane_change_horizon():
+    m = kf.CA
+    x = np.array([20.0, 25.0, -1.0, 5.55, 0.0])
+    P = np.diag([0.09, 0.04, 0.5, 0.09, 0.04])
+    t, mean, cov = kf.predict_horizon(x, P, m, horizon_s=3.6, dt=0.1, q_long=0.5, q_lat=0.05)
+    assert t[-1] == pytest.approx(3.6) and len(t) == 37
+    # the mean is the constant-acceleration motion
+    np.testing.assert_allclose(mean[:, m.ix], 20 + 25 * t - 0.5 * t * t, atol=1e-9)
+    # the position standard deviation grows monotonically, and at least as fast as the
+    # acceleration uncertainty alone: 0.5 * sigma_a * t^2
+    sd = np.sqrt(cov[:, m.ix, m.ix])
+    assert np.all(np.diff(sd) > 0)
+    assert sd[-1] >= 0.5 * np.sqrt(0.5) * 3.6 ** 2
+
+
+@pytest.mark.graph
+def test_perception_node_refuses_bad_clouds_and_tracks_survive():
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import PointCloud2
+
+    from lc_common.cloud import decode
+    from lc_perception.tracker import PERCEPTION_FIELDS
+    from rosharness import NodeUnderTest, sensing_cloud
+
+    h = NodeUnderTest("lc_perception.node", "-p", "input_sync:=latest")
+    try:
+        p_odom = h.publisher(Odometry, "/vehicle/odom")
+        p_obj = h.publisher(PointCloud2, "/sensing/objects")
+        out = h.collect(PointCloud2, "/perception/objects")
+        h.wait_subscribed()
+        t0 = h.node.get_clock().now().nanoseconds
+
+        def target(hdr):  # a car at 20 m/s, consistent with the stamps
+            return [(50.0 + 20.0 * ((hdr.stamp.sec * 10**9 + hdr.stamp.nanosec) - t0) * 1e-9, 1.85, 20.0)]
+
+        def frame(**bad):
+            od = Odometry(header=h.header(-0.005))
+            od.pose.pose.position.y = 1.85
+            p_odom.publish(od)
+            h.spin(0.01)
+            hdr = h.header()
+            p_obj.publish(sensing_cloud(hdr, target(hdr), **bad))
+            h.spin(0.05)
+
+        for _ in range(6):
+            frame()
+        ids_before = {int(i) for i in decode(out[-1], PERCEPTION_FIELDS)["id"]}
+        assert len(ids_before) == 1
+        frame(nan=True)
+        frame(drop_fields=3)
+        empty = PointCloud2(header=h.header())              # no fields at all
+        p_obj.publish(empty)
+        h.spin(0.05)
+        hdr = h.header(-5.0)
+        back = sensing_cloud(hdr, target(hdr))                    # time jump backwards
+        p_obj.publish(back)
+        h.spin(0.1)
+        for _ in range(3):
+            frame()
+        last = decode(out[-1], PERCEPTION_FIELDS)
+        assert {int(i) for i in last["id"]} == ids_before   # the track survived, same id
+        assert last["role"][0] == 1                           # vehicle a
+        keys = h.diag_keys()
+        assert "lc_perception: bad_objects" in keys
+        assert any(k.startswith("lc_perception: out_of_order:objects") or k.startswith("lc_perception: stale")
+                   for k in keys)
+        assert h.proc.poll() is None
+    finally:
+        code = h.close()
+    assert code == 0, h.output.decode()
