@@ -114,7 +114,8 @@ def test_loopback_only_ctrl_c_readable_bag_no_orphans(tmp_path):
     p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "thesis_ch2", "--out", str(out),
                           "--realtime"], cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     deadline = time.time() + 60
-    while time.time() < deadline and not (out / "bag").exists():
+    log = out / "logs" / "lc_sim.log"
+    while time.time() < deadline and not (log.exists() and "graph connected" in log.read_text()):
         time.sleep(0.2)
     time.sleep(3.0)  # the graph is running now, in real time
     kids = _children_of_run(out)

@@ -3,7 +3,7 @@
 <package format="3">
   <name>lc_perception</name>
   <version>0.1.0</version>
-  <description>Object tracking, lane assignment and role selection (thesis 4.2.1) - issue 4, not implemented yet.</description>
+  <description>Object tracking with Kalman filters, lane assignment, lead/adjacent roles and prediction (thesis 4.2.1).</description>
   <maintainer email="maintainers@lc-highway.invalid">lc_highway maintainers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>rclpy</exec_depend>
@@ -11,6 +11,7 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <export>
     <build_type>ament_python</build_type>

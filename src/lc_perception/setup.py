@@ -18,11 +18,11 @@ setup(
     zip_safe=True,
     maintainer="lc_highway maintainers",
     maintainer_email="maintainers@lc-highway.invalid",
-    description="Object tracking, lane assignment and role selection (thesis 4.2.1) - issue 4, not implemented yet.",
+    description="Object tracking with Kalman filters, lane assignment, lead/adjacent roles and prediction (thesis 4.2.1).",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            
+            "lc_perception_node = lc_perception.node:main"
         ],
     },
 )

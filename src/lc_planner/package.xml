@@ -3,12 +3,14 @@
 <package format="3">
   <name>lc_planner</name>
   <version>0.1.0</version>
-  <description>Quintic/sextic lane-change trajectory generation (thesis ch. 4) - issue 6, not implemented yet.</description>
+  <description>Optimal quintic and obstacle-avoiding sextic lane-change trajectories (thesis ch. 4).</description>
   <maintainer email="maintainers@lc-highway.invalid">lc_highway maintainers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>lc_common</exec_depend>
+  <exec_depend>lc_perception</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>python3-pytest</test_depend>

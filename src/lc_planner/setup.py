@@ -18,11 +18,11 @@ setup(
     zip_safe=True,
     maintainer="lc_highway maintainers",
     maintainer_email="maintainers@lc-highway.invalid",
-    description="Quintic/sextic lane-change trajectory generation (thesis ch. 4) - issue 6, not implemented yet.",
+    description="Optimal quintic and obstacle-avoiding sextic lane-change trajectories (thesis ch. 4).",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            
+            "lc_planner_node = lc_planner.node:main"
         ],
     },
 )

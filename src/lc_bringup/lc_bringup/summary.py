@@ -161,8 +161,10 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
         headline = (f"COLLISION at t = {collision['t_s']:.2f} s between "
                     f"{'ego' if collision['a'] == 0 else 'vehicle %d' % collision['a']} and vehicle {collision['b']}"
                     if collision else "simulation failed")
-    elif sim_code not in (0, None) or interrupted:
-        code, headline = (3 if sim_code == 3 else 1), ("interrupted" if interrupted else f"simulator exited {sim_code}")
+    elif interrupted:
+        code, headline = 1, "interrupted"
+    elif sim_code not in (0, None):
+        code, headline = (3 if sim_code == 3 else 1), f"simulator exited {sim_code}"
     elif any(not e["ok"] for e in expectations.values()):
         code = 1
         headline = "expectation failed: " + ", ".join(k for k, e in expectations.items() if not e["ok"])

@@ -1,1 +1,1 @@
-"""Object tracking, lane assignment and role selection (thesis 4.2.1) - issue 4, not implemented yet."""
+"""Object tracking with Kalman filters, lane assignment, lead/adjacent roles and prediction (thesis 4.2.1)."""

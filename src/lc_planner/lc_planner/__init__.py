@@ -1,1 +1,1 @@
-"""Quintic/sextic lane-change trajectory generation (thesis ch. 4) - issue 6, not implemented yet."""
+"""Optimal quintic and obstacle-avoiding sextic lane-change trajectories (thesis ch. 4)."""

@@ -190,6 +190,7 @@ def loop(node: SimNode) -> int:
             return 3
         executor.spin_once(timeout_sec=0.01)
     node.wall_start = time.perf_counter()
+    print(f"lc_sim: graph connected ({', '.join(sorted(node.ready_nodes))} ready), t = 0", flush=True)
     while not w.done and not node.stop_requested():
         node.wait_recorder(executor, int(round(w.t * 1e9)))
         node.publish_tick()
