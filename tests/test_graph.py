@@ -39,7 +39,7 @@ def test_follow_short_end_to_end_and_nothing_lost(tmp_path):
     proc = run_highway("--scenario", "follow_short", "--out", str(out))
     assert proc.returncode == 0, proc.stdout + proc.stderr
     s = summary_of(out)
-    assert s["collision"] is None and s["late_answers"] == {"/control/cmd": 0}
+    assert s["collision"] is None and set(s["late_answers"].values()) == {0}
     assert s["metrics"]["acc_states"] == ["CRUISE", "APPROACH", "FOLLOW"]
     # the recorder loses nothing: per-topic counts in the bag equal the published counts
     counts = s["message_counts"]

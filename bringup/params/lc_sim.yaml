@@ -6,4 +6,4 @@ lc_sim:
     ack_timeout_s: 2.0           # [s] wall-clock wait for /control/cmd of a tick before counting it late
     startup_timeout_s: 60.0      # [s] wall-clock wait for the graph to connect
     viz_period_s: 0.1            # [s] /viz/scene period
-    answer_topics: /control/cmd  # lock-step answers awaited every tick (comma-separated)
+    answer_topics: /control/cmd,/maneuver/advice  # lock-step answers awaited every tick

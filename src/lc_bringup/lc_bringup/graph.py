@@ -34,10 +34,12 @@ SIM = NodeSpec("lc_sim", "lc_sim.node", True,
                 "/viz/scene", "/sim/result"))
 PERCEPTION = NodeSpec("lc_perception", "lc_perception.node", False, ("/perception/objects",))
 ACC = NodeSpec("lc_acc", "lc_acc.node", True, ("/control/cmd", "/acc/state"))
+MANEUVER = NodeSpec("lc_maneuver", "lc_maneuver.node", False, ("/maneuver/state", "/maneuver/advice", "/maneuver/request"))
+PLANNER = NodeSpec("lc_planner", "lc_planner.node", False, ("/planner/trajectory", "/planner/path"))
 RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", False, ("/recorder/progress",))
 
 #: in start order: upstream first
-CONTROLLERS = (PERCEPTION, ACC)
+CONTROLLERS = (PERCEPTION, ACC, MANEUVER, PLANNER)
 
 
 def all_topics(nodes) -> list[str]:

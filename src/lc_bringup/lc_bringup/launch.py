@@ -105,18 +105,20 @@ class Graph:
                                                  stdin=subprocess.DEVNULL, start_new_session=True,
                                                  preexec_fn=_pdeathsig)
 
-    def stop(self, name: str, timeout: float = STOP_TIMEOUT_S) -> int | None:
-        p = self.procs.get(name)
-        if p is None:
-            return None
-        if p.poll() is None:
-            p.send_signal(signal.SIGINT)
+    def stop(self, *names: str, timeout: float = STOP_TIMEOUT_S) -> int | None:
+        """SIGINT to all ``names`` at once, then wait for each (SIGKILL after ``timeout``)."""
+        procs = [self.procs[n] for n in names if n in self.procs]
+        for p in procs:
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        end = time.monotonic() + timeout
+        for p in procs:
             try:
-                p.wait(timeout)
+                p.wait(max(0.0, end - time.monotonic()))
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
-        return p.returncode
+        return procs[-1].returncode if procs else None
 
     def exited(self) -> dict[str, int]:
         return {n: p.returncode for n, p in self.procs.items() if p.poll() is not None}
@@ -139,7 +141,10 @@ def _ros_value(v: object) -> str:
 def node_overrides(sc, tick_s: float) -> dict:
     """Per controller node, the parameters bringup derives from the scenario."""
     road = {"lane_width_m": sc.lane_width_m, "lanes": sc.lanes}
+    ego = {"ego_length_m": sc.ego.length_m, "ego_width_m": sc.ego.width_m}
     return {
+        graph.MANEUVER: {f"maneuver.{k}": v for k, v in (road | ego).items()},
+        graph.PLANNER: {"lane_width_m": sc.lane_width_m, **ego},
         graph.PERCEPTION: {f"tracker.{k}": v for k, v in road.items()},
         graph.ACC: {"period_s": tick_s, "acc.ego_length_m": sc.ego.length_m,
                     **{f"acc.{k}": v for k, v in road.items()},
@@ -209,8 +214,7 @@ def main(argv: list[str] | None = None) -> int:
         print("run_highway: interrupted, stopping the graph", file=sys.stderr)
         sim_code = g.stop("lc_sim")
     finally:
-        for c in controllers:
-            g.stop(c.name)
+        g.stop(*(c.name for c in controllers))
         g.stop(graph.RECORDER.name)
         g.kill_all()
         if lock is not None:

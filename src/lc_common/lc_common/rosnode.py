@@ -199,10 +199,19 @@ class LcNode(Node):
         return {}
 
     def finish(self) -> None:
-        """Wait until every sample was acknowledged, then write the publish counts."""
+        """Wait (2 s at most in all) until every sample was acknowledged, then write the counts.
+
+        A reader that has gone (the simulator after a collision) never acknowledges;
+        the recorder, which matters, is still there and acknowledges at once.
+        """
+        import time
+        deadline = time.monotonic() + 2.0
         for p in self._pubs:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                break
             try:
-                p.pub.wait_for_all_acked(rclpy.duration.Duration(seconds=2.0))
+                p.pub.wait_for_all_acked(rclpy.duration.Duration(seconds=left))
             except Exception:  # noqa: BLE001 - context may already be gone on SIGTERM
                 pass
         stats_dir = self.get_parameter("stats_dir").value

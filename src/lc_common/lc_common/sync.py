@@ -50,9 +50,12 @@ class InputSync:
     * ``latest`` (a real vehicle stack): every ``trigger`` message runs a step with the
       newest message of every other key; one older than ``stale_s`` is passed as None.
 
-    In both modes a message older than ``stale_s`` against ``now_ns`` (the node clock,
-    0 = unknown) or older than its predecessor is refused: ``add`` then returns a
-    (key, reason) pair for the node to report, and never raises.
+    A message older than its predecessor is refused in both modes; in ``latest`` mode
+    also one older than ``stale_s`` against ``now_ns`` (the node clock, 0 = unknown).
+    In ``exact`` mode the clock is not consulted: lock-step stamps say which tick a
+    message belongs to, and a node the simulator does not wait for (lc_planner) may
+    legitimately run behind the /clock.  ``add`` returns a (key, reason) pair for the
+    node to report instead of raising.
     """
 
     def __init__(self, keys: tuple[str, ...], trigger: str, mode: str, stale_s: float):
@@ -68,7 +71,7 @@ class InputSync:
 
     def add(self, key: str, t_ns: int, value: Any, now_ns: int = 0):
         """Returns ("step", stamp, inputs), ("refused", key, reason) or None (wait for more)."""
-        if now_ns > 0 and now_ns - t_ns > self.stale_ns:
+        if self.mode == "latest" and now_ns > 0 and now_ns - t_ns > self.stale_ns:
             return ("refused", f"stale:{key}", f"{key} is {(now_ns - t_ns) * 1e-9:.3f} s old "
                                                f"(limit {self.stale_ns * 1e-9:g} s)")
         if self.mode == "exact":

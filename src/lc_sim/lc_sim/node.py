@@ -38,6 +38,9 @@ from .viz import scene_markers
 from .world import World
 
 
+ADVICE = "/maneuver/advice"  # a DiagnosticStatus answer: its stamp is the value stamp_ns
+
+
 @dataclass(frozen=True)
 class SimParams:
     scenario: str = param("thesis_ch2", doc="scenario NAME (bringup/scenarios) or PATH")
@@ -48,7 +51,8 @@ class SimParams:
     startup_timeout_s: float = param(60.0, "s", 1.0, 600.0, "wall-clock wait for the graph to connect")
     realtime: bool = param(False, doc="pace ticks to the wall clock instead of lock-step")
     expected_nodes: str = param("", doc="comma-separated nodes that must be ready before t = 0")
-    answer_topics: str = param("/control/cmd", doc="comma-separated WrenchStamped topics awaited every tick")
+    answer_topics: str = param("/control/cmd", doc="comma-separated topics awaited every tick: WrenchStamped "
+                                                 "force commands (summed) and /maneuver/advice")
     viz_period_s: float = param(0.1, "s", 0.01, 10.0, "period of /viz/scene")
     recorder_max_lag_s: float = param(2.0, "s", 0.1, 60.0,
                                       "sim time the recorder may lag behind before lc_sim waits for it")
@@ -76,9 +80,10 @@ class SimNode(LcNode):
         self.create_subscription(String, READY_TOPIC, self._on_ready, QOS_LATCHED_SUB)
         self.answers = {t: {"stamp": -1, "force": 0.0, "late": 0, "missing": 0}
                         for t in filter(None, (s.strip() for s in p.answer_topics.split(",")))}
-        self.answer_subs = [self.subscription(WrenchStamped, t, self._answer_cb(t), required=False)
-                            for t in self.answers]
-        self.subscription(DiagnosticStatus, "/maneuver/advice", self._on_advice, required=False)
+        self.answer_subs = [self.subscription(DiagnosticStatus if t == ADVICE else WrenchStamped, t,
+                                              self._answer_cb(t), required=False) for t in self.answers]
+        if ADVICE not in self.answers:
+            self.subscription(DiagnosticStatus, ADVICE, self._on_advice, required=False)
         self.recorder_ns = -1
         self.recorder_waits = 0
         self.create_subscription(Header, "/recorder/progress", self._on_progress, QOS_SUB)
@@ -107,7 +112,15 @@ class SimNode(LcNode):
             executor.spin_once(timeout_sec=0.01)
 
     def _answer_cb(self, topic: str):
-        def cb(msg: WrenchStamped) -> None:
+        def cb(msg) -> None:
+            if topic == ADVICE:
+                values = {kv.key: kv.value for kv in msg.values}
+                try:
+                    self.answers[topic]["stamp"] = int(values.get("stamp_ns", "-1"))
+                except ValueError:
+                    self.warn("bad_advice", "advice without a valid stamp_ns")
+                self._on_advice(msg)
+                return
             f = msg.wrench.force.x
             if not math.isfinite(f):
                 self.warn(f"nan_cmd:{topic}", "non-finite force command ignored")
@@ -166,7 +179,7 @@ class SimNode(LcNode):
             pending = [t for t in pending if self.answers[t]["stamp"] != t_ns]
         for t in pending:
             self.answers[t]["late"] += 1
-        self.force_n = sum(a["force"] for a in self.answers.values())
+        self.force_n = sum(a["force"] for t, a in self.answers.items() if t != ADVICE)
 
     def stats_extra(self) -> dict:
         w = self.world

@@ -1,0 +1,19 @@
+# lc_maneuver: lane-change decision (thesis ch. 3). Units and ranges:
+# src/lc_maneuver/lc_maneuver/fsm.py (ManeuverParams) and node.py. Bringup sets
+# maneuver.lane_width_m, lanes, ego_length_m and ego_width_m from the scenario.
+lc_maneuver:
+  ros__parameters:
+    input_sync: exact
+    advise_after_s: 0.3          # [s] hysteresis: advise after the change held this long
+    withdraw_after_s: 0.3        # [s] withdraw after no change held this long
+    maneuver:
+      ttc_min_s: 1.0             # section 3.2
+      tiv_min_s: 0.5             # section 3.2
+      v_t_mps: 3.0               # v_T of E3 [m/s]
+      d_max_time_s: 3.0          # E15: e_i < T v_E
+      margin_m: 2.0              # margin on the end-gap window of d [m]
+      a_lat_max_mps2: 1.962      # A_max of T* (eq. 4.1.34), 0.2 g
+      a_acc_mps2: 2.94           # plan check, 0.3 g
+      a_dec_mps2: -2.94
+      allow_right: true
+      check_plan: true

@@ -1,0 +1,315 @@
+"""Lane-change maneuver decision of thesis chapter 3: events E1-E15, states S1-S8.
+
+Inputs (Table 3.4, 3.5): vehicle a (slower, ahead in the ego lane, gap e_i), the set
+speed v_des, the ego's speed v_E, and per adjacent lane the nearest vehicle ahead and
+behind (candidates for vehicle b).  Output (Table 3.3): the state, v_Ef, d and T,
+and the TTC/TIV figures the driver can act on.
+
+The decision for one side, with b the nearer candidate ("primary"):
+
+1. E15 (e_i < d_max, a slower than v_des) gates the module; otherwise S8_CRUISE.
+2. Speed class of b (section 3.3.2-3.3.3), total over all orderings:
+   v_b <= v_a: "slow" (E9/E10) | v_a < v_b <= max(v_E, v_a): "between" (E11-E13) |
+   max(v_E, v_a) < v_b <= v_des: "faster" (E5-E8) | v_b > v_des: "fastest" (E1-E4).
+3. Position: ahead (x_b > x_E + (l_E + l_b)/2), alongside, behind.
+4. The event of that class and position, with the start indicators TTC > 1 s and
+   TIV > 0.5 s required for every change (D23), gives the state and v_Ef (Table 3.1).
+5. T = T*(v_Ef) from lc_planner (section 4.1.2).  d starts from its nominal value and
+   is clamped into the window where the end gaps to every candidate keep TTC and TIV
+   (the inequalities 3.3.3, 3.3.6-3.3.8, generalised to both neighbours, with a margin).
+6. The planner must find an admissible a6 for the primary b (section 4.2); if not, WAIT.
+
+No state is reached twice for one input, every input reaches one (tests: totality).
+"""
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field, replace
+
+from lc_common.params import param
+from lc_planner import optimal
+from lc_planner.obstacle import Obstacle, PlannerError, Request, plan
+
+from .indicators import tiv_s, ttc_s
+
+
+class State(enum.Enum):
+    S1_NORMAL_LC = "S1_NORMAL_LC"
+    S2_WAIT = "S2_WAIT"
+    S3_ACCEL_LEAD_B = "S3_ACCEL_LEAD_B"
+    S4_ACCEL_FOLLOW_B = "S4_ACCEL_FOLLOW_B"
+    S5_ACCEL_LEAD_B_VDES = "S5_ACCEL_LEAD_B_VDES"
+    S6_DECEL_FOLLOW_B = "S6_DECEL_FOLLOW_B"
+    S7_ACCEL_LEAD_B_DSTAR = "S7_ACCEL_LEAD_B_DSTAR"
+    S8_CRUISE = "S8_CRUISE"
+
+
+CHANGE_STATES = {State.S1_NORMAL_LC, State.S3_ACCEL_LEAD_B, State.S4_ACCEL_FOLLOW_B, State.S5_ACCEL_LEAD_B_VDES,
+                 State.S6_DECEL_FOLLOW_B, State.S7_ACCEL_LEAD_B_DSTAR}
+
+
+@dataclass(frozen=True)
+class ManeuverParams:
+    ttc_min_s: float = param(1.0, "s", 0.1, 10.0, "TTC threshold of section 3.2")
+    tiv_min_s: float = param(0.5, "s", 0.1, 5.0, "TIV threshold of section 3.2")
+    v_t_mps: float = param(3.0, "m/s", 0.0, 20.0, "v_T of E3: how far above v_des the ego may go to lead b")
+    d_max_time_s: float = param(3.0, "s", 0.5, 10.0, "d_max = T v_E of E15 (the ACC's T)")
+    margin_m: float = param(2.0, "m", 0.0, 50.0, "margin on the d window of the end-gap inequalities")
+    a_lat_max_mps2: float = param(1.962, "m/s^2", 0.2, 10.0, "A_max of the optimal T* (eq. 4.1.34), 0.2 g")
+    a_acc_mps2: float = param(2.94, "m/s^2", 0.1, 10.0, "longitudinal acceleration bound of the plan check")
+    a_dec_mps2: float = param(-2.94, "m/s^2", -10.0, -0.1, "longitudinal deceleration bound of the plan check")
+    lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane width")
+    lanes: int = param(2, "", 1, 6, "number of lanes")
+    ego_length_m: float = param(4.8, "m", 2.0, 25.0, "ego length")
+    ego_width_m: float = param(1.8, "m", 1.0, 3.5, "ego width")
+    allow_right: bool = param(True, doc="consider changes to the right (passing on the left is preferred)")
+    check_plan: bool = param(True, doc="a change is advised only if lc_planner finds an admissible a6")
+
+
+@dataclass(frozen=True)
+class Car:
+    x_m: float          # centre, map frame
+    v_mps: float
+    length_m: float = 4.8
+    width_m: float = 1.8
+    y_m: float = 0.0
+    id: int = -1
+
+
+@dataclass(frozen=True)
+class Situation:
+    x_m: float
+    y_m: float
+    v_mps: float
+    v_des_mps: float
+    a: Car | None
+    # per side (+1 left, -1 right): (nearest ahead, nearest behind) in that lane
+    left: tuple = (None, None)
+    right: tuple = (None, None)
+
+
+@dataclass(frozen=True)
+class Decision:
+    state: State
+    event: str
+    side: int = 0
+    v_ef: float | None = None
+    d: float | None = None
+    T: float | None = None
+    b: Car | None = None
+    reason: str = ""
+    ttc_front: float = math.inf
+    ttc_rear: float = math.inf
+    tiv_front: float = math.inf
+    tiv_rear: float = math.inf
+    wait_s: float | None = None
+    end: dict = field(default_factory=dict)
+
+    @property
+    def advised(self) -> bool:
+        return self.state in CHANGE_STATES
+
+
+def speed_class(v_e: float, v_a: float, v_b: float, v_des: float) -> str:
+    """The four velocity cases of section 3.3.2-3.3.3, made total (boundaries included once)."""
+    if v_b <= v_a:
+        return "slow"          # E9, E10
+    if v_b <= max(v_e, v_a):
+        return "between"       # E11-E13
+    if v_b <= v_des:
+        return "faster"        # E5-E8
+    return "fastest"           # E1-E4
+
+
+def position(x_e: float, l_e: float, b: Car) -> tuple[str, float]:
+    """("ahead" | "alongside" | "behind", bumper gap >= 0)."""
+    rel, half = b.x_m - x_e, 0.5 * (l_e + b.length_m)
+    if rel > half:
+        return "ahead", rel - half
+    if rel < -half:
+        return "behind", -rel - half
+    return "alongside", 0.0
+
+
+# event of (class, position) when the start indicators hold, and its state; "wait" events otherwise
+EVENT_TABLE = {
+    ("fastest", "ahead"): ("E1", State.S1_NORMAL_LC), ("fastest", "alongside"): ("E2", State.S2_WAIT),
+    ("fastest", "behind"): ("E3", State.S3_ACCEL_LEAD_B),
+    ("faster", "ahead"): ("E5", State.S4_ACCEL_FOLLOW_B), ("faster", "alongside"): ("E6", State.S2_WAIT),
+    ("faster", "behind"): ("E7", State.S5_ACCEL_LEAD_B_VDES),
+    ("slow", "ahead"): ("E9", State.S2_WAIT), ("slow", "alongside"): ("E9", State.S2_WAIT),
+    ("slow", "behind"): ("E10", State.S1_NORMAL_LC),
+    ("between", "ahead"): ("E11", State.S6_DECEL_FOLLOW_B), ("between", "alongside"): ("E12", State.S2_WAIT),
+    ("between", "behind"): ("E13", State.S7_ACCEL_LEAD_B_DSTAR),
+}
+OTHERWISE = {"fastest": "E4", "faster": "E8", "slow": "E9", "between": "E12"}
+T_STRETCH = (1.0, 1.3, 1.6, 2.0)  # lane-change durations tried, in units of T*
+
+
+class ManeuverCore:
+    def __init__(self, p: ManeuverParams):
+        self.p = p
+
+    # -- one side ----------------------------------------------------------------------
+    def _start_ok(self, s: Situation, b: Car) -> tuple[bool, dict]:
+        pos, gap = position(s.x_m, self.p.ego_length_m, b)
+        if pos == "alongside":
+            return False, {"ttc": 0.0, "tiv": 0.0, "pos": pos}
+        if pos == "ahead":
+            ttc, tiv = ttc_s(gap, s.v_mps, b.v_mps), tiv_s(gap, s.v_mps)
+        else:
+            ttc, tiv = ttc_s(gap, b.v_mps, s.v_mps), tiv_s(gap, b.v_mps)
+        return ttc > self.p.ttc_min_s and tiv > self.p.tiv_min_s, {"ttc": ttc, "tiv": tiv, "pos": pos, "gap": gap}
+
+    def _window(self, s: Situation, cands: list[Car], v_ef: float, T: float) -> tuple[float, float]:
+        """d keeping TTC > ttc_min and TIV > tiv_min at the end to every candidate (eq. 3.3.3-3.3.8)."""
+        p, lo, hi = self.p, -math.inf, math.inf
+        for b in cands:
+            pos, gap = position(s.x_m, p.ego_length_m, b)
+            if pos == "behind":   # end gap = d + d_i - v_b T   (eq. 3.3.2)
+                need = max(p.tiv_min_s * b.v_mps, p.ttc_min_s * max(b.v_mps - v_ef, 0.0))
+                lo = max(lo, b.v_mps * T - gap + need + p.margin_m)
+            else:                 # end gap = d_i + v_b T - d   (eq. 3.3.5)
+                need = max(p.tiv_min_s * v_ef, p.ttc_min_s * max(v_ef - b.v_mps, 0.0))
+                hi = min(hi, gap + b.v_mps * T - need - p.margin_m)
+        return lo, hi
+
+    def _wait_s(self, s: Situation, b: Car, pos: str) -> float | None:
+        """Rough time until the change opens, at constant speeds."""
+        p = self.p
+        half = 0.5 * (p.ego_length_m + b.length_m)
+        rel = b.x_m - s.x_m
+        if b.v_mps > s.v_mps + 0.1:      # b passes us: wait until it is ahead with a safe TIV
+            return max(0.0, (half + p.tiv_min_s * s.v_mps - rel) / (b.v_mps - s.v_mps))
+        if b.v_mps < s.v_mps - 0.1:      # we pass b: wait until it is behind with a safe TIV
+            return max(0.0, (rel + half + p.tiv_min_s * b.v_mps) / (s.v_mps - b.v_mps))
+        return None
+
+    def decide_side(self, s: Situation, side: int) -> Decision | None:
+        p = self.p
+        lane = int(min(max(math.floor(s.y_m / p.lane_width_m), 0), p.lanes - 1))
+        if not 0 <= lane + side < p.lanes or (side < 0 and not p.allow_right):
+            return None
+        ahead, behind = s.left if side > 0 else s.right
+        cands = [c for c in (ahead, behind) if c is not None]
+        # without vehicle a (a side checked because the driver signals) nothing is slower than b
+        v_e, v_a, v_des = s.v_mps, (s.a.v_mps if s.a is not None else 0.0), s.v_des_mps
+        if not cands:
+            event, state, primary = "free", State.S1_NORMAL_LC, None
+        else:
+            primary = min(cands, key=lambda c: position(s.x_m, p.ego_length_m, c)[1])
+            cls = speed_class(v_e, v_a, primary.v_mps, v_des)
+            pos, _ = position(s.x_m, p.ego_length_m, primary)
+            event, state = EVENT_TABLE[(cls, pos)]
+            # E3 also bounds how far above the set speed leading b takes the ego (D24)
+            if event == "E3" and primary.v_mps - v_des >= p.v_t_mps:
+                event, state = "E4", State.S2_WAIT
+            if state is not State.S2_WAIT:
+                for c in cands:
+                    ok, _ = self._start_ok(s, c)
+                    if not ok:
+                        event, state = OTHERWISE[cls], State.S2_WAIT
+                        break
+        ind = self._indicators(s, ahead, behind)
+        if state is State.S2_WAIT:
+            pos = position(s.x_m, p.ego_length_m, primary)[0]
+            return Decision(State.S2_WAIT, event, side, b=primary, reason=f"{event}: vehicle b {pos}",
+                            wait_s=self._wait_s(s, primary, pos), **ind)
+        v_ef = {State.S1_NORMAL_LC: v_e, State.S3_ACCEL_LEAD_B: primary.v_mps if primary else v_e,
+                State.S4_ACCEL_FOLLOW_B: primary.v_mps if primary else v_e, State.S5_ACCEL_LEAD_B_VDES: v_des,
+                State.S6_DECEL_FOLLOW_B: primary.v_mps if primary else v_e,
+                State.S7_ACCEL_LEAD_B_DSTAR: v_des}[state]
+        v_ef = max(v_ef, 0.5)
+        # T*(v_Ef) first (section 3.3: "calculate T using the approximated optimized
+        # solution"), then longer changes if the window or the plan fails (D26)
+        T0, d_star = optimal.optimal(max(v_ef, 1.0), p.lane_width_m, p.a_lat_max_mps2)
+        if state in (State.S1_NORMAL_LC, State.S7_ACCEL_LEAD_B_DSTAR):
+            T0, d_star = optimal.optimal(max(v_e, 1.0), p.lane_width_m, p.a_lat_max_mps2)
+        why = ""
+        for stretch in T_STRETCH:
+            T = T0 * stretch
+            if state is State.S1_NORMAL_LC:
+                nominal = d_star + v_e * (T - T0)
+            elif state is State.S7_ACCEL_LEAD_B_DSTAR:
+                nominal = max(d_star + v_e * (T - T0), 0.5 * (v_e + v_ef) * T)
+            else:
+                nominal = 0.5 * (v_e + v_ef) * T
+            lo, hi = self._window(s, cands, v_ef, T)
+            if lo > hi:
+                why = f"gap too short (d must be in [{lo:.1f}, {hi:.1f}] m)"
+                continue
+            dec = Decision(state, event, side, v_ef, min(max(nominal, lo), hi), T, primary, **ind)
+            why = self._plan_check(s, dec, side) if p.check_plan else ""
+            if not why:
+                return replace(dec, end=self.end_indicators(s, dec, cands))
+        return Decision(State.S2_WAIT, event, side, b=primary, reason=f"{event}: {why}", **ind)
+
+    def _plan_check(self, s: Situation, dec: Decision, side: int) -> str:
+        p = self.p
+        lane = int(min(max(math.floor(s.y_m / p.lane_width_m), 0), p.lanes - 1))
+        req = Request(s.v_mps, dec.v_ef, dec.T, dec.d, side * p.lane_width_m, y0_m=(lane + 0.5) * p.lane_width_m,
+                      length_m=p.ego_length_m, width_m=p.ego_width_m, a_acc_mps2=p.a_acc_mps2,
+                      a_dec_mps2=p.a_dec_mps2, n_samples=101)
+        obs = None
+        if dec.b is not None:
+            b = dec.b
+            obs = Obstacle(b.x_m - s.x_m, b.v_mps, (lane + side + 0.5) * p.lane_width_m, 0.0, b.length_m, b.width_m)
+        try:
+            pl = plan(req, obs)
+        except PlannerError as exc:
+            return f"no plan: {exc}"
+        return "" if pl.a6 is not None else f"no plan: {pl.reason}"
+
+    def _indicators(self, s: Situation, ahead: Car | None, behind: Car | None) -> dict:
+        out = {}
+        if ahead is not None:
+            _, gap = position(s.x_m, self.p.ego_length_m, ahead)
+            out["ttc_front"], out["tiv_front"] = ttc_s(gap, s.v_mps, ahead.v_mps), tiv_s(gap, s.v_mps)
+        if behind is not None:
+            _, gap = position(s.x_m, self.p.ego_length_m, behind)
+            out["ttc_rear"], out["tiv_rear"] = ttc_s(gap, behind.v_mps, s.v_mps), tiv_s(gap, behind.v_mps)
+        return out
+
+    def end_indicators(self, s: Situation, dec: Decision, cands: list[Car]) -> dict:
+        """TTC/TIV at the end of the change, at constant speeds, for each candidate."""
+        out = {}
+        for c in cands:
+            pos, gap = position(s.x_m, self.p.ego_length_m, c)
+            if pos == "behind":
+                g = dec.d + gap - c.v_mps * dec.T
+                out["rear"] = (g, ttc_s(g, c.v_mps, dec.v_ef), tiv_s(g, c.v_mps))
+            else:
+                g = gap + c.v_mps * dec.T - dec.d
+                out["front"] = (g, ttc_s(g, dec.v_ef, c.v_mps), tiv_s(g, dec.v_ef))
+        return out
+
+    # -- the whole machine ------------------------------------------------------------------
+    def decide(self, s: Situation) -> Decision:
+        """Exactly one state for any situation (global exit first: E15 / no need -> S8)."""
+        p = self.p
+        bad = [v for v in (s.x_m, s.y_m, s.v_mps, s.v_des_mps) if not math.isfinite(v)]
+        if bad or s.v_mps < 0 or s.v_des_mps < 0:
+            return Decision(State.S2_WAIT, "bad_input", reason="ego state not finite or negative")
+        a = s.a
+        if a is None:
+            return Decision(State.S8_CRUISE, "no_a", reason="no preceding vehicle a")
+        if not (math.isfinite(a.x_m) and math.isfinite(a.v_mps)) or a.v_mps < 0:
+            return Decision(State.S2_WAIT, "bad_input", reason="vehicle a not finite or negative")
+        e_i = a.x_m - 0.5 * a.length_m - (s.x_m + 0.5 * p.ego_length_m)
+        if not e_i < p.d_max_time_s * max(s.v_mps, 1.0):
+            return Decision(State.S8_CRUISE, "not_E15", reason="vehicle a beyond d_max")
+        if a.v_mps >= s.v_des_mps:
+            return Decision(State.S8_CRUISE, "a_not_slower", reason="vehicle a is not slower than v_des")
+        for side in (s.left, s.right):
+            for c in side:
+                if c is not None and (not (math.isfinite(c.x_m) and math.isfinite(c.v_mps)) or c.v_mps < 0):
+                    return Decision(State.S2_WAIT, "bad_input", reason="vehicle b not finite or negative")
+        options = [d for d in (self.decide_side(s, 1), self.decide_side(s, -1)) if d is not None]
+        if not options:
+            return Decision(State.S2_WAIT, "no_lane", reason="no adjacent lane")
+        # pass on the left when it is open; the right only when the left is not (D25)
+        for d in options:
+            if d.advised:
+                return d
+        return options[0]
