@@ -4,6 +4,7 @@
 lc_acc:
   ros__parameters:
     objects_topic: /perception/objects  # tracked objects from lc_perception (vehicle a from its roles)
+    use_maneuver: true                  # synchronise on /maneuver/advice (v_Ef of an advised change)
     acc:
       time_gap_s: 1.5              # h of eq. 2.2.4 [s], one of the options below
       time_gap_options_s: [1.0, 1.5, 2.2]
@@ -21,3 +22,4 @@ lc_acc:
       emergency_a_min_mps2: -8.0
       lc_lateral_tol_m: 0.3        # E14 tolerance [m]
       mpc_timeout_periods: 2
+      lc_time_gap_s: 0.8           # time gap of the fallback during a lane change [s]

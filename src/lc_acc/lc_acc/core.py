@@ -40,6 +40,8 @@ class AccParams:
     emergency_a_min_mps2: float = param(-8.0, "m/s^2", -12.0, -0.1, "deceleration bound in emergency mode")
     lc_lateral_tol_m: float = param(0.3, "m", 0.01, 2.0, "E14: |y - y_target| below this ends the lane change")
     mpc_timeout_periods: int = param(2, "", 1, 100, "MPC command older than this many periods is stale")
+    lc_time_gap_s: float = param(0.8, "s", 0.5, 2.2,
+                                 "time gap the fallback keeps to the leads during a lane change (ISO 15622 minimum)")
     lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane width: lane k centred at (k + 0.5) w")
     lanes: int = param(2, "", 1, 6, "number of lanes (0 = rightmost)")
     ego_length_m: float = param(4.8, "m", 2.0, 25.0, "ego length, for bumper gaps")
@@ -99,6 +101,7 @@ class AccInput:
     gap_button: bool = False
     mpc_force_n: float | None = None
     mpc_age_s: float = math.inf
+    lc_speed_mps: float | None = None   # the maneuver's v_Ef while a change is advised
 
 
 @dataclass
@@ -171,7 +174,11 @@ class AccCore:
         ttc = ttc_s(lead.gap_m, v, lead.v_mps) if lead else math.inf
         emergency = ttc < p.emergency_ttc_s
         lo = p.emergency_a_min_mps2 if emergency else p.a_min_mps2
-        a_cruise = self.pi.update(inp.set_speed_mps, v, self.dt, self.a_prev, lo, p.a_max_mps2)
+        v_ref = inp.set_speed_mps
+        if state is AccState.LANE_CHANGE and inp.lc_speed_mps is not None:
+            # the change was planned to end at v_Ef (Table 3.3); E3 lets it exceed v_des by up to v_T (D28)
+            v_ref = max(v_ref, inp.lc_speed_mps)
+        a_cruise = self.pi.update(v_ref, v, self.dt, self.a_prev, lo, p.a_max_mps2)
         a, source = a_cruise, "cruise"
         if state is AccState.APPROACH and lead:
             a, source = min(a_cruise, approach_accel(lead.gap_m, v, lead.v_mps, self.h, p.approach_omega)), "approach"
@@ -188,7 +195,9 @@ class AccCore:
                 if have_objects and self.target_lane is not None and self.target_lane != lane:
                     leads.append(select_lead(objs, inp.x_m, p.ego_length_m, self.target_lane, p.lane_width_m))
                 for ld in filter(None, leads):
-                    a = min(a, ctg_accel(ld.gap_m, v, ld.v_mps, self.h, p.ctg_lambda))
+                    # the short time gap lets the ego reach the planned v_Ef (e.g. to lead a faster b,
+                    # E3) while never closing on a lead below 0.8 s; the driver's h returns after E14 (D28)
+                    a = min(a, ctg_accel(ld.gap_m, v, ld.v_mps, min(self.h, p.lc_time_gap_s), p.ctg_lambda))
                     emergency = emergency or ttc_s(ld.gap_m, v, ld.v_mps) < p.emergency_ttc_s
                 warnings.append("no fresh /mpc/cmd in LANE_CHANGE: own following/cruise law in charge")
         if not have_objects:

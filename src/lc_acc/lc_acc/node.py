@@ -11,6 +11,7 @@ import math
 import sys
 from dataclasses import dataclass
 
+from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Joy, PointCloud2
@@ -33,6 +34,8 @@ class AccNodeParams:
                             doc="exact: step when odom, objects and driver of one stamp are in (lock-step); "
                                 "latest: step on each object list with the newest odom and driver input")
     stale_s: float = param(0.2, "s", 0.01, 5.0, "inputs older than this (against the node clock) are refused")
+    use_maneuver: bool = param(False, doc="also synchronise on /maneuver/advice: in LANE_CHANGE without a fresh "
+                                          "MPC command, cruise towards the maneuver's v_Ef when it is above v_des")
 
 
 class AccNode(LcNode):
@@ -41,7 +44,10 @@ class AccNode(LcNode):
         self.acc_params = self.load_params(AccParams, "acc.")
         self.vehicle = self.load_params(VehicleParams, "vehicle.")
         self.core = AccCore(self.acc_params, self.vehicle, self.params.period_s)
-        self.sync = InputSync(("odom", "objects", "driver"), "objects", self.params.input_sync, self.params.stale_s)
+        keys = ("odom", "objects", "driver") + (("advice",) if self.params.use_maneuver else ())
+        self.sync = InputSync(keys, "objects", self.params.input_sync, self.params.stale_s)
+        if self.params.use_maneuver:
+            self.subscription(DiagnosticStatus, "/maneuver/advice", self.on_advice)
         self.pub_cmd = self.publisher(WrenchStamped, "/control/cmd")
         self.pub_state = self.publisher(String, "/acc/state")
         self.subscription(Odometry, "/vehicle/odom", self.on_odom)
@@ -95,6 +101,19 @@ class AccNode(LcNode):
         self._add("driver", msg.header.stamp, (float(msg.axes[1]), bool(msg.buttons[0]), bool(msg.buttons[1]),
                                                len(msg.buttons) > 2 and bool(msg.buttons[2])))
 
+    def on_advice(self, msg: DiagnosticStatus) -> None:
+        v = {kv.key: kv.value for kv in msg.values}
+        try:
+            stamp = int(v["stamp_ns"])
+            v_ef = float(v.get("v_ef", "inf"))
+        except (KeyError, ValueError):
+            self.warn("bad_advice", "maneuver advice without stamp_ns or v_ef")
+            return
+        hdr = Header()
+        hdr.stamp.sec, hdr.stamp.nanosec = divmod(stamp, 1_000_000_000)
+        advised = msg.level == DiagnosticStatus.OK and math.isfinite(v_ef)
+        self._add("advice", hdr.stamp, v_ef if advised else None)
+
     def on_mpc(self, msg: WrenchStamped) -> None:
         if math.isfinite(msg.wrench.force.x):
             self.mpc = (stamp_ns(msg.header.stamp), msg.wrench.force.x)
@@ -110,7 +129,8 @@ class AccNode(LcNode):
         else:
             mpc_force, mpc_age = (None, math.inf) if self.mpc is None else (self.mpc[1], (t_ns - self.mpc[0]) * 1e-9)
             out = self.core.update(AccInput(t_ns * 1e-9, odom[0], odom[1], odom[2], driver[0], inputs["objects"],
-                                            driver[1], driver[2], driver[3], mpc_force, mpc_age))
+                                            driver[1], driver[2], driver[3], mpc_force, mpc_age,
+                                            inputs.get("advice")))
             if out.event:
                 self.get_logger().info(f"t={t_ns * 1e-9:.2f}s {out.event} -> {out.state.value}")
                 self.transitions.append({"t_s": t_ns * 1e-9, "event": out.event, "state": out.state.value})

@@ -11,20 +11,23 @@ from lc_common.rosnode import stamp_ns
 
 from .bag import read_bag
 
-SERIES_TOPICS = {"/sim/ground_truth", "/acc/state", "/control/cmd", "/driver/input", "/perception/objects"}
+SERIES_TOPICS = {"/sim/ground_truth", "/acc/state", "/control/cmd", "/driver/input", "/perception/objects",
+                 "/maneuver/state"}
 PERCEPTION_SERIES = (("id", UINT32), ("x", FLOAT64), ("vx", FLOAT64), ("role", UINT8))
 ROLE_A = 1
 
 
 def load_series(bag_dir: Path) -> dict:
     """Ego and traffic states per tick, ACC states, commands and driver inputs from a bag."""
-    truth_t, rows, states, cmds, driver, track_a = [], [], [], [], [], {}
+    truth_t, rows, states, cmds, driver, track_a, mstates = [], [], [], [], [], {}, []
     for topic, t_log, msg in read_bag(str(bag_dir), SERIES_TOPICS):
         if topic == "/sim/ground_truth":
             truth_t.append(stamp_ns(msg.header.stamp) * 1e-9)
             rows.append(decode(msg, TRUTH_FIELDS))
         elif topic == "/acc/state":
             states.append((t_log * 1e-9, msg.data))
+        elif topic == "/maneuver/state":
+            mstates.append((t_log * 1e-9, msg.data))
         elif topic == "/control/cmd":
             cmds.append((stamp_ns(msg.header.stamp) * 1e-9, msg.wrench.force.x))
         elif topic == "/perception/objects":
@@ -64,7 +67,7 @@ def load_series(bag_dir: Path) -> dict:
     return {"t": t, "ego": ego, "others": others, "gap": gap, "v_lead": v_lead, "lead_id": lead_id,
             "track_a": ta,
             # stable sorts on time only: messages of one tick keep their recorded order
-            "states": sorted(states, key=lambda x: x[0]), "cmds": sorted(cmds, key=lambda x: x[0]),
+            "states": sorted(states, key=lambda x: x[0]), "maneuver": sorted(mstates, key=lambda x: x[0]), "cmds": sorted(cmds, key=lambda x: x[0]),
             "driver": sorted(driver, key=lambda x: x[0])}
 
 
@@ -110,7 +113,9 @@ def metrics(s: dict) -> dict:
             "min_accel_mps2": float(ax.min()), "max_jerk_mps3": float(np.nanmax(np.abs(jerk))),
             "min_gap_m": _min(s["gap"]), "min_ttc_s": _min(ttc), "min_time_gap_s": _min(tgap),
             "final_lane": int(ego["lane"][-1]), "final_speed_mps": float(ego["vx"][-1]),
-            "acc_states": collapse([st for _, st in s["states"]])}
+            "acc_states": collapse([st for _, st in s["states"]]),
+            "maneuver_states": collapse([st for _, st in s["maneuver"]]),
+            "first_maneuver_state": next((st for _, st in s["maneuver"] if st != "S8_CRUISE"), None)}
 
 
 def check_expectations(expect: dict, m: dict, collision) -> dict:
@@ -128,6 +133,12 @@ def check_expectations(expect: dict, m: dict, collision) -> dict:
         elif key in ("min_accel_mps2", "min_gap_m"):
             got = m.get(key)
             ok = got is not None and got >= want
+        elif key == "first_maneuver_state":
+            got = m.get(key)
+            ok = got == want
+        elif key == "maneuver_states_include":
+            got = m.get("maneuver_states")
+            ok = got is not None and all(w in got for w in want)
         elif key == "final_lane":
             got = m.get(key)
             ok = got == want

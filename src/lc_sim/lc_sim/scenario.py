@@ -55,6 +55,9 @@ SCHEMA: dict[str, Any] = {
         "max_speed_mps": (float, False, 0.0, 100.0), "max_accel_mps2": (float, False, 0.0, 20.0),
         "min_accel_mps2": (float, False, -20.0, 0.0), "max_jerk_mps3": (float, False, 0.0, 100.0),
         "final_lane": (int, False, 0, 5), "min_gap_m": (float, False, 0.0, 1000.0),
+        "first_maneuver_state": ("choice:S1_NORMAL_LC|S2_WAIT|S3_ACCEL_LEAD_B|S4_ACCEL_FOLLOW_B|"
+                                 "S5_ACCEL_LEAD_B_VDES|S6_DECEL_FOLLOW_B|S7_ACCEL_LEAD_B_DSTAR|S8_CRUISE", False),
+        "maneuver_states_include": ("strlist", False),
     }, False),
 }
 

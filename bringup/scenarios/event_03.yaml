@@ -1,0 +1,18 @@
+name: event_03
+description: >
+  Thesis section 3.3, event E3: vehicle b behind, faster than the set speed but within v_T, far enough for TTC and TIV: accelerate and lead b. The ego (lane 0) closes on vehicle a
+  (18 m/s, 65 m ahead); vehicle b drives in the left lane. The driver changes lane
+  on the system's advice. Traffic does not react: b, faster than the set speed, would
+  catch up once the ego cruises at v_des again after the change, so the run ends at 8 s.
+duration_s: 8.0
+dt_s: 0.01
+seed: 3
+road: {lanes: 2, lane_width_m: 3.7}
+ego: {lane: 0, x_m: 0.0, v_mps: 23.0, set_speed_mps: 25.0}
+vehicles:
+  - {lane: 0, x_m: 65.0, v_mps: 18.0}       # vehicle a
+  - {lane: 1, x_m: -25.0, v_mps: 26.5}       # vehicle b
+driver: {lane_change: on_advice, reaction_s: 0.5, signal_s: 0.5, duration_s: 4.0}
+expect:
+  no_collision: true
+  first_maneuver_state: S3_ACCEL_LEAD_B
