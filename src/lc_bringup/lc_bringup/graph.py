@@ -38,6 +38,11 @@ MANEUVER = NodeSpec("lc_maneuver", "lc_maneuver.node", False, ("/maneuver/state"
 PLANNER = NodeSpec("lc_planner", "lc_planner.node", False, ("/planner/trajectory", "/planner/path"))
 RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", False, ("/recorder/progress",))
 
+#: lc_mpc is not in the default graph yet: it is not in the lock-step chain, and behind a
+#: planner that publishes 200-point trajectories every tick it lags more than the two
+#: ticks the arbiter accepts (issue 7's note); start it with `--with-mpc` to try it.
+MPC = NodeSpec("lc_mpc", "lc_mpc.node", True, ("/mpc/cmd", "/mpc/prediction"))
+
 #: in start order: upstream first
 CONTROLLERS = (PERCEPTION, ACC, MANEUVER, PLANNER)
 

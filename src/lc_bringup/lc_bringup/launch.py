@@ -145,6 +145,7 @@ def node_overrides(sc, tick_s: float) -> dict:
     return {
         graph.MANEUVER: {f"maneuver.{k}": v for k, v in (road | ego).items()},
         graph.PLANNER: {"lane_width_m": sc.lane_width_m, **ego},
+        graph.MPC: {"mpc.dt_s": tick_s, "lane_width_m": sc.lane_width_m},
         graph.PERCEPTION: {f"tracker.{k}": v for k, v in road.items()},
         graph.ACC: {"period_s": tick_s, "acc.ego_length_m": sc.ego.length_m,
                     **{f"acc.{k}": v for k, v in road.items()},
@@ -161,6 +162,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--no-record", action="store_true", help="do not record a bag (no report either)")
     ap.add_argument("--seed", type=int, default=-1, help="random seed (default: the scenario's)")
     ap.add_argument("--quiet", action="store_true", help="print only the summary line")
+    ap.add_argument("--with-mpc", action="store_true", help="also start lc_mpc (experimental, see issue 7)")
     return ap.parse_args(argv)
 
 
@@ -182,7 +184,7 @@ def main(argv: list[str] | None = None) -> int:
     env.setdefault("RCUTILS_LOGGING_BUFFERED_STREAM", "1")
     stats = out / "stats"
     tick = float(sim_params.get("tick_s", 0.05))
-    controllers = list(graph.CONTROLLERS)
+    controllers = list(graph.CONTROLLERS) + ([graph.MPC] if args.with_mpc else [])
     expected = [c.name for c in controllers] + ([] if args.no_record else [graph.RECORDER.name])
     g = Graph(out, env)
     t_wall = time.perf_counter()
@@ -192,8 +194,9 @@ def main(argv: list[str] | None = None) -> int:
         if not args.no_record:
             g.start(graph.RECORDER, {"bag_dir": str(out / "bag"), "stats_dir": str(stats),
                                      "topics": ",".join(graph.all_topics([graph.SIM, graph.RECORDER] + controllers))})
-        for spec, over in node_overrides(sc, tick).items():
-            g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **over})
+        overrides = node_overrides(sc, tick)
+        for spec in controllers:
+            g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **overrides.get(spec, {})})
         g.start(graph.SIM, {"scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),
                             "seed": args.seed, "realtime": args.realtime, "expected_nodes": ",".join(expected)})
         if not args.quiet:

@@ -41,6 +41,7 @@ class DriverOutput:
 
 
 LANE_KEEP_OMEGA = 0.8       # rad/s, natural frequency of the lane-keeping loop
+MAX_FRONT_WHEEL_RAD = 0.5   # a driver's hands cannot steer further (about 460 deg at the wheel)
 SETTLED_Y_M = 0.15          # indicator off within this of the target centre ...
 SETTLED_VY_MPS = 0.1        # ... and this lateral speed
 
@@ -83,7 +84,8 @@ class Driver:
         """Front wheel angle giving y'' = ay_ref - w^2 (y - y_ref) - 2 w (y' - vy_ref)."""
         v = max(v, 1.0)
         ay = ay_ref - LANE_KEEP_OMEGA ** 2 * (y - y_ref) - 2 * LANE_KEEP_OMEGA * (v * math.sin(psi) - vy_ref)
-        return ay / (v * yaw_rate_gain(self.p, self.model, v))
+        delta = ay / (v * yaw_rate_gain(self.p, self.model, v))
+        return min(max(delta, -MAX_FRONT_WHEEL_RAD), MAX_FRONT_WHEEL_RAD)
 
     def _reference(self, tau: float) -> tuple[float, float, float]:
         """Minimum-jerk lateral path (position, speed, acceleration) at time tau into the steer."""

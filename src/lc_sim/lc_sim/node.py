@@ -187,7 +187,7 @@ class SimNode(LcNode):
                 "real_time_factor": (w.t / self.wall_total) if self.wall_total > 0 else None,
                 "collision": None if w.collision is None else vars(w.collision),
                 "late_answers": {t: a["late"] for t, a in self.answers.items()},
-                "steps": w.k, "tick_s": self.params.tick_s, "recorder_waits": self.recorder_waits}
+                "steps": w.k, "tick_s": self.params.tick_s, "failure": w.failure, "recorder_waits": self.recorder_waits}
 
 
 def loop(node: SimNode) -> int:
@@ -227,6 +227,9 @@ def loop(node: SimNode) -> int:
     executor.remove_node(node)
     if w.collision is not None:
         print(f"lc_sim: {w.collision}", file=sys.stderr)
+        return 1
+    if w.failure is not None:
+        print(f"lc_sim: {w.failure}", file=sys.stderr)
         return 1
     return 0
 

@@ -73,6 +73,7 @@ class World:
         self.drv = self.driver.update(0.0, self.s[Y], 0.0, self.s[V], 0.0)
         self.rng = np.random.default_rng(seed)
         self.collision: Collision | None = None
+        self.failure: str | None = None
 
     @property
     def t(self) -> float:
@@ -80,7 +81,7 @@ class World:
 
     @property
     def done(self) -> bool:
-        return self.k >= self.n_steps or self.collision is not None
+        return self.k >= self.n_steps or self.collision is not None or self.failure is not None
 
     def ego_lane(self) -> int:
         return int(min(max(math.floor(self.s[Y] / self.sc.lane_width_m), 0), self.sc.lanes - 1))
@@ -96,7 +97,12 @@ class World:
         vy_map = self.ego_velocity_map()[1]
         self.drv: DriverOutput = self.driver.update(self.t, self.s[Y], self.s[PSI], self.s[V], vy_map)
         self.a_ego = longitudinal_accel(self.p, self.s[V], force_n)
-        self.s = rk4_step(self.p, self.model, self.s, force_n, self.drv.front_wheel_rad, self.dt)
+        s = rk4_step(self.p, self.model, self.s, force_n, self.drv.front_wheel_rad, self.dt)
+        if not np.all(np.isfinite(s)):
+            # never integrate on with NaN: end the run and say where (the input is in the bag)
+            self.failure = f"ego state became non-finite at t = {self.t:.2f} s (force {force_n} N)"
+            return
+        self.s = s
         self.k += 1
         self._check_collisions()
 

@@ -1,0 +1,96 @@
+"""lc_mpc core (thesis ch. 5) in closed loop with the plant: constraints, convergence,
+and the behaviour of section 1.2 (faster steering -> accelerate, slower -> decelerate)."""
+import numpy as np
+import pytest
+
+from lc_common.params import build
+from lc_common.vehicle import VehicleParams
+from lc_mpc.core import LongitudinalMpc, MpcParams, PlanClock, Reference, TrajectoryError
+from lc_planner.obstacle import Request, trajectory
+from lc_sim.models import V, X, rk4_step
+
+VEH = VehicleParams()
+P = build(MpcParams, {})
+REQ = Request(25.0, 28.0, 3.576, 101.0, 3.7, y0_m=1.85)       # thesis Table 4.1
+TR = trajectory(REQ, 0.0, np.linspace(0, REQ.T_s, 201))
+REF = Reference.from_arrays(TR.t, TR.x[0], TR.y[0], 28.0)
+
+
+def closed_loop(gain, seconds=None, leads=()):
+    mpc = LongitudinalMpc(P, VEH.mass_kg, VEH.damping_n_s_per_m)
+    mpc.reset(VEH.damping_n_s_per_m * 25.0)
+    clock = PlanClock(REF)
+    s = np.array([0.0, 1.85, 0.0, 25.0, 0.0, 0.0])
+    out = {"t": [], "F": [], "v": [], "err": [], "ok": []}
+    t = 0.0
+    end = seconds if seconds is not None else REQ.T_s / gain + 1.0
+    while t < end - 1e-9:
+        y = np.interp(min(t * gain, REQ.T_s), TR.t, TR.y[0])     # the driver's lateral position
+        tau = clock.tau(t, y)
+        out["err"].append(s[X] - REF.x_at(np.array([tau]))[0])
+        res = mpc.step(np.array([s[X], s[V]]), REF.horizon(tau, P.np_steps, P.dt_s),
+                       [(x0 + v * t, v, 4.8) for x0, v in leads])
+        for _ in range(5):
+            s = rk4_step(VEH, "point_mass", s, res.force_n, 0.0, P.dt_s / 5)
+        out["t"].append(t)
+        out["F"].append(res.force_n)
+        out["v"].append(s[V])
+        out["ok"].append(res.ok)
+        t += P.dt_s
+    return {k: np.array(v) for k, v in out.items()}
+
+
+@pytest.mark.parametrize("gain", [1.0, 1.2, 0.8])
+def test_constraints_hold_on_every_step(gain):
+    r = closed_loop(gain)
+    assert r["ok"].all()
+    assert r["F"].max() <= P.f_max_n and r["F"].min() >= P.f_min_n                 # eq. 5.2.1
+    dF = np.diff(np.concatenate([[VEH.damping_n_s_per_m * 25.0], r["F"]]))
+    assert np.abs(dF).max() <= P.df_max_n + 1e-9
+    assert r["v"].min() >= P.v_min_mps - 1e-6 and r["v"].max() <= P.v_max_mps
+
+
+def test_tracking_error_converges_when_the_driver_steers_as_planned():
+    r = closed_loop(1.0, seconds=REQ.T_s + 2.0)
+    assert np.abs(r["err"]).max() < 0.3
+    assert abs(r["err"][-1]) < 0.05 and r["v"][-1] == pytest.approx(28.0, abs=0.1)
+
+
+def test_faster_steering_accelerates_slower_steering_decelerates():
+    """Section 1.2: the driver ahead of the plan laterally -> speed up, behind -> slow down."""
+    nominal, fast, slow = closed_loop(1.0), closed_loop(1.2), closed_loop(0.8)
+    k = int(1.5 / P.dt_s)                                   # mid-change, same time
+    assert fast["v"][k] > nominal["v"][k] + 0.3
+    assert slow["v"][k] < nominal["v"][k] - 0.3
+    assert fast["F"][:k].mean() > nominal["F"][:k].mean() > slow["F"][:k].mean()
+
+
+def test_soft_gap_to_a_lead_keeps_the_qp_feasible_and_the_ego_back():
+    """A lead 30 m ahead at 24 m/s: the reference would run into it; the slack keeps it solvable."""
+    r = closed_loop(1.0, seconds=4.0, leads=[(30.0, 24.0)])
+    assert r["ok"].all()
+    x = np.cumsum(np.concatenate([[0.0], r["v"][:-1]])) * P.dt_s
+    gap = 30.0 + 24.0 * r["t"] - x - 4.8
+    assert gap.min() > 0.8 * 24.0 * 0.8     # roughly the 0.8 s time gap, softened
+
+
+def test_bad_trajectories_are_refused():
+    t = np.linspace(0, 3, 10)
+    with pytest.raises(TrajectoryError, match="fewer than 2"):
+        Reference.from_arrays([0.0], [0.0], [0.0], 25.0)
+    with pytest.raises(TrajectoryError, match="monotonic"):
+        Reference.from_arrays(t, 25 * t, 1.85 + np.sin(t), 25.0)
+    with pytest.raises(TrajectoryError, match="non-finite"):
+        Reference.from_arrays(t, np.full(10, np.nan), np.linspace(1.85, 5.55, 10), 25.0)
+
+
+def test_failed_solve_falls_back_to_a_bounded_move():
+    mpc = LongitudinalMpc(build(MpcParams, {"time_limit_s": 1e-4, "eps": 1e-8}), VEH.mass_kg,
+                          VEH.damping_n_s_per_m)
+    mpc.reset(500.0)
+    res = mpc.step(np.array([0.0, 25.0]), REF.horizon(0.0, P.np_steps, P.dt_s), [])
+    if not res.ok:
+        assert abs(res.force_n - 500.0) <= P.df_max_n
+    # a NaN reference cannot be solved: the fallback holds within dF and says so
+    bad = mpc.step(np.array([0.0, 25.0]), np.full(P.np_steps, np.nan), [])
+    assert not bad.ok and abs(bad.force_n - mpc.u_prev) < 1e-9 and np.isfinite(bad.force_n)
