@@ -42,11 +42,24 @@ def run(np_steps: int, naive: bool, steps: int = 200) -> np.ndarray:
 
 
 def cvxpy_p99(np_steps: int):
-    try:
-        import cvxpy  # noqa: F401
-    except ImportError:
+    """The same QP in CVXPY, when it is installed (it is not a dependency of this project)."""
+    import importlib.util
+    if importlib.util.find_spec("cvxpy") is None:
         return None
-    return None  # not installed here; the slot stays for machines that have it
+    import cvxpy as cp
+    p = build(MpcParams, {"np_steps": np_steps, "nc_steps": min(10, np_steps)})
+    mpc = LongitudinalMpc(p, VEH.mass_kg, VEH.damping_n_s_per_m)
+    q, lo, hi = mpc.vectors(np.array([0.0, 25.0]), 625.0, REF.horizon(0.0, np_steps, p.dt_s), [])
+    z = cp.Variable(len(q))
+    keep = np.isfinite(hi)
+    prob = cp.Problem(cp.Minimize(0.5 * cp.quad_form(z, cp.psd_wrap(mpc.P.toarray() + np.triu(mpc.P.toarray(), 1).T))
+                                  + q @ z), [mpc.A.toarray()[keep] @ z <= hi[keep], mpc.A.toarray() @ z >= np.where(np.isfinite(lo), lo, -1e12)])
+    times = []
+    for _ in range(20):
+        t0 = time.perf_counter()
+        prob.solve()
+        times.append(time.perf_counter() - t0)
+    return float(np.percentile(np.array(times) * 1e3, 99))
 
 
 if __name__ == "__main__":

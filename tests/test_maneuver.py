@@ -7,7 +7,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from lc_common.params import build
 from lc_maneuver.advice import ERROR, OK, WARN, AdviceFilter
-from lc_maneuver.fsm import CHANGE_STATES, Car, Decision, ManeuverCore, ManeuverParams, Situation, State
+from lc_maneuver.fsm import Car, Decision, ManeuverCore, ManeuverParams, Situation, State
 from lc_maneuver.indicators import tiv_s, ttc_possibility, tiv_possibility, ttc_s
 
 P = build(ManeuverParams, {})

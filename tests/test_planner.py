@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from lc_planner import optimal as opt
-from lc_planner.obstacle import Obstacle, PlannerError, Request, clearance, forbidden_intervals, plan, trajectory
+from lc_planner.obstacle import Obstacle, PlannerError, Request, clearance, plan, trajectory
 from lc_planner.polynomials import k_terms, lateral, sextic_coeffs, polyval_derivs
 from lc_sim.world import rect_corners, rects_overlap
 

@@ -1,6 +1,5 @@
 """Traffic motion: piecewise-linear speed profiles and constant accelerations, exact."""
 import numpy as np
-import pytest
 
 from lc_sim.scenario import VehicleSpec
 from lc_sim.traffic import motion

@@ -17,7 +17,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Joy, PointCloud2
 from std_msgs.msg import Header, String
 
-from lc_common.cloud import SENSING_FIELDS, UINT8, CloudError, decode
+from lc_common.cloud import SENSING_FIELDS, UINT8
 from lc_common.params import param
 from lc_common.rosnode import LcNode, run, stamp_ns
 from lc_common.sync import InputSync
@@ -59,46 +59,28 @@ class AccNode(LcNode):
         self.transitions: list[dict] = []
 
     # -- inputs: validate, then hand to the synchroniser ----------------------------------
-    def _add(self, key: str, stamp, value) -> None:
-        res = self.sync.add(key, stamp_ns(stamp), value, self.get_clock().now().nanoseconds)
-        if res is None:
-            return
-        if res[0] == "refused":
-            self.warn(res[1], res[2])
-            return
-        _, t_ns, inputs = res
-        for k in ("odom", "driver"):
-            if inputs[k] is None and k in inputs:
-                self.warn(f"missing:{k}", f"no valid {k} for the step at {t_ns * 1e-9:.3f} s")
-        self.step(t_ns, inputs)
-
     def on_odom(self, msg: Odometry) -> None:
         vals = (msg.pose.pose.position.x, msg.pose.pose.position.y, msg.twist.twist.linear.x)
         if not all(math.isfinite(v) for v in vals) or vals[2] < -0.5:
             self.warn("bad_odom", f"odometry refused (x, y, v = {vals})")
-            self._add("odom", msg.header.stamp, None)
+            self.feed("odom", stamp_ns(msg.header.stamp), None)
             return
-        self._add("odom", msg.header.stamp, vals)
+        self.feed("odom", stamp_ns(msg.header.stamp), vals)
 
     def on_objects(self, msg: PointCloud2) -> None:
-        try:
-            if msg.header.frame_id != "map":
-                raise CloudError(f"frame '{msg.header.frame_id}', expected 'map'")
-            fields = SENSING_FIELDS + ((("role", UINT8),) if any(f.name == "role" for f in msg.fields) else ())
-            objs = decode(msg, fields)
-            if (objs["length"] <= 0).any() or (objs["vx"] < -0.5).any():
-                raise CloudError("negative length or speed")
-        except CloudError as exc:
-            self.warn("bad_objects", f"object list refused: {exc}")
+        fields = SENSING_FIELDS + ((("role", UINT8),) if any(f.name == "role" for f in msg.fields) else ())
+        objs = self.decode_objects(msg, fields)
+        if objs is not None and ((objs["length"] <= 0).any() or (objs["vx"] < -0.5).any()):
+            self.warn("bad_objects", "object list refused: negative length or speed")
             objs = None
-        self._add("objects", msg.header.stamp, objs)
+        self.feed("objects", stamp_ns(msg.header.stamp), objs)
 
     def on_driver(self, msg: Joy) -> None:
         if len(msg.axes) < 2 or len(msg.buttons) < 2 or not math.isfinite(msg.axes[1]) or msg.axes[1] < 0:
             self.warn("bad_driver_input", f"driver input refused (axes {list(msg.axes)}, buttons {list(msg.buttons)})")
-            self._add("driver", msg.header.stamp, None)
+            self.feed("driver", stamp_ns(msg.header.stamp), None)
             return
-        self._add("driver", msg.header.stamp, (float(msg.axes[1]), bool(msg.buttons[0]), bool(msg.buttons[1]),
+        self.feed("driver", stamp_ns(msg.header.stamp), (float(msg.axes[1]), bool(msg.buttons[0]), bool(msg.buttons[1]),
                                                len(msg.buttons) > 2 and bool(msg.buttons[2])))
 
     def on_advice(self, msg: DiagnosticStatus) -> None:
@@ -109,10 +91,8 @@ class AccNode(LcNode):
         except (KeyError, ValueError):
             self.warn("bad_advice", "maneuver advice without stamp_ns or v_ef")
             return
-        hdr = Header()
-        hdr.stamp.sec, hdr.stamp.nanosec = divmod(stamp, 1_000_000_000)
         advised = msg.level == DiagnosticStatus.OK and math.isfinite(v_ef)
-        self._add("advice", hdr.stamp, v_ef if advised else None)
+        self.feed("advice", stamp, v_ef if advised else None)
 
     def on_mpc(self, msg: WrenchStamped) -> None:
         if math.isfinite(msg.wrench.force.x):
@@ -123,6 +103,9 @@ class AccNode(LcNode):
     # -- one control step -------------------------------------------------------------------
     def step(self, t_ns: int, inputs: dict) -> None:
         self.now_ns = t_ns
+        for k in ("odom", "driver"):
+            if inputs[k] is None:
+                self.warn(f"missing:{k}", f"no valid {k} for the step at {t_ns * 1e-9:.3f} s")
         odom, driver = inputs["odom"], inputs["driver"]
         if odom is None or driver is None:
             force = self.last_force  # hold the last command; the reason is on /diagnostics

@@ -155,6 +155,28 @@ class LcNode(Node):
                 self.warn(f"callback:{topic}", f"{type(exc).__name__}: {exc}", level=2)
         return wrapped
 
+    # -- inputs -----------------------------------------------------------------------
+    def feed(self, key: str, t_ns: int, value) -> None:
+        """Hand one input to ``self.sync`` (an InputSync); run ``self.step`` when a tick is complete."""
+        res = self.sync.add(key, t_ns, value, self.get_clock().now().nanoseconds)
+        if res is None:
+            return
+        if res[0] == "refused":
+            self.warn(res[1], res[2])
+            return
+        self.step(res[1], res[2])
+
+    def decode_objects(self, msg, fields):
+        """The object list of a PointCloud2 in frame map, or None (refused, on /diagnostics)."""
+        from .cloud import CloudError, decode
+        try:
+            if msg.header.frame_id != "map":
+                raise CloudError(f"frame '{msg.header.frame_id}', expected 'map'")
+            return decode(msg, fields)
+        except CloudError as exc:
+            self.warn("bad_objects", f"object list refused: {exc}")
+            return None
+
     # -- diagnostics ------------------------------------------------------------------
     def warn(self, key: str, message: str, level: int = 1, values: dict | None = None) -> None:
         """Count a problem and publish it on /diagnostics (at most once per key per sim second)."""

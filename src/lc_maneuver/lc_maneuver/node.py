@@ -19,7 +19,6 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Joy, PointCloud2
 from std_msgs.msg import String
 
-from lc_common.cloud import CloudError, decode
 from lc_common.params import param
 from lc_common.rosnode import LcNode, run, stamp_ns
 from lc_common.sync import InputSync
@@ -74,30 +73,18 @@ class ManeuverNode(LcNode):
         self.transitions: list[dict] = []
         self.last_state: State | None = None
 
-    def _add(self, key, stamp, value) -> None:
-        res = self.sync.add(key, stamp_ns(stamp), value, self.get_clock().now().nanoseconds)
-        if res is None:
-            return
-        if res[0] == "refused":
-            self.warn(res[1], res[2])
-            return
-        self.step(res[1], res[2])
 
     def on_objects(self, msg: PointCloud2) -> None:
-        try:
-            objs = decode(msg, PERCEPTION_FIELDS)
-        except CloudError as exc:
-            self.warn("bad_objects", f"objects refused: {exc}")
-            objs = None
-        self._add("objects", msg.header.stamp, objs)
+        objs = self.decode_objects(msg, PERCEPTION_FIELDS)
+        self.feed("objects", stamp_ns(msg.header.stamp), objs)
 
     def on_odom(self, msg: Odometry) -> None:
         v = (msg.pose.pose.position.x, msg.pose.pose.position.y, msg.twist.twist.linear.x)
-        self._add("odom", msg.header.stamp, v if all(map(math.isfinite, v)) else None)
+        self.feed("odom", stamp_ns(msg.header.stamp), v if all(map(math.isfinite, v)) else None)
 
     def on_driver(self, msg: Joy) -> None:
         ok = len(msg.axes) >= 2 and len(msg.buttons) >= 2 and math.isfinite(msg.axes[1])
-        self._add("driver", msg.header.stamp, (msg.axes[1], msg.buttons[0], msg.buttons[1]) if ok else None)
+        self.feed("driver", stamp_ns(msg.header.stamp), (msg.axes[1], msg.buttons[0], msg.buttons[1]) if ok else None)
 
     def on_acc(self, msg: String) -> None:
         self.acc_state = msg.data

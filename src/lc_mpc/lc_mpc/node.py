@@ -21,7 +21,6 @@ from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Header, String
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from lc_common.cloud import CloudError, decode
 from lc_common.rosnode import LcNode, run, stamp_ns, to_stamp
 from lc_common.sync import InputSync
 from lc_common.vehicle import VehicleParams
@@ -72,24 +71,12 @@ class MpcNode(LcNode):
 
     def on_odom(self, msg: Odometry) -> None:
         v = (msg.pose.pose.position.x, msg.pose.pose.position.y, msg.twist.twist.linear.x)
-        self._add("odom", msg.header.stamp, v if all(map(math.isfinite, v)) else None)
+        self.feed("odom", stamp_ns(msg.header.stamp), v if all(map(math.isfinite, v)) else None)
 
     def on_objects(self, msg: PointCloud2) -> None:
-        try:
-            objs = decode(msg, PERCEPTION_FIELDS)
-        except CloudError as exc:
-            self.warn("bad_objects", f"objects refused: {exc}")
-            objs = None
-        self._add("objects", msg.header.stamp, objs)
+        objs = self.decode_objects(msg, PERCEPTION_FIELDS)
+        self.feed("objects", stamp_ns(msg.header.stamp), objs)
 
-    def _add(self, key, stamp, value) -> None:
-        res = self.sync.add(key, stamp_ns(stamp), value)
-        if res is None:
-            return
-        if res[0] == "refused":
-            self.warn(res[1], res[2])
-            return
-        self.step(res[1], res[2])
 
     def step(self, t_ns: int, inputs: dict) -> None:
         self.now_ns = t_ns

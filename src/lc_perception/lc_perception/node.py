@@ -18,7 +18,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import PointCloud2, PointField
 from std_msgs.msg import Header
 
-from lc_common.cloud import SENSING_FIELDS, CloudError, decode, dtype_of, encode
+from lc_common.cloud import SENSING_FIELDS, dtype_of, encode
 from lc_common.params import param
 from lc_common.rosnode import LcNode, run, stamp_ns, to_stamp
 from lc_common.sync import InputSync
@@ -46,33 +46,19 @@ class PerceptionNode(LcNode):
         self.subscription(PointCloud2, "/sensing/objects", self.on_objects)
         self.frames = 0
 
-    def _add(self, key: str, stamp, value) -> None:
-        res = self.sync.add(key, stamp_ns(stamp), value, self.get_clock().now().nanoseconds)
-        if res is None:
-            return
-        if res[0] == "refused":
-            self.warn(res[1], res[2])
-            return
-        self.step(res[1], res[2])
-
     def on_odom(self, msg: Odometry) -> None:
         xy = (msg.pose.pose.position.x, msg.pose.pose.position.y)
         if not all(math.isfinite(v) for v in xy):
             self.warn("bad_odom", f"odometry refused (x, y = {xy})")
             xy = None
-        self._add("odom", msg.header.stamp, xy)
+        self.feed("odom", stamp_ns(msg.header.stamp), xy)
 
     def on_objects(self, msg: PointCloud2) -> None:
-        try:
-            if msg.header.frame_id != "map":
-                raise CloudError(f"frame '{msg.header.frame_id}', expected 'map'")
-            det = decode(msg, SENSING_FIELDS)
-            if (det["length"] <= 0).any() or (det["width"] <= 0).any():
-                raise CloudError("non-positive length or width")
-        except CloudError as exc:
-            self.warn("bad_objects", f"detections refused: {exc}")
+        det = self.decode_objects(msg, SENSING_FIELDS)
+        if det is not None and ((det["length"] <= 0).any() or (det["width"] <= 0).any()):
+            self.warn("bad_objects", "detections refused: non-positive length or width")
             det = None
-        self._add("objects", msg.header.stamp, det)
+        self.feed("objects", stamp_ns(msg.header.stamp), det)
 
     def step(self, t_ns: int, inputs: dict) -> None:
         self.now_ns = t_ns

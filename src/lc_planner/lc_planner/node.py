@@ -22,7 +22,6 @@ from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Header
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
-from lc_common.cloud import CloudError, decode
 from lc_common.params import param
 from lc_common.rosnode import LcNode, run, stamp_ns, to_stamp
 from lc_common.sync import InputSync
@@ -60,14 +59,6 @@ class PlannerNode(LcNode):
         self.subscription(PointCloud2, "/perception/objects", self.on_objects)
         self.plans = 0
 
-    def _add(self, key: str, t_ns: int, value) -> None:
-        res = self.sync.add(key, t_ns, value, self.get_clock().now().nanoseconds)
-        if res is None:
-            return
-        if res[0] == "refused":
-            self.warn(res[1], res[2])
-            return
-        self.step(res[1], res[2])
 
     def on_request(self, msg: DiagnosticStatus) -> None:
         v = request_values(msg)
@@ -76,20 +67,16 @@ class PlannerNode(LcNode):
         except (KeyError, ValueError):
             self.warn("bad_request", "request without a valid stamp_ns", level=2)
             return
-        self._add("request", t_ns, v)
+        self.feed("request", t_ns, v)
 
     def on_odom(self, msg: Odometry) -> None:
         p, tw = msg.pose.pose.position, msg.twist.twist.linear
         vals = (p.x, p.y, tw.x)
-        self._add("odom", stamp_ns(msg.header.stamp), vals if all(map(math.isfinite, vals)) else None)
+        self.feed("odom", stamp_ns(msg.header.stamp), vals if all(map(math.isfinite, vals)) else None)
 
     def on_objects(self, msg: PointCloud2) -> None:
-        try:
-            objs = decode(msg, PERCEPTION_FIELDS)
-        except CloudError as exc:
-            self.warn("bad_objects", f"objects refused: {exc}")
-            objs = None
-        self._add("objects", stamp_ns(msg.header.stamp), objs)
+        objs = self.decode_objects(msg, PERCEPTION_FIELDS)
+        self.feed("objects", stamp_ns(msg.header.stamp), objs)
 
     def step(self, t_ns: int, inputs: dict) -> None:
         self.now_ns = t_ns

@@ -17,7 +17,7 @@ from lc_common.cloud import SENSING_FIELDS, TRUTH_FIELDS, dtype_of
 from .driver import Driver, DriverOutput
 from lc_common.vehicle import VehicleParams
 
-from .models import PSI, R, V, VY, X, Y, longitudinal_accel, rk4_step
+from .models import PSI, V, VY, X, Y, longitudinal_accel, rk4_step
 from .scenario import Scenario, SensorSpec
 from .traffic import Traffic
 
