@@ -11,7 +11,6 @@ happens at the edge (``accel_to_force``, eq. 2.1.1 inverted).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from lc_common.vehicle import VehicleParams
@@ -38,12 +37,6 @@ def accel_to_force(p: VehicleParams, a_mps2: float, v_mps: float) -> float:
 
 def force_to_accel(p: VehicleParams, force_n: float, v_mps: float) -> float:
     return (p.transmission_c * force_n - p.damping_n_s_per_m * v_mps) / p.mass_kg
-
-
-def ttc_s(gap_m: float, v_rear_mps: float, v_front_mps: float) -> float:
-    """Time to collision, eq. 3.2.1, on a bumper gap; inf when not closing."""
-    closing = v_rear_mps - v_front_mps
-    return gap_m / closing if closing > 1e-9 else math.inf
 
 
 # -- controllers --------------------------------------------------------------------------

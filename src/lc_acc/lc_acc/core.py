@@ -14,11 +14,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lc_common.indicators import ttc_s
 from lc_common.params import param
 from lc_common.vehicle import VehicleParams
 
 from .controllers import (CruisePI, accel_to_force, approach_accel, ctg_accel, force_to_accel,
-                          jerk_limit_mps3, rate_limit, ttc_s)
+                          jerk_limit_mps3, rate_limit)
 from .fsm import AccFsm, AccState, events
 
 

@@ -1,25 +1,18 @@
 """Collision indicators of thesis section 3.2, on bumper-to-bumper gaps.
 
-* TTC, eq. 3.2.1: gap / (v_rear - v_front), infinite when the gap is not closing.
-* TIV, eq. 3.2.2: gap / v_rear.  The definition text divides by the front vehicle's
-  speed v_f, but every use in section 3.3 (eq. 3.3.1, 3.3.4, E3, E7) divides by the
-  follower's speed, which is what a time gap is (D22).
+* TTC, eq. 3.2.1, and TIV, eq. 3.2.2, live in lc_common.indicators (lc_acc uses them too).
+  The definition text of TIV divides by the front vehicle's speed v_f, but every use in
+  section 3.3 (eq. 3.3.1, 3.3.4, E3, E7) divides by the follower's speed, which is what
+  a time gap is (D22).
 * The collision-possibility curves of Fig. 3.1/3.2 as functions.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from lc_common.indicators import tiv_s, ttc_s
 
-def ttc_s(gap_m: float, v_rear_mps: float, v_front_mps: float) -> float:
-    closing = v_rear_mps - v_front_mps
-    return gap_m / closing if closing > 1e-9 else math.inf
-
-
-def tiv_s(gap_m: float, v_rear_mps: float) -> float:
-    return gap_m / v_rear_mps if v_rear_mps > 1e-9 else math.inf
+__all__ = ["ttc_s", "tiv_s", "ttc_possibility", "tiv_possibility"]
 
 
 def ttc_possibility(ttc: np.ndarray | float) -> np.ndarray:
