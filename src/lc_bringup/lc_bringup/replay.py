@@ -1,0 +1,98 @@
+"""replay_bag: republish a recorded bag on its original topics, /clock included.
+
+Messages go out as the serialized CDR bytes stored in the MCAP (no decoding), paced by
+their log times divided by --rate, so any node started with use_sim_time (or a real
+vehicle stack) can be driven from a recording.  --loop starts over at the end.
+Runs on the shipped loopback DDS profile and the ROS domain of the environment.
+(The --through regression mode of issue 8 is not implemented yet.)
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+from mcap.reader import make_reader
+
+from lc_common.rosnode import QOS_PUB, ros_environment
+
+from .bag import msg_class
+
+SKIP = {"/lockstep/ready", "/recorder/progress", "/rosout"}  # the recording run's own plumbing
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(prog="replay_bag.py", description=__doc__.split("\n\n")[0])
+    ap.add_argument("bag", help="rosbag2 directory (or .mcap file) written by run_highway.py")
+    ap.add_argument("--rate", type=float, default=1.0, help="playback speed factor (default 1.0)")
+    ap.add_argument("--loop", action="store_true", help="start over at the end")
+    ap.add_argument("--topics", help="comma-separated topics to replay (default: all but plumbing)")
+    return ap.parse_args(argv)
+
+
+def mcap_file(path: Path) -> Path:
+    if path.is_dir():
+        files = sorted(path.glob("*.mcap"))
+        if not files:
+            raise FileNotFoundError(f"{path}: no .mcap file in the directory")
+        return files[0]
+    return path
+
+
+def main(argv=None) -> int:
+    a = parse_args(argv)
+    if not a.rate > 0:
+        print("replay_bag: --rate must be > 0", file=sys.stderr)
+        return 2
+    try:
+        f = mcap_file(Path(a.bag))
+        with open(f, "rb") as fh:
+            summary = make_reader(fh).get_summary()
+    except (OSError, ValueError) as exc:
+        print(f"replay_bag: cannot read {a.bag}: {exc}", file=sys.stderr)
+        return 2
+    wanted = set(a.topics.split(",")) if a.topics else None
+    for k, v in ros_environment().items():
+        os.environ.setdefault(k, v)
+    import rclpy
+    rclpy.init()
+    node = rclpy.create_node("lc_replay")
+    pubs = {}
+    for ch in summary.channels.values():
+        if ch.topic in SKIP or (wanted and ch.topic not in wanted):
+            continue
+        schema = summary.schemas[ch.schema_id]
+        pubs[ch.id] = node.create_publisher(msg_class(schema.name), ch.topic, QOS_PUB)
+    count = 0
+    try:
+        while True:
+            t_wall0 = t_log0 = None
+            with open(f, "rb") as fh:
+                for _, channel, message in make_reader(fh).iter_messages(log_time_order=True):
+                    pub = pubs.get(channel.id)
+                    if pub is None:
+                        continue
+                    if t_log0 is None:
+                        t_wall0, t_log0 = time.monotonic(), message.log_time
+                    due = t_wall0 + (message.log_time - t_log0) * 1e-9 / a.rate
+                    delay = due - time.monotonic()
+                    if delay > 0:
+                        time.sleep(delay)
+                    pub.publish(message.data)   # serialized CDR, as recorded
+                    count += 1
+            if not a.loop:
+                break
+    except KeyboardInterrupt:
+        pass
+    finally:
+        print(f"replay_bag: {count} messages on {len(pubs)} topics", file=sys.stderr)
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
