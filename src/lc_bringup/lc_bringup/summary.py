@@ -181,6 +181,8 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
         headline = "expectation failed: " + ", ".join(k for k, e in expectations.items() if not e["ok"])
     else:
         code, headline = 0, f"ok, {sim.get('sim_duration_s', 0):.1f} s simulated"
+        if sc.expect and not recorded:
+            headline += " (expectations not checked: --no-record)"
     rtf = sim.get("real_time_factor")
     if code == 0 and rtf:
         headline += f" at {rtf:.1f}x real time"
