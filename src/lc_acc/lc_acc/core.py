@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lc_common.road import lane_index
 from lc_common.indicators import ttc_s
 from lc_common.params import param
 from lc_common.vehicle import VehicleParams
@@ -129,7 +130,7 @@ class AccCore:
         self._gap_btn_prev = False
 
     def lane_of(self, y_m: float) -> int:
-        return int(min(max(math.floor(y_m / self.p.lane_width_m), 0), self.p.lanes - 1))
+        return lane_index(y_m, self.p.lane_width_m, self.p.lanes)
 
     def _lane_change_command(self, inp: AccInput, warnings: list) -> bool:
         rising_l = inp.left and not self._ind_prev[0]

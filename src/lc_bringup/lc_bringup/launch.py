@@ -145,7 +145,7 @@ def node_overrides(sc, tick_s: float) -> dict:
     return {
         graph.MANEUVER: {f"maneuver.{k}": v for k, v in (road | ego).items()},
         graph.PLANNER: {"lane_width_m": sc.lane_width_m, **ego},
-        graph.MPC: {"mpc.dt_s": tick_s, "lane_width_m": sc.lane_width_m},
+        graph.MPC: {"mpc.dt_s": tick_s, "ego_length_m": sc.ego.length_m},
         graph.PERCEPTION: {f"tracker.{k}": v for k, v in road.items()},
         graph.ACC: {"period_s": tick_s, "acc.ego_length_m": sc.ego.length_m,
                     **{f"acc.{k}": v for k, v in road.items()},

@@ -31,8 +31,9 @@ QOS_PUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
 #: Subscriptions: transient-local too.  A node reports ready when its readers have
 #: matched their writers, but the writer side may match a moment later; a volatile
 #: reader would then miss the first ticks (seen: lc_acc missed tick 0 of
-#: lc_perception).  A node (re)started mid-run may get a writer's history: the
-#: input synchroniser refuses what is stale against the node clock.
+#: lc_perception).  A node (re)started mid-run may get a writer's history: in
+#: ``latest`` mode the input synchroniser refuses what is stale against the node
+#: clock; in lock-step (``exact``) it does not, so such a node replays old ticks first.
 QOS_SUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)

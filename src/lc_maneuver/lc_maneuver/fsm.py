@@ -27,6 +27,7 @@ import enum
 import math
 from dataclasses import dataclass, field, replace
 
+from lc_common.road import lane_index
 from lc_common.params import param
 from lc_planner import optimal
 from lc_planner.obstacle import Obstacle, PlannerError, Request, plan
@@ -188,7 +189,7 @@ class ManeuverCore:
 
     def decide_side(self, s: Situation, side: int) -> Decision | None:
         p = self.p
-        lane = int(min(max(math.floor(s.y_m / p.lane_width_m), 0), p.lanes - 1))
+        lane = lane_index(s.y_m, p.lane_width_m, p.lanes)
         if not 0 <= lane + side < p.lanes or (side < 0 and not p.allow_right):
             return None
         ahead, behind = s.left if side > 0 else s.right
@@ -247,7 +248,7 @@ class ManeuverCore:
 
     def _plan_check(self, s: Situation, dec: Decision, side: int) -> str:
         p = self.p
-        lane = int(min(max(math.floor(s.y_m / p.lane_width_m), 0), p.lanes - 1))
+        lane = lane_index(s.y_m, p.lane_width_m, p.lanes)
         req = Request(s.v_mps, dec.v_ef, dec.T, dec.d, side * p.lane_width_m, y0_m=(lane + 0.5) * p.lane_width_m,
                       length_m=p.ego_length_m, width_m=p.ego_width_m, a_acc_mps2=p.a_acc_mps2,
                       a_dec_mps2=p.a_dec_mps2, n_samples=101)

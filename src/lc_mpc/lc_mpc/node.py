@@ -46,7 +46,7 @@ class MpcNode(LcNode):
         veh = self.load_params(VehicleParams, "vehicle.")
         self.mpc = LongitudinalMpc(self.p, veh.mass_kg, veh.damping_n_s_per_m)
         self.alpha = veh.damping_n_s_per_m
-        self.declare_parameter("lane_width_m", 3.7)
+        self.ego_length_m = self.declare_parameter("ego_length_m", 4.8).value
         self.sync = InputSync(("odom", "objects"), "objects", "exact", 0.2)
         self.pub_cmd = self.publisher(WrenchStamped, "/mpc/cmd")
         self.pub_pred = self.publisher(Path, "/mpc/prediction")
@@ -123,7 +123,7 @@ class MpcNode(LcNode):
         for role in (1, 2, 4):
             r = objs[(objs["role"] == role)]
             if r.size:
-                out.append((float(r["x"][0]), float(r["vx"][0]), 0.5 * (4.8 + float(r["length"][0]))))
+                out.append((float(r["x"][0]), float(r["vx"][0]), 0.5 * (self.ego_length_m + float(r["length"][0]))))
         return out[:2]
 
     def stats_extra(self) -> dict:

@@ -13,12 +13,12 @@ candidates for vehicle b ("ahead" = centre ahead of the ego's centre).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from lc_common.road import lane_index
 from lc_common.cloud import FLOAT64, INT32, UINT8, UINT32, dtype_of
 from lc_common.params import param
 
@@ -156,7 +156,7 @@ class Tracker:
         out["var_x"], out["var_y"] = P[:, m.ix, m.ix], P[:, m.iy, m.iy]
         out["var_vx"], out["var_vy"] = P[:, m.ivx, m.ivx], P[:, m.ivy, m.ivy]
         if ego_x is not None:
-            ego_lane = int(min(max(math.floor(ego_y / self.p.lane_width_m), 0), self.p.lanes - 1))
+            ego_lane = lane_index(ego_y, self.p.lane_width_m, self.p.lanes)
             out["role"] = assign_roles(out["x"], out["lane"], ego_x, ego_lane)
         return out
 

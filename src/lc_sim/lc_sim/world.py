@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lc_common.road import lane_index
 from lc_common.cloud import SENSING_FIELDS, TRUTH_FIELDS, dtype_of
 
 from .driver import Driver, DriverOutput
@@ -84,7 +85,7 @@ class World:
         return self.k >= self.n_steps or self.collision is not None or self.failure is not None
 
     def ego_lane(self) -> int:
-        return int(min(max(math.floor(self.s[Y] / self.sc.lane_width_m), 0), self.sc.lanes - 1))
+        return lane_index(self.s[Y], self.sc.lane_width_m, self.sc.lanes)
 
     def ego_velocity_map(self) -> tuple[float, float]:
         c, sn = math.cos(self.s[PSI]), math.sin(self.s[PSI])
