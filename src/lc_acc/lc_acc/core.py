@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lc_common.lanechange import LaneChangeWatch
 from lc_common.road import lane_index
 from lc_common.indicators import ttc_s
 from lc_common.params import param
@@ -126,25 +127,13 @@ class AccCore:
         self.a_prev = 0.0
         self.h = p.time_gap_s
         self.target_lane: int | None = None
-        self._ind_prev = (False, False)
+        # E4 / E14 by the rule lc_maneuver and lc_mpc use on the same inputs (lc_common.lanechange)
+        self.watch = LaneChangeWatch(p.lane_width_m, p.lanes, p.lc_lateral_tol_m)
+        self._lc_over = False
         self._gap_btn_prev = False
 
     def lane_of(self, y_m: float) -> int:
         return lane_index(y_m, self.p.lane_width_m, self.p.lanes)
-
-    def _lane_change_command(self, inp: AccInput, warnings: list) -> bool:
-        rising_l = inp.left and not self._ind_prev[0]
-        rising_r = inp.right and not self._ind_prev[1]
-        self._ind_prev = (inp.left, inp.right)
-        if not (rising_l or rising_r):
-            return False
-        target = self.lane_of(inp.y_m) + (1 if rising_l else -1)
-        if not 0 <= target < self.p.lanes:
-            warnings.append(f"indicator towards lane {target}, which does not exist: ignored")
-            return False
-        if self.fsm.state is not AccState.LANE_CHANGE:
-            self.target_lane = target
-        return True
 
     def update(self, inp: AccInput) -> AccOutput:
         p, warnings = self.p, []
@@ -162,15 +151,23 @@ class AccCore:
             lead = lead_from_roles(objs, inp.x_m, p.ego_length_m)
         else:
             lead = select_lead(objs, inp.x_m, p.ego_length_m, lane, p.lane_width_m)
-        lc_cmd = self._lane_change_command(inp, warnings)
-        lc_done = (self.target_lane is not None
-                   and abs(inp.y_m - (self.target_lane + 0.5) * p.lane_width_m) < p.lc_lateral_tol_m)
+        lc = self.watch.update(inp.left, inp.right, inp.y_m)
+        if lc is not None and lc.kind == "ignored":
+            warnings.append(f"{lc.reason}: ignored")
+        lc_cmd = lc is not None and lc.kind == "start"
+        if lc is not None and lc.kind in ("end", "abort"):
+            self._lc_over = True
+        # E14 once the ego is in the lane and the MPC has released it (it settles the ego on the
+        # plan's end state first: lc_mpc's settle phase; without an MPC at once)
+        lc_done = self._lc_over and inp.mpc_force_n is None
+        if lc_cmd:
+            self.target_lane, self._lc_over = lc.target_lane, False
         ev = events(lead.gap_m if lead else None, inp.v_mps, lead.v_mps if lead else None, self.h,
                     p.d_max_time_s, p.d_tol_m, p.v_tol_mps, lc_cmd, lc_done)
         event = self.fsm.update(ev)
         state = self.fsm.state
         if event == "E14":
-            self.target_lane = None
+            self.target_lane, self._lc_over = None, False
 
         v = inp.v_mps
         ttc = ttc_s(lead.gap_m, v, lead.v_mps) if lead else math.inf
@@ -188,6 +185,10 @@ class AccCore:
             a, source = min(a_cruise, ctg_accel(lead.gap_m, v, lead.v_mps, self.h, p.ctg_lambda)), "follow"
         elif state is AccState.LANE_CHANGE:
             fresh = inp.mpc_force_n is not None and inp.mpc_age_s <= p.mpc_timeout_periods * self.dt + 1e-9
+            if fresh and emergency:
+                # the MPC's gap constraint is soft: below the emergency TTC the arbiter's own law brakes
+                warnings.append("emergency TTC in LANE_CHANGE: own law overrides /mpc/cmd")
+                fresh = False
             if fresh:
                 a, source = force_to_accel(self.vehicle, inp.mpc_force_n, v), "mpc"
             else:

@@ -1,8 +1,9 @@
 """lc_acc node: messages in, ``AccCore.update()``, one force command out.
 
 Inputs (exact-stamp synchronised): /vehicle/odom, the object list
-(``objects_topic``, /sensing/objects until lc_perception lands) and /driver/input;
-/mpc/cmd is used while in LANE_CHANGE.  Outputs: /control/cmd (WrenchStamped,
+(``objects_topic``), /driver/input, and with ``use_maneuver`` /maneuver/advice, with
+``use_mpc`` /mpc/cmd (lc_mpc answers every tick, frame_id "" when it has no command),
+whose force is forwarded while in LANE_CHANGE.  Outputs: /control/cmd (WrenchStamped,
 force.x in N, stamped with the inputs' time: the lock-step answer) and /acc/state.
 """
 from __future__ import annotations
@@ -36,6 +37,8 @@ class AccNodeParams:
     stale_s: float = param(0.2, "s", 0.01, 5.0, "inputs older than this (against the node clock) are refused")
     use_maneuver: bool = param(False, doc="also synchronise on /maneuver/advice: in LANE_CHANGE without a fresh "
                                           "MPC command, cruise towards the maneuver's v_Ef when it is above v_des")
+    use_mpc: bool = param(False, doc="also synchronise on /mpc/cmd (lc_mpc in the graph): in LANE_CHANGE its "
+                                     "force is forwarded, without one the fallback law is in charge")
 
 
 class AccNode(LcNode):
@@ -44,7 +47,8 @@ class AccNode(LcNode):
         self.acc_params = self.load_params(AccParams, "acc.")
         self.vehicle = self.load_params(VehicleParams, "vehicle.")
         self.core = AccCore(self.acc_params, self.vehicle, self.params.period_s)
-        keys = ("odom", "objects", "driver") + (("advice",) if self.params.use_maneuver else ())
+        keys = (("odom", "objects", "driver") + (("advice",) if self.params.use_maneuver else ())
+                + (("mpc",) if self.params.use_mpc else ()))
         self.sync = InputSync(keys, "objects", self.params.input_sync, self.params.stale_s)
         if self.params.use_maneuver:
             self.subscription(DiagnosticStatus, "/maneuver/advice", self.on_advice)
@@ -53,8 +57,8 @@ class AccNode(LcNode):
         self.subscription(Odometry, "/vehicle/odom", self.on_odom)
         self.subscription(PointCloud2, self.params.objects_topic, self.on_objects)
         self.subscription(Joy, "/driver/input", self.on_driver)
-        self.subscription(WrenchStamped, "/mpc/cmd", self.on_mpc, required=False)
-        self.mpc: tuple[int, float] | None = None
+        if self.params.use_mpc:
+            self.subscription(WrenchStamped, "/mpc/cmd", self.on_mpc)
         self.last_force = 0.0
         self.transitions: list[dict] = []
 
@@ -95,10 +99,15 @@ class AccNode(LcNode):
         self.feed("advice", stamp, v_ef if advised else None)
 
     def on_mpc(self, msg: WrenchStamped) -> None:
-        if math.isfinite(msg.wrench.force.x):
-            self.mpc = (stamp_ns(msg.header.stamp), msg.wrench.force.x)
+        t_ns = stamp_ns(msg.header.stamp)
+        if msg.header.frame_id == "":
+            self.feed("mpc", t_ns, None)           # lc_mpc has no command this tick
+        elif msg.header.frame_id != "base_link" or not math.isfinite(msg.wrench.force.x):
+            self.warn("bad_mpc_cmd", f"/mpc/cmd refused (frame '{msg.header.frame_id}', "
+                                     f"force {msg.wrench.force.x})", level=2)
+            self.feed("mpc", t_ns, None)
         else:
-            self.warn("bad_mpc_cmd", "non-finite /mpc/cmd ignored")
+            self.feed("mpc", t_ns, (t_ns, float(msg.wrench.force.x)))
 
     # -- one control step -------------------------------------------------------------------
     def step(self, t_ns: int, inputs: dict) -> None:
@@ -110,7 +119,8 @@ class AccNode(LcNode):
         if odom is None or driver is None:
             force = self.last_force  # hold the last command; the reason is on /diagnostics
         else:
-            mpc_force, mpc_age = (None, math.inf) if self.mpc is None else (self.mpc[1], (t_ns - self.mpc[0]) * 1e-9)
+            mpc = inputs.get("mpc")
+            mpc_force, mpc_age = (None, math.inf) if mpc is None else (mpc[1], (t_ns - mpc[0]) * 1e-9)
             out = self.core.update(AccInput(t_ns * 1e-9, odom[0], odom[1], odom[2], driver[0], inputs["objects"],
                                             driver[1], driver[2], driver[3], mpc_force, mpc_age,
                                             inputs.get("advice")))

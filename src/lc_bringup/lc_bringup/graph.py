@@ -2,8 +2,7 @@
 
 One entry per node: the module run as ``python -m``, its params file under
 bringup/params/, whether it gets the shared vehicle description, and the topics
-it publishes (the recorder must hear all of them from t = 0).  lc_perception,
-lc_maneuver, lc_planner and lc_mpc join here as their issues land.
+it publishes (the recorder must hear all of them from t = 0).
 """
 from __future__ import annotations
 
@@ -38,13 +37,11 @@ MANEUVER = NodeSpec("lc_maneuver", "lc_maneuver.node", False, ("/maneuver/state"
 PLANNER = NodeSpec("lc_planner", "lc_planner.node", False, ("/planner/trajectory", "/planner/path"))
 RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", False, ("/recorder/progress",))
 
-#: lc_mpc is not in the default graph yet: it is not in the lock-step chain, and behind a
-#: planner that publishes 200-point trajectories every tick it lags more than the two
-#: ticks the arbiter accepts (issue 7's note); start it with `--with-mpc` to try it.
-MPC = NodeSpec("lc_mpc", "lc_mpc.node", True, ("/mpc/cmd", "/mpc/prediction"))
+MPC = NodeSpec("lc_mpc", "lc_mpc.node", True, ("/mpc/cmd", "/mpc/prediction", "/mpc/reference"))
 
-#: in start order: upstream first
-CONTROLLERS = (PERCEPTION, ACC, MANEUVER, PLANNER)
+#: in start order: upstream first.  The lock-step chain of one tick:
+#: lc_sim -> lc_perception -> lc_maneuver -> lc_planner -> lc_mpc -> lc_acc -> lc_sim
+CONTROLLERS = (PERCEPTION, MANEUVER, PLANNER, MPC, ACC)
 
 
 def all_topics(nodes) -> list[str]:

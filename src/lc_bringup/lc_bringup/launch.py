@@ -144,8 +144,8 @@ def node_overrides(sc, tick_s: float) -> dict:
     ego = {"ego_length_m": sc.ego.length_m, "ego_width_m": sc.ego.width_m}
     return {
         graph.MANEUVER: {f"maneuver.{k}": v for k, v in (road | ego).items()},
-        graph.PLANNER: {"lane_width_m": sc.lane_width_m, **ego},
-        graph.MPC: {"mpc.dt_s": tick_s, "ego_length_m": sc.ego.length_m},
+        graph.PLANNER: {**road, **ego},
+        graph.MPC: {"mpc.dt_s": tick_s, "ego_length_m": sc.ego.length_m, **road},
         graph.PERCEPTION: {f"tracker.{k}": v for k, v in road.items()},
         graph.ACC: {"period_s": tick_s, "acc.ego_length_m": sc.ego.length_m,
                     **{f"acc.{k}": v for k, v in road.items()},
@@ -162,7 +162,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--no-record", action="store_true", help="do not record a bag (no report either)")
     ap.add_argument("--seed", type=int, default=-1, help="random seed (default: the scenario's)")
     ap.add_argument("--quiet", action="store_true", help="print only the summary line")
-    ap.add_argument("--with-mpc", action="store_true", help="also start lc_mpc (experimental, see issue 7)")
+    ap.add_argument("--no-mpc", action="store_true",
+                    help="without lc_mpc: lc_acc's fallback law drives the lane changes (for comparison)")
     return ap.parse_args(argv)
 
 
@@ -184,7 +185,7 @@ def main(argv: list[str] | None = None) -> int:
     env.setdefault("RCUTILS_LOGGING_BUFFERED_STREAM", "1")
     stats = out / "stats"
     tick = float(sim_params.get("tick_s", 0.05))
-    controllers = list(graph.CONTROLLERS) + ([graph.MPC] if args.with_mpc else [])
+    controllers = [c for c in graph.CONTROLLERS if not (args.no_mpc and c is graph.MPC)]
     expected = [c.name for c in controllers] + ([] if args.no_record else [graph.RECORDER.name])
     g = Graph(out, env)
     t_wall = time.perf_counter()
@@ -195,6 +196,8 @@ def main(argv: list[str] | None = None) -> int:
             g.start(graph.RECORDER, {"bag_dir": str(out / "bag"), "stats_dir": str(stats),
                                      "topics": ",".join(graph.all_topics([graph.SIM, graph.RECORDER] + controllers))})
         overrides = node_overrides(sc, tick)
+        if args.no_mpc:
+            overrides[graph.ACC]["use_mpc"] = False
         for spec in controllers:
             g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **overrides.get(spec, {})})
         g.start(graph.SIM, {"scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),

@@ -1,11 +1,13 @@
 """lc_maneuver node: the decision of every tick, the driver's advice, the planner's request.
 
 Inputs (exact-stamp synchronised): /perception/objects (roles a and the b candidates),
-/vehicle/odom, /driver/input (set speed, indicators); /acc/state (latest).  While the
-ACC is in LANE_CHANGE the decision taken when the change began is held (committed)
-until the lane change ends.  Outputs every tick: /maneuver/state (String),
-/maneuver/advice (DiagnosticStatus) and, while a change is advised or committed,
-/maneuver/request for lc_planner (docs/interfaces.md).
+/vehicle/odom, /driver/input (set speed, indicators).  From the indicator's rising edge
+to the end of the change (lc_common.lanechange, the rule lc_acc's E4/E14 use on the
+same inputs) the decision advised when the driver began is held (committed).  Outputs
+every tick: /maneuver/state (String), /maneuver/advice (DiagnosticStatus) and
+/maneuver/request for lc_planner, whose ``phase`` says what to do: ``none`` (no change
+possible), ``advise`` (plan it), ``start`` (the driver began it: plan it, this plan is
+the one driven) or ``hold`` (keep the plan of the start) (docs/interfaces.md).
 """
 from __future__ import annotations
 
@@ -19,6 +21,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Joy, PointCloud2
 from std_msgs.msg import String
 
+from lc_common.lanechange import LaneChangeWatch
 from lc_common.params import param
 from lc_common.rosnode import LcNode, run, stamp_ns
 from lc_common.sync import InputSync
@@ -35,6 +38,8 @@ class ManeuverNodeParams:
     stale_s: float = param(0.2, "s", 0.01, 5.0, "inputs older than this are refused")
     advise_after_s: float = param(0.3, "s", 0.0, 5.0, "a change is advised after it held this long")
     withdraw_after_s: float = param(0.3, "s", 0.0, 5.0, "advice is withdrawn after no change held this long")
+    lc_lateral_tol_m: float = param(0.3, "m", 0.01, 2.0, "the change ends within this of the target lane centre "
+                                                       "(the same value as lc_acc's acc.lc_lateral_tol_m)")
 
 
 def _car(objs: np.ndarray, role: int) -> Car | None:
@@ -67,9 +72,10 @@ class ManeuverNode(LcNode):
         self.subscription(PointCloud2, "/perception/objects", self.on_objects)
         self.subscription(Odometry, "/vehicle/odom", self.on_odom)
         self.subscription(Joy, "/driver/input", self.on_driver)
-        self.subscription(String, "/acc/state", self.on_acc, required=False)
-        self.acc_state = "CRUISE"
+        mp = self.core.p
+        self.watch = LaneChangeWatch(mp.lane_width_m, mp.lanes, self.params.lc_lateral_tol_m)
         self.committed: Decision | None = None
+        self.phase = "none"
         self.transitions: list[dict] = []
         self.last_state: State | None = None
 
@@ -86,9 +92,6 @@ class ManeuverNode(LcNode):
         ok = len(msg.axes) >= 2 and len(msg.buttons) >= 2 and math.isfinite(msg.axes[1])
         self.feed("driver", stamp_ns(msg.header.stamp), (msg.axes[1], msg.buttons[0], msg.buttons[1]) if ok else None)
 
-    def on_acc(self, msg: String) -> None:
-        self.acc_state = msg.data
-
     def step(self, t_ns: int, inputs: dict) -> None:
         try:
             self._step(t_ns, inputs)
@@ -100,23 +103,27 @@ class ManeuverNode(LcNode):
         self.now_ns = t_ns
         objs, odom, drv = inputs["objects"], inputs["odom"], inputs["driver"]
         t = t_ns * 1e-9
+        lc = self.watch.update(bool(drv[1]), bool(drv[2]), odom[1]) if odom is not None and drv is not None else None
+        if lc is not None and lc.kind in ("end", "abort"):
+            self.committed = None
         if objs is None or odom is None or drv is None:
             missing = [k for k in ("objects", "odom", "driver") if inputs[k] is None]
             dec = Decision(State.S2_WAIT, "bad_input", reason=f"no valid {', '.join(missing)}")
             signalled_side, signalled = 0, None
+            self.phase = "hold" if self.committed is not None else "none"
         else:
             sit = situation(objs, odom, float(drv[0]))
-            if self.acc_state == "LANE_CHANGE" and self.committed is not None:
+            if self.watch.active and self.committed is not None:
                 dec = self.committed       # hold the plan of the change being driven (E14 ends it)
+                self.phase = "hold"
             else:
-                self.committed = None
                 dec = self.core.decide(sit)
+                self.phase = "advise" if dec.advised else "none"
             signalled_side = 1 if drv[1] else (-1 if drv[2] else 0)
             signalled = (dec if dec.side == signalled_side else self.core.decide_side(sit, signalled_side)) \
                 if signalled_side else None
-            if self.acc_state == "LANE_CHANGE" and self.committed is None and signalled is not None \
-                    and signalled.advised:
-                self.committed = signalled
+            if lc is not None and lc.kind == "start" and signalled is not None and signalled.advised:
+                self.committed, self.phase = signalled, "start"   # the change the driver began
         level = self.filter.update(t, dec, signalled_side, signalled)
         if self.committed is not None:
             level = OK
@@ -138,12 +145,15 @@ class ManeuverNode(LcNode):
         self.pub_advice.publish(DiagnosticStatus(level=bytes([level]), name="lc_maneuver/advice", message=msg,
                                                  hardware_id="lc_maneuver",
                                                  values=[KeyValue(key=k, value=v) for k, v in vals.items()]))
-        if shown.advised and self.committed is None and odom is not None:   # a committed change keeps its plan
-            req = {"stamp_ns": str(t_ns), "side": {1: "left", -1: "right"}[shown.side], "v0": _f(odom[2]),
-                   "v_ef": _f(shown.v_ef), "T": _f(shown.T), "d": _f(shown.d),
-                   "obstacle_id": str(shown.b.id if shown.b is not None else -1)}
-            self.pub_request.publish(DiagnosticStatus(name="lane_change_request",
-                                                      values=[KeyValue(key=k, value=v) for k, v in req.items()]))
+        # every tick (lc_planner answers every tick, in lock-step); the plan's values only when one is wanted
+        phase = self.phase if shown.advised and odom is not None and self.phase != "none" else "none"
+        req = {"stamp_ns": str(t_ns), "phase": phase}
+        if phase != "none":
+            req.update({"side": {1: "left", -1: "right"}[shown.side], "v0": _f(odom[2]),
+                        "v_ef": _f(shown.v_ef), "T": _f(shown.T), "d": _f(shown.d),
+                        "obstacle_id": str(shown.b.id if shown.b is not None else -1)})
+        self.pub_request.publish(DiagnosticStatus(name="lane_change_request",
+                                                  values=[KeyValue(key=k, value=v) for k, v in req.items()]))
 
     def stats_extra(self) -> dict:
         return {"transitions": self.transitions}

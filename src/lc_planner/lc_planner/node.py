@@ -3,9 +3,13 @@
 Inputs (exact-stamp synchronised in lock-step): /maneuver/request
 (diagnostic_msgs/DiagnosticStatus, the key/values of docs/interfaces.md, including
 ``stamp_ns``), /vehicle/odom and /perception/objects (vehicle b's state and its
-variances).  Outputs: /planner/trajectory (trajectory_msgs/MultiDOFJointTrajectory,
-map frame) and /planner/path (nav_msgs/Path, for display).  A request that cannot
-be planned gives an empty trajectory and a /diagnostics error naming the reason.
+variances).  Outputs, one per request (every tick in lock-step): /planner/trajectory
+(trajectory_msgs/MultiDOFJointTrajectory, map frame, ``publish_points`` points) and
+/planner/path (nav_msgs/Path, for display).  The request's ``phase``: ``none`` -> an
+empty trajectory (nothing to plan); ``advise`` / ``start`` -> a fresh plan; ``hold`` ->
+the plan made at ``start`` again (the change being driven keeps its reference).  A
+request that cannot be planned gives an empty trajectory and a /diagnostics error
+naming the reason.
 """
 from __future__ import annotations
 
@@ -23,6 +27,7 @@ from std_msgs.msg import Header
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from lc_common.params import param
+from lc_common.road import lane_index
 from lc_common.rosnode import LcNode, run, stamp_ns, to_stamp
 from lc_common.sync import InputSync
 from lc_perception.tracker import PERCEPTION_FIELDS
@@ -35,13 +40,16 @@ class PlannerParams:
     input_sync: str = param("exact", choices=("exact", "latest"), doc="exact (lock-step) or latest")
     stale_s: float = param(0.2, "s", 0.01, 5.0, "inputs older than this are refused")
     lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane width")
+    lanes: int = param(2, "", 1, 6, "number of lanes (0 = rightmost)")
     ego_length_m: float = param(4.8, "m", 2.0, 25.0, "ego length")
     ego_width_m: float = param(1.8, "m", 1.0, 3.5, "ego width")
     a_acc_mps2: float = param(2.94, "m/s^2", 0.1, 10.0, "max longitudinal acceleration (eq. 4.2.36), 0.3 g")
     a_dec_mps2: float = param(-2.94, "m/s^2", -10.0, -0.1, "max longitudinal deceleration (eq. 4.2.36)")
     margin_m: float = param(0.2, "m", 0.0, 5.0, "added to each circle radius")
     sigma_k: float = param(2.0, "", 0.0, 10.0, "radius grows by sigma_k predicted standard deviations")
-    samples: int = param(201, "", 21, 5001, "time samples of the a6 set and of the published trajectory")
+    samples: int = param(201, "", 21, 5001, "time samples of the a6 set (collision and bound checks)")
+    publish_points: int = param(51, "", 2, 5001, "points of the published trajectory (lc_mpc interpolates; "
+                                                 "each point costs the subscribers ~25 us to deserialise)")
 
 
 def request_values(msg: DiagnosticStatus) -> dict[str, str]:
@@ -58,6 +66,7 @@ class PlannerNode(LcNode):
         self.subscription(Odometry, "/vehicle/odom", self.on_odom)
         self.subscription(PointCloud2, "/perception/objects", self.on_objects)
         self.plans = 0
+        self.held: tuple[MultiDOFJointTrajectory, Path] | None = None   # the plan of the change being driven
 
 
     def on_request(self, msg: DiagnosticStatus) -> None:
@@ -82,7 +91,25 @@ class PlannerNode(LcNode):
         self.now_ns = t_ns
         req_v, odom, objs = inputs["request"], inputs["odom"], inputs["objects"]
         hdr = Header(stamp=to_stamp(Time, t_ns), frame_id="map")
+        phase = req_v.get("phase", "advise")
+        if phase == "none":
+            self.held = None
+            self.pub_traj.publish(MultiDOFJointTrajectory(header=hdr, joint_names=["ego"]))
+            self.pub_path.publish(Path(header=hdr))
+            return
+        if phase == "hold" and self.held is not None:
+            traj, path = self.held
+            traj.header = path.header = hdr
+            for ps in path.poses:
+                ps.header = hdr
+            self.pub_traj.publish(traj)
+            self.pub_path.publish(path)
+            return
         try:
+            if phase == "hold":
+                raise PlannerError("hold without a plan of the change's start")
+            if phase not in ("advise", "start"):
+                raise PlannerError(f"unknown request phase {phase!r}")
             if odom is None:
                 raise PlannerError("no valid odometry")
             req, obs = self.build(req_v, odom, objs)
@@ -95,13 +122,14 @@ class PlannerNode(LcNode):
             self.pub_path.publish(Path(header=hdr))
             return
         self.plans += 1
-        tr = trajectory(req, p.a6, np.linspace(0.0, req.T_s, self.params.samples))
-        self.publish(hdr, odom[0], tr)
+        tr = trajectory(req, p.a6, np.linspace(0.0, req.T_s, self.params.publish_points))
+        msgs = self.publish(hdr, odom[0], tr)
+        self.held = msgs if phase == "start" else None
 
     def build(self, v: dict, odom, objs) -> tuple[Request, Obstacle | None]:
         p = self.params
         side = {"left": 1.0, "right": -1.0}[v["side"]]
-        lane = math.floor(odom[1] / p.lane_width_m)
+        lane = lane_index(odom[1], p.lane_width_m, p.lanes)
         y0 = (lane + 0.5) * p.lane_width_m
         req = Request(float(v["v0"]) if "v0" in v else odom[2], float(v["v_ef"]), float(v["T"]), float(v["d"]),
                       side * p.lane_width_m, y0_m=y0, length_m=p.ego_length_m, width_m=p.ego_width_m,
@@ -122,7 +150,7 @@ class PlannerNode(LcNode):
                            math.sqrt(max(r["var_vx"], 0.0)))
         return req, obs
 
-    def publish(self, hdr: Header, x0: float, tr) -> None:
+    def publish(self, hdr: Header, x0: float, tr) -> tuple[MultiDOFJointTrajectory, Path]:
         msg = MultiDOFJointTrajectory(header=hdr, joint_names=["ego"])
         path = Path(header=hdr)
         for k, t in enumerate(tr.t):
@@ -144,6 +172,7 @@ class PlannerNode(LcNode):
             path.poses.append(ps)
         self.pub_traj.publish(msg)
         self.pub_path.publish(path)
+        return msg, path
 
     def stats_extra(self) -> dict:
         return {"plans": self.plans}

@@ -1,0 +1,68 @@
+"""When a driver-steered lane change begins and ends: one rule for every node.
+
+The driver commands a lane change with the indicator (the system advises, it never
+steers).  lc_acc (its E4 / E14), lc_maneuver (which holds the decision it advised)
+and lc_mpc (which tracks the plan) must agree on the same ticks, and in lock-step
+they must agree without waiting for each other: so each runs this watch on the
+same inputs of the tick (driver input and odometry) instead of listening to another
+node's state of the previous tick.
+
+* start: the rising edge of an indicator towards a lane that exists (E4);
+* end (E14): the lateral position within ``tol_m`` of the target lane's centre;
+* abort: the driver, having left the original lane's centre by more than
+  ``abort_depart_m``, comes back within ``tol_m`` of it while the target is not
+  reached - the change is over, in the lane it started from.
+A new indicator edge during a change is ignored (the change in progress is finished first).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .road import lane_index
+
+
+@dataclass(frozen=True)
+class LaneChangeEvent:
+    kind: str            # "start" | "end" | "abort" | "ignored"
+    side: int            # +1 left, -1 right
+    target_lane: int
+    reason: str = ""
+
+
+class LaneChangeWatch:
+    def __init__(self, lane_width_m: float, lanes: int, tol_m: float = 0.3, abort_depart_m: float = 0.5):
+        self.w, self.lanes, self.tol, self.depart = lane_width_m, lanes, tol_m, abort_depart_m
+        self.active = False
+        self.side = 0
+        self.origin_lane = -1
+        self.target_lane = -1
+        self._departed = False
+        self._prev = (False, False)
+
+    def centre(self, lane: int) -> float:
+        return (lane + 0.5) * self.w
+
+    def update(self, left: bool, right: bool, y_m: float) -> LaneChangeEvent | None:
+        """Advance one tick; the event of this tick, if any."""
+        rising_l, rising_r = left and not self._prev[0], right and not self._prev[1]
+        self._prev = (bool(left), bool(right))
+        if self.active:
+            if abs(y_m - self.centre(self.target_lane)) < self.tol:
+                self.active = False
+                return LaneChangeEvent("end", self.side, self.target_lane)
+            if abs(y_m - self.centre(self.origin_lane)) > self.depart:
+                self._departed = True
+            elif self._departed and abs(y_m - self.centre(self.origin_lane)) < self.tol:
+                self.active = False
+                return LaneChangeEvent("abort", self.side, self.origin_lane, "back in the original lane")
+            return None
+        if not (rising_l or rising_r):
+            return None
+        side = 1 if rising_l else -1
+        lane = lane_index(y_m, self.w, self.lanes)
+        target = lane + side
+        if not 0 <= target < self.lanes:
+            return LaneChangeEvent("ignored", side, target, f"indicator towards lane {target}, which does not exist")
+        self.active, self.side, self.origin_lane, self.target_lane = True, side, lane, target
+        self._departed = False
+        return LaneChangeEvent("start", side, target)
