@@ -1,4 +1,5 @@
 """The real processes: bringup, lock-step, recorder, isolation, determinism, shutdown."""
+import json
 import os
 import signal
 import subprocess
@@ -148,7 +149,14 @@ def test_thesis_ch2_default_scenario(tmp_path):
     jerk = np.abs(np.diff(ego["ax"]) / np.diff(t))
     v_mid = 0.5 * (ego["vx"][1:] + ego["vx"][:-1])
     limit = np.interp(v_mid, [5.0, 20.0], [5.0, 2.5])
-    assert np.all(jerk <= limit + 0.05)
+    # ISO 15622's jerk bound binds lc_acc's own laws; while lc_mpc drives the change its
+    # force-rate bound does (m * 5 m/s^3 * dT per step, bringup/params/lc_mpc.yaml, D31)
+    mpc = json.loads((out / "stats" / "lc_mpc.json").read_text())["changes"]
+    assert len(mpc) == 1 and mpc[0]["how"] == "settled" and abs(mpc[0]["final_error_m"]) < 1.0
+    by_mpc = (t[1:] > mpc[0]["start_s"]) & (t[1:] <= mpc[0]["release_s"] + 0.05)
+    assert by_mpc.sum() > 40
+    assert np.all(jerk[~by_mpc] <= limit[~by_mpc] + 0.05)
+    assert np.all(jerk[by_mpc] <= 5.0 + 0.05)
     # steady following (the 10 s before the lane change): gap within 1 m of h*v, speed within V_tol
     fol = (t > 50.0) & (t < 60.0)
     assert np.all(np.abs(ser["gap"][fol] - 1.5 * ego["vx"][fol]) < 1.0)

@@ -11,25 +11,30 @@ from lc_sim.models import V, X, rk4_step
 
 VEH = VehicleParams()
 P = build(MpcParams, {})
+#: the thesis's MPC without D31's acceleration bound (Table 4.1's plan peaks at 3.7 m/s^2 > 0.3 g)
+THESIS = build(MpcParams, {"a_min_mps2": -12.0, "a_max_mps2": 12.0})
 REQ = Request(25.0, 28.0, 3.576, 101.0, 3.7, y0_m=1.85)       # thesis Table 4.1
 TR = trajectory(REQ, 0.0, np.linspace(0, REQ.T_s, 201))
 REF = Reference.from_arrays(TR.t, TR.x[0], TR.y[0], 28.0)
 
 
-def closed_loop(gain, seconds=None, leads=()):
-    mpc = LongitudinalMpc(P, VEH.mass_kg, VEH.damping_n_s_per_m)
+def closed_loop(gain, seconds=None, leads=(), delay_s=0.0, params=P, follower=None):
+    """The MPC on the plant; the driver steers the plan's lateral profile at ``gain`` times
+    its pace, starting ``delay_s`` after the change began."""
+    mpc = LongitudinalMpc(params, VEH.mass_kg, VEH.damping_n_s_per_m)
     mpc.reset(VEH.damping_n_s_per_m * 25.0)
     clock = PlanClock(REF)
     s = np.array([0.0, 1.85, 0.0, 25.0, 0.0, 0.0])
-    out = {"t": [], "F": [], "v": [], "err": [], "ok": []}
+    out = {"t": [], "F": [], "v": [], "a": [], "err": [], "ok": []}
     t = 0.0
-    end = seconds if seconds is not None else REQ.T_s / gain + 1.0
+    end = seconds if seconds is not None else REQ.T_s / gain + 1.0 + delay_s
     while t < end - 1e-9:
-        y = np.interp(min(t * gain, REQ.T_s), TR.t, TR.y[0])     # the driver's lateral position
-        tau = clock.tau(t, y)
-        out["err"].append(s[X] - REF.x_at(np.array([tau]))[0])
-        res = mpc.step(np.array([s[X], s[V]]), REF.horizon(tau, P.np_steps, P.dt_s),
-                       [(x0 + v * t, v, 4.8) for x0, v in leads])
+        y = np.interp(min(max(t - delay_s, 0.0) * gain, REQ.T_s), TR.t, TR.y[0])   # the driver's lateral position
+        r = clock.horizon(t, y, params.np_steps, params.dt_s)
+        out["err"].append(s[X] - clock.x_ref(clock.tau(t, y)))
+        fol = None if follower is None else (follower[0] + follower[1] * t, follower[1], 4.8)
+        res = mpc.step(np.array([s[X], s[V]]), r, [(x0 + v * t, v, 4.8) for x0, v in leads], fol)
+        out["a"].append((res.force_n - VEH.damping_n_s_per_m * s[V]) / VEH.mass_kg)
         for _ in range(5):
             s = rk4_step(VEH, "point_mass", s, res.force_n, 0.0, P.dt_s / 5)
         out["t"].append(t)
@@ -48,6 +53,26 @@ def test_constraints_hold_on_every_step(gain):
     dF = np.diff(np.concatenate([[VEH.damping_n_s_per_m * 25.0], r["F"]]))
     assert np.abs(dF).max() <= P.df_max_n + 1e-9
     assert r["v"].min() >= P.v_min_mps - 1e-6 and r["v"].max() <= P.v_max_mps
+    assert r["a"].max() <= P.a_max_mps2 + 1e-6 and r["a"].min() >= P.a_min_mps2 - 1e-6   # D31
+
+
+def test_acceleration_bound_binds_when_the_plan_needs_more():
+    """With a 1 m/s^2 bound the 25 -> 28 m/s plan (peak ~1.6 m/s^2) is tracked at the bound, never beyond."""
+    tight = build(MpcParams, {"a_max_mps2": 1.0, "a_min_mps2": -1.0})
+    r = closed_loop(1.0, params=tight)
+    assert r["a"].max() == pytest.approx(1.0, abs=0.02)
+    assert r["a"].min() >= -1.0 - 1e-6
+
+
+def test_a_late_driver_translates_the_plan_instead_of_braking():
+    """D30: the driver signals but steers 1.5 s later; read literally the look-up would hold x at
+    x(tau_lo) and brake to a stop.  The translated plan keeps the speed and tracks once they steer."""
+    r = closed_loop(1.0, delay_s=1.5, seconds=REQ.T_s + 3.5)
+    k = int(1.5 / P.dt_s)
+    assert r["v"][:k].min() > 25.0 - 0.3            # no braking while waiting for the driver
+    assert r["v"].min() > 25.0                       # (literally read: v -> 0 while y stays put)
+    assert np.abs(r["err"]).max() < 1.0              # catching up at the 0.3 g bound after the wait
+    assert abs(r["err"][-1]) < 0.05 and r["v"][-1] == pytest.approx(28.0, abs=0.1)
 
 
 def test_tracking_error_converges_when_the_driver_steers_as_planned():
@@ -58,7 +83,7 @@ def test_tracking_error_converges_when_the_driver_steers_as_planned():
 
 def test_faster_steering_accelerates_slower_steering_decelerates():
     """Section 1.2: the driver ahead of the plan laterally -> speed up, behind -> slow down."""
-    nominal, fast, slow = closed_loop(1.0), closed_loop(1.2), closed_loop(0.8)
+    nominal, fast, slow = (closed_loop(g, params=THESIS) for g in (1.0, 1.2, 0.8))
     k = int(1.5 / P.dt_s)                                   # mid-change, same time
     assert fast["v"][k] > nominal["v"][k] + 0.3
     assert slow["v"][k] < nominal["v"][k] - 0.3
@@ -71,7 +96,7 @@ def test_soft_gap_to_a_lead_keeps_the_qp_feasible_and_the_ego_back():
     assert r["ok"].all()
     x = np.cumsum(np.concatenate([[0.0], r["v"][:-1]])) * P.dt_s
     gap = 30.0 + 24.0 * r["t"] - x - 4.8
-    assert gap.min() > 0.8 * 24.0 * 0.8     # roughly the 0.8 s time gap, softened
+    assert gap.min() > 0.8 * P.h_min_s * 24.0     # roughly the h_min time gap, softened
 
 
 def test_bad_trajectories_are_refused():
@@ -94,3 +119,19 @@ def test_failed_solve_falls_back_to_a_bounded_move():
     # a NaN reference cannot be solved: the fallback holds within dF and says so
     bad = mpc.step(np.array([0.0, 25.0]), np.full(P.np_steps, np.nan), [])
     assert not bad.ok and abs(bad.force_n - mpc.u_prev) < 1e-9 and np.isfinite(bad.force_n)
+
+
+def test_a_slow_driver_does_not_slow_the_ego_into_the_follower():
+    """D33: the look-up slows the ego for a driver steering at 0.8 x the plan's pace; with a
+    faster vehicle behind in the target lane (b at 30 m/s, 25 m back) that would close the gap
+    below the TIV the maneuver planned with.  The follower constraint keeps the ego ahead."""
+    x_b0, v_b = -25.0, 30.0
+    free = closed_loop(0.8, seconds=REQ.T_s / 0.8)
+    kept = closed_loop(0.8, seconds=REQ.T_s / 0.8, follower=(x_b0, v_b))
+    x_free = np.cumsum(np.concatenate([[0.0], free["v"][:-1]])) * P.dt_s
+    x_kept = np.cumsum(np.concatenate([[0.0], kept["v"][:-1]])) * P.dt_s
+    gap_free = x_free - (x_b0 + v_b * free["t"]) - 4.8
+    gap_kept = x_kept - (x_b0 + v_b * kept["t"]) - 4.8
+    assert gap_free.min() < P.h_min_s * v_b                  # unconstrained: inside b's time gap
+    assert gap_kept.min() > 0.8 * P.h_min_s * v_b            # kept (soft) at about h_min v_b
+    assert kept["ok"].all()

@@ -11,9 +11,16 @@ lc_mpc:
       f_min_n: -10000.0          # eq. 5.2.1
       f_max_n: 10000.0
       df_max_n: 3000.0           # per step, eq. 5.2.1
+      jerk_max_mps3: 5.0         # and |dF| <= m * 5 m/s^3 * dT (ISO 15622 low-speed bound; 2.5 cannot settle E3: D31)
       v_min_mps: 0.0
       v_max_mps: 40.0
-      h_min_s: 0.8               # soft time gap to the leads [s]
+      h_min_s: 0.5               # soft time gap to the leads [s]: the TIV threshold lc_maneuver planned with (section 3.2, D31)
       slack_weight: 10000.0
       eps: 0.001
       time_limit_s: 0.02
+      a_min_mps2: -2.94          # acceleration bounds of the moves (D31), the planner's 0.3 g
+      a_max_mps2: 2.94
+    settle:                      # after the lateral end, keep control until on the plan's end state (D32)
+      pos_tol_m: 0.5
+      speed_tol_mps: 0.3
+      timeout_s: 5.0

@@ -14,7 +14,8 @@ vehicles:
   - {lane: 0, x_m: 30.0, v_mps: 28.0, length_m: 4.8, width_m: 1.8,
      speed_profile: [[0.0, 28.0], [12.0, 28.0], [24.0, 15.0], [100.0, 15.0]]}
 sensor: {noise_pos_m: 0.3, noise_vel_mps: 0.2, dropout_p: 0.05, range_m: 200.0}
-driver: {lane_change: at_time, at_s: 60.0, direction: left, steer_gain: 1.0, duration_s: 5.0, signal_s: 1.0}
+driver: {lane_change: at_time, at_s: 60.0, direction: left, steer_gain: 1.0, duration_s: 5.0, signal_s: 1.0,
+         duration_from_advice: true}
 expect:
   no_collision: true
   acc_states: [CRUISE, APPROACH, FOLLOW, LANE_CHANGE, CRUISE]

@@ -6,7 +6,9 @@ Predictions over Np steps with Nc free moves (the last one held), eq. 5.1.7-5.1.
     X = F x(k) + Phi U.
 Cost, eq. 5.1.12-5.1.13: sum Q (r - p)^2 + R_du (du)^2 + R_u u^2, plus rho s^2 for a slack s.
 Constraints, eq. 5.1.14-5.1.15 and 5.2.1: F in [-10000, 10000] N, |dF| <= 3000 N per step,
-p' in [0, 40] m/s; and one the thesis lacks: p_k + h_min p'_k <= x_lead(k) - (l + l_lead)/2 + s
+p' in [0, 40] m/s; three the thesis lacks: the acceleration (F - alpha p')/m of every move
+within the planner's bounds (eq. 4.2.36, D31), p_k >= x_f(k) + (l + l_f)/2 + h_min v_f - s
+ahead of the follower in the target lane (D33), and p_k + h_min p'_k <= x_lead(k) - (l + l_lead)/2 + s
 for the leads in the current and the target lane, soft (s >= 0, heavily penalised), so the
 QP is always feasible.
 
@@ -21,6 +23,7 @@ bounded by dF, and says so.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -42,9 +45,14 @@ class MpcParams:
     f_min_n: float = param(-10000.0, "N", -1e5, 0.0, "eq. 5.2.1")
     f_max_n: float = param(10000.0, "N", 0.0, 1e5, "eq. 5.2.1")
     df_max_n: float = param(3000.0, "N", 1.0, 1e5, "|dF| per step, eq. 5.2.1")
+    jerk_max_mps3: float = param(0.0, "m/s^3", 0.0, 100.0, "if > 0, |dF| per step is also at most m * jerk * dT "
+                                                         "(ISO 15622's 2.5 m/s^3: D31); 0 = eq. 5.2.1 alone")
     v_min_mps: float = param(0.0, "m/s", 0.0, 100.0, "eq. 5.2.1")
     v_max_mps: float = param(40.0, "m/s", 1.0, 100.0, "eq. 5.2.1")
-    h_min_s: float = param(0.8, "s", 0.0, 3.0, "time gap kept to the leads (soft)")
+    a_min_mps2: float = param(-2.94, "m/s^2", -12.0, -0.1, "deceleration bound of the moves (the planner's "
+                                                          "eq. 4.2.36, 0.3 g; not in the thesis's MPC: D31)")
+    a_max_mps2: float = param(2.94, "m/s^2", 0.1, 12.0, "acceleration bound of the moves (eq. 4.2.36, 0.3 g)")
+    h_min_s: float = param(0.5, "s", 0.0, 3.0, "time gap kept to the leads (soft); the TIV threshold of section 3.2")
     slack_weight: float = param(1e4, "1/m^2", 1.0, 1e9, "rho, penalty of the gap slack")
     eps: float = param(1e-3, "", 1e-8, 1e-1, "OSQP eps_abs and eps_rel")
     time_limit_s: float = param(0.02, "s", 1e-4, 1.0, "OSQP time limit per solve")
@@ -96,6 +104,11 @@ class Reference:
         after = tau > self.t[-1]
         return np.where(after, self.x[-1] + self.vx_end * (tau - self.t[-1]), x)
 
+    def v_at(self, tau: float) -> float:
+        """Planned longitudinal speed at plan time tau (finite differences of the table)."""
+        tm = 0.5 * (self.t[1:] + self.t[:-1])
+        return float(np.interp(tau, tm, np.diff(self.x) / np.diff(self.t)))
+
     def progress(self, y: float) -> float:
         return (y - self.y[0]) / (self.y[-1] - self.y[0])
 
@@ -106,33 +119,121 @@ class Reference:
 
 @dataclass
 class PlanClock:
-    """Plan time tau from the driver's lateral position: the look-up of section 5.2 where it
-    is informative, the clock where it is not (D29).
+    """Plan time tau and the reference from the driver's lateral position: the look-up of
+    section 5.2 where it is informative, the clock where it is not (D29, D30).
 
     At the start and the end of a lane change the lateral position hardly moves, so
     y -> x is ill-conditioned there: before the driver has covered ``s_lo`` of the lateral
-    distance, tau runs with the clock but does not pass the plan's time at s_lo; between
-    s_lo and s_hi tau = the look-up of the lateral progress (ahead of the clock when the
-    driver steers faster than planned, behind it when slower); past s_hi (and beyond the
-    target lane centre) tau runs on with the clock from where it was.
+    distance, tau runs with the clock but does not pass the plan's time tau_lo at s_lo;
+    between s_lo and s_hi tau = the look-up of the lateral progress (ahead of the clock
+    when the driver steers faster than planned, behind it when slower); past s_hi (and
+    beyond the target lane centre) tau runs on with the clock from where it was.
+
+    A driver who signals and steers later than the plan assumes (reaction time) would,
+    read literally, have to stand still at x(tau_lo) until they steer: the look-up says
+    "not yet moved sideways, so not yet moved along".  Instead, while tau waits at tau_lo
+    the plan is translated along the road at its speed there (``shift_m`` grows by
+    v(tau_lo) per second of waiting) and keeps the shift once the driver moves (D30).
     """
 
     ref: Reference
     s_lo: float = 0.05
     s_hi: float = 0.95
+    shift_m: float = 0.0
     _t_hi: float | None = None
     _tau_hi: float = 0.0
+    _started: bool = False
+
+    def __post_init__(self):
+        span = self.ref.y[-1] - self.ref.y[0]
+        self._tau_lo = self.ref.tau_of_y(self.ref.y[0] + self.s_lo * span)
+        self._tau_hi0 = self.ref.tau_of_y(self.ref.y[0] + self.s_hi * span)
+        self._v_lo = self.ref.v_at(self._tau_lo)
 
     def tau(self, t_elapsed: float, y: float) -> float:
         s = self.ref.progress(y)
         if self._t_hi is not None:
             return self._tau_hi + (t_elapsed - self._t_hi)
         if s >= self.s_hi:
-            self._t_hi, self._tau_hi = t_elapsed, self.ref.tau_of_y(self.ref.y[0] + self.s_hi * (self.ref.y[-1] - self.ref.y[0]))
+            self._started = True
+            self._t_hi, self._tau_hi = t_elapsed, self._tau_hi0
             return self._tau_hi
-        if s < self.s_lo:
-            return min(t_elapsed, self.ref.tau_of_y(self.ref.y[0] + self.s_lo * (self.ref.y[-1] - self.ref.y[0])))
-        return self.ref.tau_of_y(y)
+        if s < self.s_lo and not self._started:
+            if t_elapsed > self._tau_lo:
+                self.shift_m = self._v_lo * (t_elapsed - self._tau_lo)
+            return min(t_elapsed, self._tau_lo)
+        tau = self.ref.tau_of_y(y)
+        if not self._started and t_elapsed > self._tau_lo:
+            # the driver crossed s_lo between two ticks: the wait was t - tau, not the ticks counted
+            self.shift_m = self._v_lo * max(0.0, t_elapsed - tau)
+        self._started = True
+        return tau
+
+    def horizon(self, t_elapsed: float, y: float, n: int, dt: float) -> np.ndarray:
+        """r_1 .. r_n (eq. 5.1.12's reference) for the driver at lateral position y now.
+
+        While the plan waits for the driver, the horizon assumes the wait goes on (constant
+        speed v(tau_lo)): the MPC does not run ahead on a plan the driver has not begun."""
+        tau = self.tau(t_elapsed, y)
+        if not self._started and t_elapsed >= self._tau_lo:
+            return self.x_ref(tau) + self._v_lo * dt * np.arange(1, n + 1)
+        return self.ref.horizon(tau, n, dt) + self.shift_m
+
+    def x_ref(self, tau: float) -> float:
+        """The reference position at plan time tau (with the late-start shift)."""
+        return float(self.ref.x_at(np.array([tau]))[0]) + self.shift_m
+
+
+@dataclass(frozen=True)
+class SettleParams:
+    pos_tol_m: float = param(0.5, "m", 0.01, 10.0, "released when |x - x_ref| is below this ...")
+    speed_tol_mps: float = param(0.3, "m/s", 0.01, 5.0, "... and |v - v_ref| below this, after the lateral end")
+    timeout_s: float = param(3.0, "s", 0.0, 30.0, "released at the latest this long after the lateral end")
+
+
+class Tracking:
+    """One lane change as lc_mpc tracks it: from the indicator edge through the lateral end
+    (the driver in the target lane, lc_acc's E14 condition) to the release, once the ego is
+    on the plan's end state (position and speed within tolerance) or after a timeout (D32).
+
+    Why not release at the lateral end: a driver who steers faster or slower than planned
+    ends laterally with the ego off the reference (the look-up couples x to y); handing
+    back then leaves the ego metres off the planned gap to b and off v_Ef.  On an abort
+    (the driver back in the original lane) it releases at once: the plan no longer applies.
+    """
+
+    def __init__(self, clock: PlanClock, t0_s: float, p: SettleParams):
+        self.clock, self.t0, self.p = clock, t0_s, p
+        self.lateral_end_s: float | None = None
+        self.record: dict = {"start_s": t0_s}
+
+    def reference_now(self, t_s: float, y: float) -> tuple[float, float, float]:
+        """(tau, x_ref, v_ref) for the driver at lateral position y at time t."""
+        tau = self.clock.tau(t_s - self.t0, y)
+        ref = self.clock.ref
+        v = ref.vx_end if tau >= ref.t[-1] else ref.v_at(tau)
+        return tau, self.clock.x_ref(tau), v
+
+    def lateral_end(self, t_s: float, x: float, y: float) -> None:
+        _, x_ref, _ = self.reference_now(t_s, y)
+        self.lateral_end_s = t_s
+        self.record.update(lateral_end_s=t_s, error_at_lateral_end_m=x - x_ref)
+
+    def release(self, t_s: float, x: float, y: float, v: float, gap_limited: bool = False) -> str | None:
+        """Why the MPC lets go now ("settled" | "timeout"), or None while it keeps control.
+
+        ``gap_limited``: the last step's time-gap constraint held the ego back from the
+        reference (the plan ends closer to a lead than h_min allows): at the reference's
+        speed that is settled too - safety before tracking."""
+        if self.lateral_end_s is None:
+            return None
+        _, x_ref, v_ref = self.reference_now(t_s, y)
+        settled = abs(v - v_ref) < self.p.speed_tol_mps and (abs(x - x_ref) < self.p.pos_tol_m or gap_limited)
+        why = "settled" if settled else ("timeout" if t_s - self.lateral_end_s >= self.p.timeout_s else None)
+        if why:
+            self.record.update(release_s=t_s, how=why, final_error_m=x - x_ref, final_speed_mps=v,
+                               v_ref_mps=v_ref, gap_limited=gap_limited)
+        return why
 
 
 @dataclass
@@ -144,10 +245,13 @@ class MpcResult:
     predicted_p: np.ndarray
     predicted_v: np.ndarray
     slack: float
+    gap_limited: bool = False      # a lead's time-gap constraint is (nearly) active over the horizon
 
 
 class LongitudinalMpc:
     def __init__(self, p: MpcParams, mass_kg: float, alpha_n_s_per_m: float, n_leads: int = 2):
+        if p.jerk_max_mps3 > 0:
+            p = dataclasses.replace(p, df_max_n=min(p.df_max_n, mass_kg * p.jerk_max_mps3 * p.dt_s))
         self.p, self.m, self.alpha, self.n_leads = p, mass_kg, alpha_n_s_per_m, n_leads
         dt, N, Nc = p.dt_s, p.np_steps, p.nc_steps
         self.Ad = np.array([[1.0, dt], [0.0, 1.0 - alpha_n_s_per_m * dt / mass_kg]])
@@ -175,8 +279,15 @@ class LongitudinalMpc:
         rows = [np.hstack([np.eye(Nc), np.zeros((Nc, 1))]),          # force bounds
                 np.hstack([D, np.zeros((Nc, 1))]),                   # force-rate bounds
                 np.hstack([self.Pv, np.zeros((N, 1))])]              # speed bounds
+        # acceleration of move i: (u_i - alpha v_i) / m, v_0 measured, v_i predicted (i < Nc)
+        S = np.zeros((Nc, Nc))
+        S[1:] = self.Pv[:Nc - 1] if N >= Nc else 0.0
+        self.Fv_acc = np.vstack([np.array([[0.0, 1.0]]), self.Fv[:Nc - 1]])
+        rows.append(np.hstack([np.eye(Nc) - alpha_n_s_per_m * S, np.zeros((Nc, 1))]))
         for _ in range(n_leads):                                     # soft gap to each lead
             rows.append(np.hstack([self.Pp + p.h_min_s * self.Pv, -np.ones((N, 1))]))
+        # soft gap ahead of the follower in the target lane: p_k + s >= x_f(k) + half + h_min v_f
+        rows.append(np.hstack([self.Pp, np.ones((N, 1))]))
         rows.append(np.hstack([np.zeros((1, Nc)), np.ones((1, 1))]))  # s >= 0
         self.A = sparse.csc_matrix(np.vstack(rows))
         self.nc, self.N = Nc, N
@@ -187,13 +298,14 @@ class LongitudinalMpc:
     def _setup(self, q, l, u):
         s = osqp.OSQP()
         s.setup(P=self.P, q=q, A=self.A, l=l, u=u, eps_abs=self.p.eps, eps_rel=self.p.eps, warm_starting=True,
-                verbose=False, polish=False, time_limit=self.p.time_limit_s, max_iter=4000)
+                verbose=False, polishing=False, time_limit=self.p.time_limit_s, max_iter=4000)
         return s
 
-    def vectors(self, x0: np.ndarray, u_prev: float, r: np.ndarray, leads: list) -> tuple:
+    def vectors(self, x0: np.ndarray, u_prev: float, r: np.ndarray, leads: list, follower=None) -> tuple:
         """q, l, u of the QP for the current state, previous force, reference and leads.
 
-        leads: up to n_leads tuples (x_now, v, half_length_sum) at constant speed, or None.
+        leads: up to n_leads tuples (x_now, v, half_length_sum) at constant speed, or None;
+        follower: the same tuple for the vehicle behind in the target lane (or None).
         """
         p, N, Nc = self.p, self.N, self.nc
         e = r - self.Fp @ x0
@@ -202,8 +314,9 @@ class LongitudinalMpc:
         e0[0] = u_prev
         q[:Nc] = -2 * p.q_track * self.Pp.T @ e - 2 * p.r_du * self.D.T @ e0
         vfree = self.Fv @ x0
-        lo = [np.full(Nc, p.f_min_n), np.full(Nc, -p.df_max_n) + e0, p.v_min_mps - vfree]
-        hi = [np.full(Nc, p.f_max_n), np.full(Nc, p.df_max_n) + e0, p.v_max_mps - vfree]
+        va = self.alpha * (self.Fv_acc @ x0)
+        lo = [np.full(Nc, p.f_min_n), np.full(Nc, -p.df_max_n) + e0, p.v_min_mps - vfree, self.m * p.a_min_mps2 + va]
+        hi = [np.full(Nc, p.f_max_n), np.full(Nc, p.df_max_n) + e0, p.v_max_mps - vfree, self.m * p.a_max_mps2 + va]
         k = np.arange(1, N + 1) * p.dt_s
         free = self.Fp @ x0 + p.h_min_s * vfree
         for i in range(self.n_leads):
@@ -214,14 +327,20 @@ class LongitudinalMpc:
             else:
                 x_l, v_l, half = ld
                 hi.append(x_l + v_l * k - half - free)
+        if follower is None:
+            lo.append(np.full(N, -np.inf))
+        else:
+            x_f, v_f, half = follower
+            lo.append(x_f + v_f * k + half + p.h_min_s * v_f - self.Fp @ x0)
+        hi.append(np.full(N, np.inf))
         lo.append(np.zeros(1))
         hi.append(np.full(1, np.inf))
         return q, np.concatenate(lo), np.concatenate(hi)
 
-    def step(self, x0: np.ndarray, r: np.ndarray, leads: list) -> MpcResult:
+    def step(self, x0: np.ndarray, r: np.ndarray, leads: list, follower=None) -> MpcResult:
         """One MPC step from state x0 = [p, v] with reference r (Np positions)."""
         import time
-        q, l, u = self.vectors(np.asarray(x0, dtype=float), self._u_prev, r, leads)
+        q, l, u = self.vectors(np.asarray(x0, dtype=float), self._u_prev, r, leads, follower)
         t0 = time.perf_counter()
         if self._solver is None:
             self._solver = self._setup(q, l, u)
@@ -235,8 +354,11 @@ class LongitudinalMpc:
             U = res.x[:self.nc]
             self._last_plan = U
             # the solver meets the bounds to its tolerance (eps); the command meets them exactly
-            force = float(np.clip(U[0], max(self.p.f_min_n, self._u_prev - self.p.df_max_n),
-                                  min(self.p.f_max_n, self._u_prev + self.p.df_max_n)))
+            drag = self.alpha * float(x0[1])
+            lo = max(self.p.f_min_n, self._u_prev - self.p.df_max_n, self.m * self.p.a_min_mps2 + drag)
+            hi = min(self.p.f_max_n, self._u_prev + self.p.df_max_n, self.m * self.p.a_max_mps2 + drag)
+            force = float(np.clip(U[0], lo, hi)) if lo <= hi else float(np.clip(U[0], self._u_prev - self.p.df_max_n,
+                                                                                 self._u_prev + self.p.df_max_n))
             slack = float(res.x[self.nc])
         else:
             # safe fallback: the previous plan's next move, within the force-rate bound
@@ -250,7 +372,12 @@ class LongitudinalMpc:
         Ufull = np.asarray(U)
         pp = self.Fp @ x0 + self.Pp @ Ufull
         pv = self.Fv @ x0 + self.Pv @ Ufull
-        return MpcResult(force, ok, status, dt, pp, pv, slack)
+        n0 = 3 * self.nc + self.N                # rows before the gap constraints
+        gap_hi = u[n0:n0 + self.n_leads * self.N].reshape(self.n_leads, self.N)
+        lhs = (self.Pp + self.p.h_min_s * self.Pv) @ Ufull
+        f_lo = l[n0 + self.n_leads * self.N:n0 + (self.n_leads + 1) * self.N]
+        gap_limited = bool(np.any(gap_hi - lhs < 0.5) or np.any(self.Pp @ Ufull - f_lo < 0.5))
+        return MpcResult(force, ok, status, dt, pp, pv, slack, gap_limited)
 
     def reset(self, u_prev: float) -> None:
         """Start a new lane change from the force currently applied (bumpless)."""

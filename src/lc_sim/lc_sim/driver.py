@@ -9,8 +9,11 @@ psi' = (r/delta) * delta (kinematic r/delta = v/L, understeering bicycle v/(L + 
 and y'' ~ v psi', the feed-forward is delta_ff = y_ref'' / (v * r/delta).
 The steer gain g is the driver's pace against the nominal duration T_lc:
 g > 1 over-steers (the lateral motion runs ahead, the doublet is g^2 larger),
-g < 1 under-steers.  The indicator goes on ``signal_s`` before steering and off
-once the car is settled in the target lane.
+g < 1 under-steers.  T_lc is ``duration_s``, or with ``duration_from_advice`` the
+advised T of the change (the planner's quintic is this same minimum-jerk profile, so
+a driver with g = 1 steers exactly the planned lateral motion, ``signal_s`` late).
+The indicator goes on ``signal_s`` before steering and off once the car is settled
+in the target lane.
 """
 from __future__ import annotations
 
@@ -59,10 +62,14 @@ class Driver:
         self.y_start = 0.0
         self.advice_since: float | None = None
         self.advice_side = 0
+        self.advice_T = math.nan
+        self.duration_s = spec.duration_s    # T_lc of the change in progress
         self.changes = 0
 
-    def on_advice(self, t: float, advised: bool, side: int) -> None:
-        """The system's advice (side +1 left, -1 right); acted on after the reaction time."""
+    def on_advice(self, t: float, advised: bool, side: int, T_s: float = math.nan) -> None:
+        """The system's advice (side +1 left, -1 right, planned duration T); acted on after the reaction time."""
+        if self.phase is Phase.KEEP and math.isfinite(T_s):
+            self.advice_T = T_s
         if advised and side != 0:
             if self.advice_since is None or side != self.advice_side:
                 self.advice_since, self.advice_side = t, side
@@ -89,7 +96,7 @@ class Driver:
 
     def _reference(self, tau: float) -> tuple[float, float, float]:
         """Minimum-jerk lateral path (position, speed, acceleration) at time tau into the steer."""
-        g, T = self.spec.steer_gain, self.spec.duration_s
+        g, T = self.spec.steer_gain, self.duration_s
         s = min(max(g * tau / T, 0.0), 1.0)
         dy = (self.target - self.lane) * self.w
         q = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
@@ -103,6 +110,8 @@ class Driver:
             target = self.lane + side
             if 0 <= target < self.lanes:
                 self.target, self.phase, self.t_phase = target, Phase.SIGNAL, t
+                advised_T = self.spec.duration_from_advice and math.isfinite(self.advice_T)
+                self.duration_s = self.advice_T if advised_T else self.spec.duration_s
         s = self.spec
         if self.phase is Phase.SIGNAL and t - self.t_phase >= s.signal_s:
             self.phase, self.t_phase = Phase.STEER, t
@@ -110,7 +119,7 @@ class Driver:
         if self.phase is Phase.STEER:
             tau = t - self.t_phase
             delta = self._track(y, psi, v, *self._reference(tau))
-            if s.steer_gain * tau >= s.duration_s:
+            if s.steer_gain * tau >= self.duration_s:
                 self.phase = Phase.SETTLE
         else:
             keep = self.target if self.phase is Phase.SETTLE else self.lane

@@ -132,7 +132,11 @@ class SimNode(LcNode):
     def _on_advice(self, msg: DiagnosticStatus) -> None:
         values = {kv.key: kv.value for kv in msg.values}
         side = {"left": 1, "right": -1}.get(values.get("side", ""), 0)
-        self.world.driver.on_advice(self.world.t, msg.level == DiagnosticStatus.OK, side)
+        try:
+            T = float(values.get("T", "nan"))
+        except ValueError:
+            T = float("nan")
+        self.world.driver.on_advice(self.world.t, msg.level == DiagnosticStatus.OK, side, T)
 
     # -- outputs ------------------------------------------------------------------------
     def publish_tick(self) -> None:

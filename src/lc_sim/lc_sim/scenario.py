@@ -44,7 +44,7 @@ SCHEMA: dict[str, Any] = {
         "lane_change": ("choice:on_advice|at_time|never", True), "at_s": (float, False, 0.0, 3600.0),
         "direction": ("choice:left|right", False), "reaction_s": (float, False, 0.0, 5.0),
         "steer_gain": (float, False, 0.3, 2.0), "duration_s": (float, False, 2.0, 12.0),
-        "signal_s": (float, False, 0.0, 5.0),
+        "signal_s": (float, False, 0.0, 5.0), "duration_from_advice": (bool, False),
     }, False),
     "sensor": ({
         "noise_pos_m": (float, False, 0.0, 5.0), "noise_vel_mps": (float, False, 0.0, 5.0),
@@ -157,6 +157,7 @@ class DriverSpec:
     steer_gain: float = 1.0
     duration_s: float = 5.0
     signal_s: float = 1.0
+    duration_from_advice: bool = False   # steer the advised T (the HMI shows it) instead of duration_s
 
 
 @dataclass(frozen=True)

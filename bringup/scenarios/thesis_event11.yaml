@@ -1,0 +1,21 @@
+name: thesis_event11
+description: >
+  Thesis section 4.2.6, simulation II (Table 4.2) in closed loop: event E11, vehicle b
+  in the left lane ahead of the ego and slower (25 m/s), but faster than vehicle a
+  (20 m/s) that the ego (30 m/s, Table 4.2's v_E0) is closing on.  On the system's
+  advice the driver changes lane over the advised T and over-steers (steer gain 1.2);
+  lc_mpc tracks the plan's look-up reference and ends at v_Ef = v_b behind b.
+  Table 4.2 puts b 3 m ahead, which with 4.8 m cars is alongside (E12, wait: D21);
+  here b starts 45 m ahead.
+duration_s: 12.0
+dt_s: 0.01
+seed: 42
+road: {lanes: 2, lane_width_m: 3.7}
+ego: {lane: 0, x_m: 0.0, v_mps: 30.0, set_speed_mps: 30.0}
+vehicles:
+  - {lane: 0, x_m: 110.0, v_mps: 20.0}      # vehicle a
+  - {lane: 1, x_m: 45.0, v_mps: 25.0}       # vehicle b (Table 4.2: v_b 25 m/s)
+driver: {lane_change: on_advice, reaction_s: 0.5, signal_s: 0.5, steer_gain: 1.2, duration_from_advice: true}
+expect:
+  no_collision: true
+  first_maneuver_state: S6_DECEL_FOLLOW_B

@@ -1,0 +1,24 @@
+name: thesis_event3
+description: >
+  Thesis section 4.2.6, simulation I (Table 4.1) in closed loop: event E3, vehicle b
+  in the left lane behind the ego and faster (28 m/s), within v_T of the set speed.
+  The ego follows a slow vehicle a at 25 m/s (Table 4.1's v_E0); on the system's advice
+  the driver changes lane over the advised T and over-steers (steer gain 1.2: 20 %
+  faster laterally than planned); lc_mpc tracks the plan's look-up reference
+  (section 5.2) and ends at v_Ef = v_b, leading b.  Traffic does not react: b, faster
+  than the set speed, would catch up once the ego cruises at v_des after the change,
+  so the run ends 10 s in.  Table 4.1 puts b 17 m behind; here it starts 30 m
+  behind, so that TIV > 0.5 s still holds when the driver begins (section 3.2).
+duration_s: 10.0
+dt_s: 0.01
+seed: 41
+road: {lanes: 2, lane_width_m: 3.7}
+ego: {lane: 0, x_m: 0.0, v_mps: 25.0, set_speed_mps: 26.0, time_gap_s: 1.5}
+vehicles:
+  - {lane: 0, x_m: 42.3, v_mps: 25.0}       # vehicle a, 37.5 m bumper gap = 1.5 s at 25 m/s
+  - {lane: 1, x_m: -30.0, v_mps: 28.0}      # vehicle b (Table 4.1: v_b 28 m/s)
+driver: {lane_change: on_advice, reaction_s: 0.5, signal_s: 0.5, steer_gain: 1.2, duration_from_advice: true}
+expect:
+  no_collision: true
+  first_maneuver_state: S3_ACCEL_LEAD_B
+  acc_states: [CRUISE, APPROACH, FOLLOW, LANE_CHANGE, CRUISE]

@@ -1,0 +1,89 @@
+"""lc_mpc in the lock-step graph (issue 7): the Table 4.1 / 4.2 situations through the real
+processes, the driver steering faster (shipped, gain 1.2) and slower (0.8) than planned.
+
+Everything is measured from the bag, not from lc_mpc's own account: the plan of the
+change (/maneuver/request phase start: v_Ef), the look-up reference lc_mpc tracked
+(/mpc/reference), the true ego state (/sim/ground_truth), the commands (/mpc/cmd).
+"""
+import numpy as np
+import pytest
+import yaml
+
+from lc_bringup.bag import read_bag
+from lc_common.cloud import TRUTH_FIELDS, decode
+from lc_common.rosnode import stamp_ns
+
+from conftest import REPO, run_highway, summary_of
+
+pytestmark = pytest.mark.graph
+
+SCENARIOS = REPO / "bringup" / "scenarios"
+
+
+def change_of(bag) -> dict:
+    """The tracked change as the bag shows it."""
+    ego, ref, cmd, v_ef = {}, {}, {}, None
+    for topic, _, msg in read_bag(str(bag), {"/sim/ground_truth", "/mpc/reference", "/mpc/cmd", "/maneuver/request"}):
+        if topic == "/maneuver/request":
+            v = {kv.key: kv.value for kv in msg.values}
+            if v.get("phase") == "start":
+                v_ef = float(v["v_ef"])
+            continue
+        t = stamp_ns(msg.header.stamp)
+        if topic == "/sim/ground_truth":
+            r = decode(msg, TRUTH_FIELDS)
+            e = r[r["id"] == 0][0]
+            ego[t] = (float(e["x"]), float(e["vx"]))
+        elif topic == "/mpc/reference":
+            ref[t] = msg.point.x
+        elif msg.header.frame_id == "base_link":
+            cmd[t] = msg.wrench.force.x
+    ticks = sorted(cmd)
+    last = max(ref)
+    return {"v_ef": v_ef, "ticks": ticks, "force": np.array([cmd[t] for t in ticks]),
+            "err_end": ego[last][0] - ref[last], "v_end": ego[last][1],
+            "v": np.array([ego[t][1] for t in ticks])}
+
+
+def run(tmp_path, name: str, gain: float):
+    doc = yaml.safe_load((SCENARIOS / f"{name}.yaml").read_text())
+    doc["driver"]["steer_gain"] = gain
+    doc["name"] = f"{name}_gain{gain}"
+    path = tmp_path / "sc.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    out = tmp_path / "run"
+    proc = run_highway("--scenario", str(path), "--out", str(out))
+    return proc, summary_of(out), out
+
+
+@pytest.mark.parametrize("name", ["thesis_event3", "thesis_event11"])
+def test_over_steering_driver_ends_on_the_plan(name, tmp_path):
+    """Shipped files (gain 1.2): at the hand-back the ego is within 1 m of the look-up
+    reference and within 0.5 m/s of v_Ef; no collision; eq. 5.2.1 on every command."""
+    proc, s, out = run(tmp_path, name, 1.2)
+    assert proc.returncode == 0, s["headline"]
+    assert s["late_answers"] == {"/control/cmd": 0, "/maneuver/advice": 0}
+    c = change_of(out / "bag")
+    assert abs(c["err_end"]) < 1.0
+    assert abs(c["v_end"] - c["v_ef"]) < 0.5
+    assert np.abs(c["force"]).max() <= 10000.0 + 1e-6
+    assert np.abs(np.diff(c["force"])).max() <= 3000.0 + 1e-6
+    assert c["v"].max() <= 40.0
+
+
+@pytest.mark.parametrize("name", ["thesis_event3", "thesis_event11"])
+def test_under_steering_driver_stays_safe(name, tmp_path):
+    """Gain 0.8: the look-up asks for a slower ego.  In thesis_event3 that would let the faster
+    b (behind) close in; the follower constraint (D33) keeps the ego ahead, so the hand-back is
+    metres ahead of the look-up reference - safety before tracking.  Asserted: no collision,
+    the MPC in charge through the change, its bounds on every command, the time gap to every
+    lead above the MPC's h_min (softened), and the end speed near v_Ef."""
+    proc, s, out = run(tmp_path, name, 0.8)
+    assert proc.returncode == 0, s["headline"]
+    assert s["collision"] is None
+    c = change_of(out / "bag")
+    assert len(c["ticks"]) > 40                                  # the MPC drove the change
+    assert np.abs(c["force"]).max() <= 10000.0 + 1e-6
+    assert np.abs(np.diff(c["force"])).max() <= 3000.0 + 1e-6
+    assert s["metrics"]["min_time_gap_s"] > 0.8 * 0.5
+    assert abs(c["v_end"] - c["v_ef"]) < 1.0
