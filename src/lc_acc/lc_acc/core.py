@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lc_common.lanechange import LaneChangeWatch
+from lc_common.lanechange import LaneChangeWatch, lateral_tol_param
 from lc_common.road import lane_index
 from lc_common.indicators import ttc_s
 from lc_common.params import param
@@ -41,7 +41,7 @@ class AccParams:
     jerk_low_speed_mps3: float = param(5.0, "m/s^3", 0.1, 50.0, "jerk bound below 5 m/s (ISO 15622)")
     emergency_ttc_s: float = param(1.5, "s", 0.1, 10.0, "TTC to the lead below which emergency braking is allowed")
     emergency_a_min_mps2: float = param(-8.0, "m/s^2", -12.0, -0.1, "deceleration bound in emergency mode")
-    lc_lateral_tol_m: float = param(0.3, "m", 0.01, 2.0, "E14: |y - y_target| below this ends the lane change")
+    lc_lateral_tol_m: float = lateral_tol_param()
     mpc_timeout_periods: int = param(2, "", 1, 100, "MPC command older than this many periods is stale")
     lc_time_gap_s: float = param(0.8, "s", 0.5, 2.2,
                                  "time gap the fallback keeps to the leads during a lane change (ISO 15622 minimum)")

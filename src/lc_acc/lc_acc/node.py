@@ -21,20 +21,16 @@ from std_msgs.msg import Header, String
 from lc_common.cloud import SENSING_FIELDS, UINT8
 from lc_common.params import param
 from lc_common.rosnode import LcNode, run, stamp_ns
-from lc_common.sync import InputSync
+from lc_common.sync import SyncParams
 from lc_common.vehicle import VehicleParams
 
 from .core import AccCore, AccInput, AccParams
 
 
 @dataclass(frozen=True)
-class AccNodeParams:
+class AccNodeParams(SyncParams):
     objects_topic: str = param("/sensing/objects", doc="object list the lead is selected from")
     period_s: float = param(0.05, "s", 0.005, 1.0, "control period (the simulator's tick_s)")
-    input_sync: str = param("exact", choices=("exact", "latest"),
-                            doc="exact: step when odom, objects and driver of one stamp are in (lock-step); "
-                                "latest: step on each object list with the newest odom and driver input")
-    stale_s: float = param(0.2, "s", 0.01, 5.0, "inputs older than this (against the node clock) are refused")
     use_maneuver: bool = param(False, doc="also synchronise on /maneuver/advice: in LANE_CHANGE without a fresh "
                                           "MPC command, cruise towards the maneuver's v_Ef when it is above v_des")
     use_mpc: bool = param(False, doc="also synchronise on /mpc/cmd (lc_mpc in the graph): in LANE_CHANGE its "
@@ -49,7 +45,7 @@ class AccNode(LcNode):
         self.core = AccCore(self.acc_params, self.vehicle, self.params.period_s)
         keys = (("odom", "objects", "driver") + (("advice",) if self.params.use_maneuver else ())
                 + (("mpc",) if self.params.use_mpc else ()))
-        self.sync = InputSync(keys, "objects", self.params.input_sync, self.params.stale_s)
+        self.sync = self.params.input_sync_for(keys, "objects")
         if self.params.use_maneuver:
             self.subscription(DiagnosticStatus, "/maneuver/advice", self.on_advice)
         self.pub_cmd = self.publisher(WrenchStamped, "/control/cmd")

@@ -139,13 +139,16 @@ def _ros_value(v: object) -> str:
 
 
 def node_overrides(sc, tick_s: float) -> dict:
-    """Per controller node, the parameters bringup derives from the scenario."""
+    """Per controller node, the parameters bringup derives from the scenario (and the one
+    lc_maneuver and lc_mpc must share with lc_acc: where a lane change ends)."""
     road = {"lane_width_m": sc.lane_width_m, "lanes": sc.lanes}
     ego = {"ego_length_m": sc.ego.length_m, "ego_width_m": sc.ego.width_m}
+    acc = load_yaml(str(graph.ACC.params_file), graph.ACC.name).get("acc", {})
+    tol = {"lc_lateral_tol_m": acc["lc_lateral_tol_m"]} if "lc_lateral_tol_m" in acc else {}
     return {
-        graph.MANEUVER: {f"maneuver.{k}": v for k, v in (road | ego).items()},
+        graph.MANEUVER: {**{f"maneuver.{k}": v for k, v in (road | ego).items()}, **tol},
         graph.PLANNER: {**road, **ego},
-        graph.MPC: {"mpc.dt_s": tick_s, "ego_length_m": sc.ego.length_m, **road},
+        graph.MPC: {"mpc.dt_s": tick_s, "ego_length_m": sc.ego.length_m, **road, **tol},
         graph.PERCEPTION: {f"tracker.{k}": v for k, v in road.items()},
         graph.ACC: {"period_s": tick_s, "acc.ego_length_m": sc.ego.length_m,
                     **{f"acc.{k}": v for k, v in road.items()},

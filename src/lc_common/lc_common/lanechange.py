@@ -18,7 +18,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .road import lane_index
+from .params import param
+from .road import lane_centre, lane_index
+
+
+def lateral_tol_param():
+    """The parameter field of the end tolerance, for every node that runs a watch.  The
+    nodes must agree: bringup gives lc_maneuver and lc_mpc lc_acc's ``acc.lc_lateral_tol_m``."""
+    return param(0.3, "m", 0.01, 2.0, "E14: the change ends within this of the target lane centre")
 
 
 @dataclass(frozen=True)
@@ -40,7 +47,7 @@ class LaneChangeWatch:
         self._prev = (False, False)
 
     def centre(self, lane: int) -> float:
-        return (lane + 0.5) * self.w
+        return lane_centre(lane, self.w)
 
     def update(self, left: bool, right: bool, y_m: float) -> LaneChangeEvent | None:
         """Advance one tick; the event of this tick, if any."""

@@ -9,7 +9,10 @@ message older than the last completed tick is refused as out of order.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
+
+from .params import param
 
 
 class StampSync:
@@ -91,3 +94,18 @@ class InputSync:
             got = self.latest.get(k)
             inputs[k] = None if got is None or t_ns - got[0] > self.stale_ns else got[1]
         return ("step", t_ns, inputs)
+
+
+@dataclass(frozen=True)
+class SyncParams:
+    """How a node gathers its inputs: the two parameters every lc_* node shares (its own
+    parameter dataclass derives from this one)."""
+
+    input_sync: str = param("exact", choices=("exact", "latest"),
+                            doc="exact: step when every input of one stamp is in (lock-step); latest: step on "
+                                "each trigger message with the newest of the other inputs (a real vehicle stack)")
+    stale_s: float = param(0.2, "s", 0.01, 5.0, "in latest mode, inputs older than this (against the node clock) "
+                                                "are refused")
+
+    def input_sync_for(self, keys: tuple[str, ...], trigger: str) -> InputSync:
+        return InputSync(keys, trigger, self.input_sync, self.stale_s)

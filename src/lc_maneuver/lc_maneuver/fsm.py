@@ -27,7 +27,7 @@ import enum
 import math
 from dataclasses import dataclass, field, replace
 
-from lc_common.road import lane_index
+from lc_common.road import lane_centre, lane_index
 from lc_common.params import param
 from lc_planner import optimal
 from lc_planner.obstacle import Obstacle, PlannerError, Request, plan
@@ -249,13 +249,13 @@ class ManeuverCore:
     def _plan_check(self, s: Situation, dec: Decision, side: int) -> str:
         p = self.p
         lane = lane_index(s.y_m, p.lane_width_m, p.lanes)
-        req = Request(s.v_mps, dec.v_ef, dec.T, dec.d, side * p.lane_width_m, y0_m=(lane + 0.5) * p.lane_width_m,
+        req = Request(s.v_mps, dec.v_ef, dec.T, dec.d, side * p.lane_width_m, y0_m=lane_centre(lane, p.lane_width_m),
                       length_m=p.ego_length_m, width_m=p.ego_width_m, a_acc_mps2=p.a_acc_mps2,
                       a_dec_mps2=p.a_dec_mps2, n_samples=101)
         obs = None
         if dec.b is not None:
             b = dec.b
-            obs = Obstacle(b.x_m - s.x_m, b.v_mps, (lane + side + 0.5) * p.lane_width_m, 0.0, b.length_m, b.width_m)
+            obs = Obstacle(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, p.lane_width_m), 0.0, b.length_m, b.width_m)
         try:
             pl = plan(req, obs)
         except PlannerError as exc:

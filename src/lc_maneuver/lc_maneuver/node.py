@@ -21,10 +21,10 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Joy, PointCloud2
 from std_msgs.msg import String
 
-from lc_common.lanechange import LaneChangeWatch
+from lc_common.lanechange import LaneChangeWatch, lateral_tol_param
 from lc_common.params import param
 from lc_common.rosnode import LcNode, run, stamp_ns
-from lc_common.sync import InputSync
+from lc_common.sync import SyncParams
 from lc_perception.tracker import (PERCEPTION_FIELDS, ROLE_A, ROLE_LEFT_AHEAD, ROLE_LEFT_BEHIND,
                                    ROLE_RIGHT_AHEAD, ROLE_RIGHT_BEHIND)
 
@@ -33,13 +33,10 @@ from .fsm import Car, Decision, ManeuverCore, ManeuverParams, Situation, State
 
 
 @dataclass(frozen=True)
-class ManeuverNodeParams:
-    input_sync: str = param("exact", choices=("exact", "latest"), doc="exact (lock-step) or latest")
-    stale_s: float = param(0.2, "s", 0.01, 5.0, "inputs older than this are refused")
+class ManeuverNodeParams(SyncParams):
     advise_after_s: float = param(0.3, "s", 0.0, 5.0, "a change is advised after it held this long")
     withdraw_after_s: float = param(0.3, "s", 0.0, 5.0, "advice is withdrawn after no change held this long")
-    lc_lateral_tol_m: float = param(0.3, "m", 0.01, 2.0, "the change ends within this of the target lane centre "
-                                                       "(the same value as lc_acc's acc.lc_lateral_tol_m)")
+    lc_lateral_tol_m: float = lateral_tol_param()
 
 
 def _car(objs: np.ndarray, role: int) -> Car | None:
@@ -65,7 +62,7 @@ class ManeuverNode(LcNode):
         super().__init__("lc_maneuver", ManeuverNodeParams)
         self.core = ManeuverCore(self.load_params(ManeuverParams, "maneuver."))
         self.filter = AdviceFilter(self.params.advise_after_s, self.params.withdraw_after_s)
-        self.sync = InputSync(("objects", "odom", "driver"), "objects", self.params.input_sync, self.params.stale_s)
+        self.sync = self.params.input_sync_for(("objects", "odom", "driver"), "objects")
         self.pub_state = self.publisher(String, "/maneuver/state")
         self.pub_advice = self.publisher(DiagnosticStatus, "/maneuver/advice")
         self.pub_request = self.publisher(DiagnosticStatus, "/maneuver/request")

@@ -174,7 +174,10 @@ class PlanClock:
 
         While the plan waits for the driver, the horizon assumes the wait goes on (constant
         speed v(tau_lo)): the MPC does not run ahead on a plan the driver has not begun."""
-        tau = self.tau(t_elapsed, y)
+        return self.horizon_at(self.tau(t_elapsed, y), t_elapsed, n, dt)
+
+    def horizon_at(self, tau: float, t_elapsed: float, n: int, dt: float) -> np.ndarray:
+        """The same, for the tau this tick's ``tau()`` returned."""
         if not self._started and t_elapsed >= self._tau_lo:
             return self.x_ref(tau) + self._v_lo * dt * np.arange(1, n + 1)
         return self.ref.horizon(tau, n, dt) + self.shift_m
@@ -188,7 +191,7 @@ class PlanClock:
 class SettleParams:
     pos_tol_m: float = param(0.5, "m", 0.01, 10.0, "released when |x - x_ref| is below this ...")
     speed_tol_mps: float = param(0.3, "m/s", 0.01, 5.0, "... and |v - v_ref| below this, after the lateral end")
-    timeout_s: float = param(3.0, "s", 0.0, 30.0, "released at the latest this long after the lateral end")
+    timeout_s: float = param(5.0, "s", 0.0, 30.0, "released at the latest this long after the lateral end")
 
 
 class Tracking:
@@ -207,33 +210,33 @@ class Tracking:
         self.lateral_end_s: float | None = None
         self.record: dict = {"start_s": t0_s}
 
-    def reference_now(self, t_s: float, y: float) -> tuple[float, float, float]:
-        """(tau, x_ref, v_ref) for the driver at lateral position y at time t."""
+    def update(self, t_s: float, x: float, y: float, v: float, lateral_end: bool,
+               gap_limited: bool = False) -> tuple[str | None, float, float]:
+        """One tick with the ego at (x, y, v): (why the MPC lets go now - "settled" | "timeout",
+        or None while it keeps control; plan time tau; the look-up reference x_ref).
+
+        ``lateral_end``: the driver reached the target lane this tick.  ``gap_limited``: the
+        last step's gap constraint held the ego off the reference (the plan ends closer to a
+        vehicle than h_min allows): at the reference's speed that is settled too - safety
+        before tracking."""
         tau = self.clock.tau(t_s - self.t0, y)
-        ref = self.clock.ref
-        v = ref.vx_end if tau >= ref.t[-1] else ref.v_at(tau)
-        return tau, self.clock.x_ref(tau), v
-
-    def lateral_end(self, t_s: float, x: float, y: float) -> None:
-        _, x_ref, _ = self.reference_now(t_s, y)
-        self.lateral_end_s = t_s
-        self.record.update(lateral_end_s=t_s, error_at_lateral_end_m=x - x_ref)
-
-    def release(self, t_s: float, x: float, y: float, v: float, gap_limited: bool = False) -> str | None:
-        """Why the MPC lets go now ("settled" | "timeout"), or None while it keeps control.
-
-        ``gap_limited``: the last step's time-gap constraint held the ego back from the
-        reference (the plan ends closer to a lead than h_min allows): at the reference's
-        speed that is settled too - safety before tracking."""
+        x_ref, ref = self.clock.x_ref(tau), self.clock.ref
+        if lateral_end:
+            self.lateral_end_s = t_s
+            self.record.update(lateral_end_s=t_s, error_at_lateral_end_m=x - x_ref)
         if self.lateral_end_s is None:
-            return None
-        _, x_ref, v_ref = self.reference_now(t_s, y)
+            return None, tau, x_ref
+        v_ref = ref.vx_end if tau >= ref.t[-1] else ref.v_at(tau)
         settled = abs(v - v_ref) < self.p.speed_tol_mps and (abs(x - x_ref) < self.p.pos_tol_m or gap_limited)
         why = "settled" if settled else ("timeout" if t_s - self.lateral_end_s >= self.p.timeout_s else None)
         if why:
             self.record.update(release_s=t_s, how=why, final_error_m=x - x_ref, final_speed_mps=v,
                                v_ref_mps=v_ref, gap_limited=gap_limited)
-        return why
+        return why, tau, x_ref
+
+    def horizon(self, t_s: float, tau: float, n: int, dt: float) -> np.ndarray:
+        """r_1 .. r_n for this tick's tau (from ``update``)."""
+        return self.clock.horizon_at(tau, t_s - self.t0, n, dt)
 
 
 @dataclass
@@ -284,8 +287,9 @@ class LongitudinalMpc:
         S[1:] = self.Pv[:Nc - 1] if N >= Nc else 0.0
         self.Fv_acc = np.vstack([np.array([[0.0, 1.0]]), self.Fv[:Nc - 1]])
         rows.append(np.hstack([np.eye(Nc) - alpha_n_s_per_m * S, np.zeros((Nc, 1))]))
+        self.G = self.Pp + p.h_min_s * self.Pv                       # p_k + h_min p'_k, the moves' part
         for _ in range(n_leads):                                     # soft gap to each lead
-            rows.append(np.hstack([self.Pp + p.h_min_s * self.Pv, -np.ones((N, 1))]))
+            rows.append(np.hstack([self.G, -np.ones((N, 1))]))
         # soft gap ahead of the follower in the target lane: p_k + s >= x_f(k) + half + h_min v_f
         rows.append(np.hstack([self.Pp, np.ones((N, 1))]))
         rows.append(np.hstack([np.zeros((1, Nc)), np.ones((1, 1))]))  # s >= 0
@@ -370,13 +374,14 @@ class LongitudinalMpc:
                 self._last_plan = np.append(self._last_plan[1:], self._last_plan[-1])
         self._u_prev = force
         Ufull = np.asarray(U)
-        pp = self.Fp @ x0 + self.Pp @ Ufull
+        pu = self.Pp @ Ufull
+        pp = self.Fp @ x0 + pu
         pv = self.Fv @ x0 + self.Pv @ Ufull
         n0 = 3 * self.nc + self.N                # rows before the gap constraints
         gap_hi = u[n0:n0 + self.n_leads * self.N].reshape(self.n_leads, self.N)
-        lhs = (self.Pp + self.p.h_min_s * self.Pv) @ Ufull
+        lhs = self.G @ Ufull
         f_lo = l[n0 + self.n_leads * self.N:n0 + (self.n_leads + 1) * self.N]
-        gap_limited = bool(np.any(gap_hi - lhs < 0.5) or np.any(self.Pp @ Ufull - f_lo < 0.5))
+        gap_limited = bool(np.any(gap_hi - lhs < 0.5) or np.any(pu - f_lo < 0.5))
         return MpcResult(force, ok, status, dt, pp, pv, slack, gap_limited)
 
     def reset(self, u_prev: float) -> None:

@@ -28,11 +28,11 @@ from sensor_msgs.msg import Joy, PointCloud2
 from std_msgs.msg import Header
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from lc_common.lanechange import LaneChangeWatch
+from lc_common.lanechange import LaneChangeWatch, lateral_tol_param
 from lc_common.params import param
 from lc_common.road import lane_index
 from lc_common.rosnode import LcNode, run, stamp_ns, to_stamp
-from lc_common.sync import InputSync
+from lc_common.sync import SyncParams
 from lc_common.vehicle import VehicleParams
 from lc_perception.tracker import PERCEPTION_FIELDS
 
@@ -40,14 +40,11 @@ from .core import LongitudinalMpc, MpcParams, PlanClock, Reference, SettleParams
 
 
 @dataclass(frozen=True)
-class MpcNodeParams:
-    input_sync: str = param("exact", choices=("exact", "latest"), doc="exact (lock-step) or latest")
-    stale_s: float = param(0.2, "s", 0.01, 5.0, "inputs older than this are refused (latest mode)")
+class MpcNodeParams(SyncParams):
     ego_length_m: float = param(4.8, "m", 2.0, 25.0, "ego length, for the gap to the leads")
     lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane width")
     lanes: int = param(2, "", 1, 6, "number of lanes (0 = rightmost)")
-    lc_lateral_tol_m: float = param(0.3, "m", 0.01, 2.0, "the change ends within this of the target lane centre "
-                                                       "(the same value as lc_acc's acc.lc_lateral_tol_m)")
+    lc_lateral_tol_m: float = lateral_tol_param()
 
 
 def reference_of(msg: MultiDOFJointTrajectory) -> Reference:
@@ -70,7 +67,7 @@ class MpcNode(LcNode):
         self.v_prev: float | None = None
         n = self.params
         self.watch = LaneChangeWatch(n.lane_width_m, n.lanes, n.lc_lateral_tol_m)
-        self.sync = InputSync(("odom", "objects", "driver", "trajectory"), "objects", n.input_sync, n.stale_s)
+        self.sync = n.input_sync_for(("odom", "objects", "driver", "trajectory"), "objects")
         self.pub_cmd = self.publisher(WrenchStamped, "/mpc/cmd")
         self.pub_pred = self.publisher(Path, "/mpc/prediction")
         self.pub_ref = self.publisher(PointStamped, "/mpc/reference")
@@ -125,8 +122,6 @@ class MpcNode(LcNode):
         if lc is not None and lc.kind == "abort" and self.track is not None:
             self.track.record.update(release_s=t_s, how="abort")
             self.track = None
-        if lc is not None and lc.kind == "end" and self.track is not None:
-            self.track.lateral_end(t_s, odom[0], odom[1])
         if lc is not None and lc.kind == "start":
             self.track = None
             try:
@@ -146,12 +141,12 @@ class MpcNode(LcNode):
             self.mpc.reset(self.mass * a_now + self.alpha * odom[2])
         if self.track is None:
             return None, None, None
-        if self.track.release(t_s, odom[0], odom[1], odom[2], self.gap_limited):
+        why, tau, x_ref = self.track.update(t_s, odom[0], odom[1], odom[2], lc is not None and lc.kind == "end",
+                                            self.gap_limited)
+        if why:
             self.track = None
             return None, None, None
-        clock = self.track.clock
-        r = clock.horizon(t_s - self.track.t0, odom[1], self.p.np_steps, self.p.dt_s)
-        tau, x_ref, _ = self.track.reference_now(t_s, odom[1])
+        r = self.track.horizon(t_s, tau, self.p.np_steps, self.p.dt_s)
         leads, follower = self.neighbours(inputs["objects"], odom)
         res = self.mpc.step(np.array([odom[0], odom[2]]), r, leads, follower)
         self.gap_limited = res.gap_limited

@@ -19,9 +19,8 @@ from sensor_msgs.msg import PointCloud2, PointField
 from std_msgs.msg import Header
 
 from lc_common.cloud import SENSING_FIELDS, dtype_of, encode
-from lc_common.params import param
 from lc_common.rosnode import LcNode, run, stamp_ns, to_stamp
-from lc_common.sync import InputSync
+from lc_common.sync import SyncParams
 
 from .tracker import Tracker, TrackerParams
 
@@ -30,17 +29,15 @@ NO_DETECTIONS = np.zeros(0, dtype=dtype_of(SENSING_FIELDS))
 
 
 @dataclass(frozen=True)
-class PerceptionNodeParams:
-    input_sync: str = param("exact", choices=("exact", "latest"),
-                            doc="exact: lock-step (odom and detections of one stamp); latest: on every detection list")
-    stale_s: float = param(0.2, "s", 0.01, 5.0, "inputs older than this (against the node clock) are refused")
+class PerceptionNodeParams(SyncParams):
+    """The input synchronisation only; the tracker's parameters are under ``tracker.``."""
 
 
 class PerceptionNode(LcNode):
     def __init__(self):
         super().__init__("lc_perception", PerceptionNodeParams)
         self.tracker = Tracker(self.load_params(TrackerParams, "tracker."))
-        self.sync = InputSync(("odom", "objects"), "objects", self.params.input_sync, self.params.stale_s)
+        self.sync = self.params.input_sync_for(("odom", "objects"), "objects")
         self.pub = self.publisher(PointCloud2, "/perception/objects")
         self.subscription(Odometry, "/vehicle/odom", self.on_odom)
         self.subscription(PointCloud2, "/sensing/objects", self.on_objects)

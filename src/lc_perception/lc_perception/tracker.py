@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from lc_common.road import lane_index
+from lc_common.road import lane_centre, lane_index
 from lc_common.cloud import FLOAT64, INT32, UINT8, UINT32, dtype_of
 from lc_common.params import param
 
@@ -134,7 +134,7 @@ class Tracker:
         w, hyst = self.p.lane_width_m, self.p.lane_hysteresis_m
         y = self.x[:, self.m.iy]
         raw = np.clip(np.floor(y / w), 0, self.p.lanes - 1).astype(np.int64)
-        centre = (self.lane + 0.5) * w
+        centre = lane_centre(self.lane, w)
         stay = (self.lane >= 0) & (np.abs(y - centre) <= 0.5 * w + hyst)
         self.lane = np.where(stay, self.lane, raw)
 

@@ -16,6 +16,8 @@ import sys
 
 import numpy as np
 
+from lc_common.road import lane_centre
+
 from . import optimal
 from .obstacle import Obstacle, PlannerError, Request, clearance, dynamic_interval, plan, trajectory
 from .polynomials import k_terms
@@ -66,7 +68,7 @@ def explain(a) -> dict:
                   margin_m=a.margin)
     obs = None
     if a.obstacle_x is not None:
-        obs = Obstacle(a.obstacle_x, a.obstacle_v, (a.obstacle_lane + 0.5) * a.lane_width,
+        obs = Obstacle(a.obstacle_x, a.obstacle_v, lane_centre(a.obstacle_lane, a.lane_width),
                        length_m=a.length, width_m=a.width)
     p = plan(req, obs)
     out = {"T": T, "d": d, "v0": a.v0, "vf": vf, "optimal_T": T_opt, "optimal_d": d_opt,

@@ -27,18 +27,16 @@ from std_msgs.msg import Header
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from lc_common.params import param
-from lc_common.road import lane_index
+from lc_common.road import lane_centre, lane_index
 from lc_common.rosnode import LcNode, run, stamp_ns, to_stamp
-from lc_common.sync import InputSync
+from lc_common.sync import SyncParams
 from lc_perception.tracker import PERCEPTION_FIELDS
 
 from .obstacle import Obstacle, PlannerError, Request, plan, trajectory
 
 
 @dataclass(frozen=True)
-class PlannerParams:
-    input_sync: str = param("exact", choices=("exact", "latest"), doc="exact (lock-step) or latest")
-    stale_s: float = param(0.2, "s", 0.01, 5.0, "inputs older than this are refused")
+class PlannerParams(SyncParams):
     lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane width")
     lanes: int = param(2, "", 1, 6, "number of lanes (0 = rightmost)")
     ego_length_m: float = param(4.8, "m", 2.0, 25.0, "ego length")
@@ -59,7 +57,7 @@ def request_values(msg: DiagnosticStatus) -> dict[str, str]:
 class PlannerNode(LcNode):
     def __init__(self):
         super().__init__("lc_planner", PlannerParams)
-        self.sync = InputSync(("request", "odom", "objects"), "request", self.params.input_sync, self.params.stale_s)
+        self.sync = self.params.input_sync_for(("request", "odom", "objects"), "request")
         self.pub_traj = self.publisher(MultiDOFJointTrajectory, "/planner/trajectory")
         self.pub_path = self.publisher(Path, "/planner/path")
         self.subscription(DiagnosticStatus, "/maneuver/request", self.on_request)
@@ -130,7 +128,7 @@ class PlannerNode(LcNode):
         p = self.params
         side = {"left": 1.0, "right": -1.0}[v["side"]]
         lane = lane_index(odom[1], p.lane_width_m, p.lanes)
-        y0 = (lane + 0.5) * p.lane_width_m
+        y0 = lane_centre(lane, p.lane_width_m)
         req = Request(float(v["v0"]) if "v0" in v else odom[2], float(v["v_ef"]), float(v["T"]), float(v["d"]),
                       side * p.lane_width_m, y0_m=y0, length_m=p.ego_length_m, width_m=p.ego_width_m,
                       a_acc_mps2=p.a_acc_mps2, a_dec_mps2=p.a_dec_mps2, margin_m=p.margin_m, sigma_k=p.sigma_k,

@@ -21,6 +21,7 @@ import enum
 import math
 from dataclasses import dataclass
 
+from lc_common.road import lane_centre
 from lc_common.vehicle import VehicleParams
 
 from .models import yaw_rate_gain
@@ -115,7 +116,7 @@ class Driver:
         s = self.spec
         if self.phase is Phase.SIGNAL and t - self.t_phase >= s.signal_s:
             self.phase, self.t_phase = Phase.STEER, t
-            self.y_start = (self.lane + 0.5) * self.w
+            self.y_start = lane_centre(self.lane, self.w)
         if self.phase is Phase.STEER:
             tau = t - self.t_phase
             delta = self._track(y, psi, v, *self._reference(tau))
@@ -123,9 +124,9 @@ class Driver:
                 self.phase = Phase.SETTLE
         else:
             keep = self.target if self.phase is Phase.SETTLE else self.lane
-            delta = self._track(y, psi, v, (keep + 0.5) * self.w, 0.0, 0.0)
+            delta = self._track(y, psi, v, lane_centre(keep, self.w), 0.0, 0.0)
         if self.phase is Phase.SETTLE:
-            e = y - (self.target + 0.5) * self.w
+            e = y - lane_centre(self.target, self.w)
             if abs(e) < SETTLED_Y_M and abs(vy_map) < SETTLED_VY_MPS:
                 self.phase, self.lane, self.changes = Phase.KEEP, self.target, self.changes + 1
                 self.advice_since = None

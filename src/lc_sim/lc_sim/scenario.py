@@ -13,6 +13,8 @@ from typing import Any
 
 import yaml
 
+from lc_common.road import lane_centre
+
 
 class ScenarioError(ValueError):
     def __init__(self, path: str, key: str, reason: str):
@@ -189,7 +191,7 @@ class Scenario:
 
     def lane_center_m(self, lane: int) -> float:
         """Lane k (0 = rightmost) is centred at y = (k + 0.5) * lane_width."""
-        return (lane + 0.5) * self.lane_width_m
+        return lane_centre(lane, self.lane_width_m)
 
 
 def parse(doc: Any, path: str) -> Scenario:

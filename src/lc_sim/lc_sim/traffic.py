@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from lc_common.road import lane_centre
+
 from .scenario import VehicleSpec
 
 
@@ -60,6 +62,6 @@ class Traffic:
             self.x[:, j], self.v[:, j], self.a[:, j] = motion(s, t)
         self.ids = np.array([s.id for s in specs], dtype=np.uint32)
         self.lane = np.array([s.lane for s in specs], dtype=np.int32)
-        self.y = (self.lane + 0.5) * lane_width_m
+        self.y = lane_centre(self.lane, lane_width_m)
         self.length = np.array([s.length_m for s in specs], dtype=float)
         self.width = np.array([s.width_m for s in specs], dtype=float)
