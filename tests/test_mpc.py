@@ -135,3 +135,36 @@ def test_a_slow_driver_does_not_slow_the_ego_into_the_follower():
     assert gap_free.min() < P.h_min_s * v_b                  # unconstrained: inside b's time gap
     assert gap_kept.min() > 0.8 * P.h_min_s * v_b            # kept (soft) at about h_min v_b
     assert kept["ok"].all()
+
+
+def _drive_as_planned(tr, until_s):
+    """Feed Tracking a driver on the plan's lateral profile, the ego on its x, up to until_s."""
+    for t in np.arange(0.0, until_s - 1e-9, P.dt_s):
+        y = float(np.interp(t, TR.t, TR.y[0]))
+        assert tr.update(t, float(REF.x_at(np.array([t]))[0]), y, 25.0, lateral_end=False)[0] is None
+
+
+def test_tracking_releases_when_settled_or_at_the_timeout():
+    """D32: after the lateral end the MPC keeps the ego until it is on the plan's end state
+    (|x - x_ref| < 0.5 m and |v - v_ref| < 0.3 m/s), held back by a gap constraint at the
+    reference speed, or at the timeout - never before the lateral end."""
+    from lc_mpc.core import SettleParams, Tracking
+    sp = build(SettleParams, {"timeout_s": 2.0})
+    t, y_end = REQ.T_s, float(TR.y[0][-1])
+    x_plan = float(REF.x_at(np.array([t]))[0])
+    tr = Tracking(PlanClock(REF), 0.0, sp)
+    _drive_as_planned(tr, t)
+    why, tau, x_ref = tr.update(t, x_plan + 0.2, y_end, 28.1, lateral_end=True)
+    # tau crossed s_hi between two ticks: within one tick's discretisation of the plan's end
+    assert why == "settled" and tau == pytest.approx(t, abs=0.01) and x_ref == pytest.approx(x_plan, abs=0.05)
+    assert tr.record["final_error_m"] == pytest.approx(0.2, abs=0.05)
+    tr = Tracking(PlanClock(REF), 0.0, sp)                       # 3 m behind: kept until the timeout
+    _drive_as_planned(tr, t)
+    assert tr.update(t, x_plan - 3.0, y_end, 28.0, lateral_end=True)[0] is None
+    assert tr.update(t + 1.95, x_plan - 3.0 + 28.0 * 1.95, y_end, 28.0, lateral_end=False)[0] is None
+    assert tr.update(t + 2.0, x_plan - 3.0 + 28.0 * 2.0, y_end, 28.0, lateral_end=False)[0] == "timeout"
+    tr = Tracking(PlanClock(REF), 0.0, sp)                       # 3 m behind, held by a gap constraint
+    _drive_as_planned(tr, t)
+    assert tr.update(t, x_plan - 3.0, y_end, 28.0, lateral_end=True, gap_limited=True)[0] == "settled"
+    tr = Tracking(PlanClock(REF), 0.0, sp)                       # on the plan mid-change: no release
+    _drive_as_planned(tr, t - 1.0)
