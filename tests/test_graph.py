@@ -64,7 +64,8 @@ def test_parallel_runs_are_isolated_and_identical(tmp_path):
                                "--quiet"], cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
              for o in outs]
     for p in procs:
-        assert p.wait(300) == 0, p.stdout.read().decode()
+        out, _ = p.communicate(timeout=300)   # drain the pipe: wait() on a full pipe deadlocks
+        assert p.returncode == 0, out.decode()
     sa, sb = summary_of(outs[0]), summary_of(outs[1])
     assert sa["ros_domain_id"] != sb["ros_domain_id"]
     for s in (sa, sb):  # a run that heard the other would have recorded twice as much
@@ -126,7 +127,13 @@ def test_loopback_only_ctrl_c_readable_bag_no_orphans(tmp_path):
     assert addrs, "the nodes should have UDP sockets"
     assert set(addrs) <= {"0100007F", "00000000000000000000000001000000"}, addrs  # 127.0.0.1 / ::1 only
     p.send_signal(signal.SIGINT)
-    assert p.wait(60) == 1  # interrupted: not a complete run
+    try:
+        out_text, _ = p.communicate(timeout=60)   # drain the pipe: wait() on a full pipe deadlocks
+    except subprocess.TimeoutExpired:
+        p.kill()
+        logs = {f.name: f.read_text()[-800:] for f in (out / "logs").glob("*.log")}
+        pytest.fail(f"run_highway did not stop within 60 s of SIGINT; {p.communicate()[0].decode()[-2000:]}; {logs}")
+    assert p.returncode == 1, out_text.decode()  # interrupted: not a complete run
     assert not _children_of_run(out)  # no orphan left
     s = summary_of(out)
     assert s["interrupted"] and s["lost_messages"] == {}
@@ -203,3 +210,37 @@ def test_collision_ends_the_run_with_exit_1(tmp_path, scenario_file):
     assert s["collision"]["a"] == 0 and s["collision"]["b"] == 1
     assert 3.0 < s["collision"]["t_s"] < 6.0
     assert s["lost_messages"] == {}
+
+
+def test_a_run_with_an_mpc_lane_change_is_reproducible(tmp_path):
+    """Issue 8's determinism with the whole chain in charge: thesis_event3 (advice, plan, MPC,
+    hand-back) run twice at once gives the same truth, command and decision streams."""
+    outs = [tmp_path / "a", tmp_path / "b"]
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    procs = [subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "thesis_event3", "--out", str(o),
+                               "--quiet"], cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+             for o in outs]
+    for p in procs:
+        out, _ = p.communicate(timeout=300)
+        assert p.returncode == 0, out.decode()
+    for o in outs:     # a late lock-step answer would make the runs differ by design
+        s = summary_of(o)
+        assert set(s["late_answers"].values()) == {0} and s["lost_messages"] == {}, (s["late_answers"], s["lost_messages"])
+    topics = ("/sim/ground_truth", "/control/cmd", "/mpc/cmd", "/maneuver/state", "/planner/trajectory")
+    streams = []
+    for o in outs:
+        msgs = {t: [] for t in topics}
+        for topic, t, msg in read_bag(str(o / "bag"), set(topics)):
+            if topic == "/sim/ground_truth":
+                v = bytes(msg.data)
+            elif topic in ("/control/cmd", "/mpc/cmd"):
+                v = (msg.header.frame_id, msg.wrench.force.x)
+            elif topic == "/maneuver/state":
+                t, v = None, msg.data   # no header: its log time is when the recorder heard it
+            else:
+                v = [(q.transforms[0].translation.x, q.transforms[0].translation.y) for q in msg.points]
+            msgs[topic].append((t, v))
+        streams.append(msgs)
+    assert sum(f == "base_link" for _, (f, _) in streams[0]["/mpc/cmd"]) > 40     # the MPC drove the change
+    for topic in topics:
+        assert streams[0][topic] == streams[1][topic], topic

@@ -17,7 +17,7 @@ lc_mpc:
       h_min_s: 0.5               # soft time gap to the leads [s]: the TIV threshold lc_maneuver planned with (section 3.2, D31)
       slack_weight: 10000.0
       eps: 0.001
-      time_limit_s: 0.02
+      time_limit_s: 0.0          # no wall-clock limit in lock-step (reproducible); run_highway --realtime sets 0.02
       a_min_mps2: -2.94          # acceleration bounds of the moves (D31), the planner's 0.3 g
       a_max_mps2: 2.94
     settle:                      # after the lateral end, keep control until on the plan's end state (D32)

@@ -201,6 +201,11 @@ def main(argv: list[str] | None = None) -> int:
         overrides = node_overrides(sc, tick)
         if args.no_mpc:
             overrides[graph.ACC]["use_mpc"] = False
+        if args.realtime:
+            # paced to the wall clock a late solve is a late command: bound it (OSQP then returns
+            # its best iterate or lc_mpc falls back); in lock-step a wall-clock limit would make
+            # the result depend on the machine's load
+            overrides[graph.MPC]["mpc.time_limit_s"] = 0.02
         for spec in controllers:
             g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **overrides.get(spec, {})})
         g.start(graph.SIM, {"scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),

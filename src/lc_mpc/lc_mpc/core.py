@@ -55,7 +55,8 @@ class MpcParams:
     h_min_s: float = param(0.5, "s", 0.0, 3.0, "time gap kept to the leads (soft); the TIV threshold of section 3.2")
     slack_weight: float = param(1e4, "1/m^2", 1.0, 1e9, "rho, penalty of the gap slack")
     eps: float = param(1e-3, "", 1e-8, 1e-1, "OSQP eps_abs and eps_rel")
-    time_limit_s: float = param(0.02, "s", 1e-4, 1.0, "OSQP time limit per solve")
+    time_limit_s: float = param(0.0, "s", 0.0, 1.0, "OSQP wall-clock limit per solve; 0 = none, so a lock-step run "
+                                                   "does not depend on the machine's load (max_iter bounds it)")
 
     def check(self) -> None:
         if self.nc_steps > self.np_steps:
@@ -302,7 +303,8 @@ class LongitudinalMpc:
     def _setup(self, q, l, u):
         s = osqp.OSQP()
         s.setup(P=self.P, q=q, A=self.A, l=l, u=u, eps_abs=self.p.eps, eps_rel=self.p.eps, warm_starting=True,
-                verbose=False, polishing=False, time_limit=self.p.time_limit_s, max_iter=4000)
+                verbose=False, polishing=False, max_iter=4000,
+                **({"time_limit": self.p.time_limit_s} if self.p.time_limit_s > 0 else {}))
         return s
 
     def vectors(self, x0: np.ndarray, u_prev: float, r: np.ndarray, leads: list, follower=None) -> tuple:
