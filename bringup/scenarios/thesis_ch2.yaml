@@ -22,3 +22,4 @@ expect:
   max_speed_mps: 25.2
   max_accel_mps2: 2.05
   min_accel_mps2: -3.55
+  lane_changes: 1

@@ -19,3 +19,5 @@ driver: {lane_change: on_advice, reaction_s: 0.5, signal_s: 0.5, steer_gain: 1.2
 expect:
   no_collision: true
   first_maneuver_state: S6_DECEL_FOLLOW_B
+  lane_changes: 1
+  lane_change_min_time_gap_s: 0.45     # lc_mpc's soft h_min (0.5 s, the TIV of section 3.2), 10 % softened

@@ -22,3 +22,5 @@ expect:
   no_collision: true
   first_maneuver_state: S3_ACCEL_LEAD_B
   acc_states: [CRUISE, APPROACH, FOLLOW, LANE_CHANGE, CRUISE]
+  lane_changes: 1
+  lane_change_min_time_gap_s: 0.45     # lc_mpc's soft h_min (0.5 s, the TIV of section 3.2), 10 % softened

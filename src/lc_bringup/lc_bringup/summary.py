@@ -10,6 +10,7 @@ from lc_common.cloud import FLOAT64, TRUTH_FIELDS, UINT8, UINT32, decode
 from lc_common.rosnode import stamp_ns
 
 from .bag import read_bag
+from .lanechanges import lane_change_metrics
 
 SERIES_TOPICS = {"/sim/ground_truth", "/acc/state", "/control/cmd", "/driver/input", "/perception/objects",
                  "/maneuver/state"}
@@ -130,9 +131,16 @@ def check_expectations(expect: dict, m: dict, collision) -> dict:
         elif key in ("max_speed_mps", "max_accel_mps2", "max_jerk_mps3"):
             got = m.get(key)
             ok = got is not None and got <= want
-        elif key in ("min_accel_mps2", "min_gap_m"):
+        elif key in ("min_accel_mps2", "min_gap_m", "min_ttc_s", "min_time_gap_s"):
             got = m.get(key)
             ok = got is not None and got >= want
+        elif key == "lane_changes":
+            got = len([c for c in m.get("lane_changes", []) if c["end_s"] is not None])
+            ok = got == want
+        elif key == "lane_change_min_time_gap_s":
+            vals = [c["min_time_gap_s"] for c in m.get("lane_changes", []) if c["min_time_gap_s"] is not None]
+            got = min(vals) if vals else None
+            ok = got is None or got >= want
         elif key == "first_maneuver_state":
             got = m.get(key)
             ok = got == want
@@ -163,6 +171,9 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
     lost = {t: v for t, v in counts.items() if recorded and v["recorded"] != v["published"]}
     m = metrics(series) if series is not None else ({"error": bag_error} if bag_error else {})
     series_ok = series is not None and bool(m)
+    if series_ok:
+        m["lane_changes"] = lane_change_metrics(series, nodes.get("lc_acc", {}).get("transitions"),
+                                                nodes.get("lc_mpc", {}).get("changes"), sc.lane_width_m)
     collision = sim.get("collision")
     expectations = check_expectations(sc.expect, m, collision) if series_ok else {}
     if sim_code == 2 or 2 in proc_codes.values():

@@ -60,6 +60,8 @@ SCHEMA: dict[str, Any] = {
         "first_maneuver_state": ("choice:S1_NORMAL_LC|S2_WAIT|S3_ACCEL_LEAD_B|S4_ACCEL_FOLLOW_B|"
                                  "S5_ACCEL_LEAD_B_VDES|S6_DECEL_FOLLOW_B|S7_ACCEL_LEAD_B_DSTAR|S8_CRUISE", False),
         "maneuver_states_include": ("strlist", False),
+        "min_ttc_s": (float, False, 0.0, 100.0), "min_time_gap_s": (float, False, 0.0, 10.0),
+        "lane_changes": (int, False, 0, 100), "lane_change_min_time_gap_s": (float, False, 0.0, 10.0),
     }, False),
 }
 

@@ -1,0 +1,58 @@
+"""Per-lane-change metrics (summary.json) against closed forms on a hand-built run."""
+import numpy as np
+import pytest
+
+from lc_bringup.lanechanges import intervals, lane_change_metrics
+
+W = 3.7
+
+
+def series():
+    """Ego at 25 m/s moves from lane 0 to lane 1 between 2 s and 6 s (y linear in t);
+    vehicle 1 is 60 m ahead in lane 0 at 25 m/s, vehicle 2 in lane 1 starts 40 m behind at 28 m/s."""
+    t = np.round(np.arange(0.0, 10.0 + 1e-9, 0.05), 10)
+    y = np.interp(t, [0, 2, 6, 10], [1.85, 1.85, 5.55, 5.55])
+    ego = np.zeros(len(t), dtype=[(k, "f8") for k in ("x", "y", "vx", "vy", "ax", "length", "width")] + [("lane", "i4")])
+    ego["x"], ego["y"], ego["vx"], ego["vy"] = 25 * t, y, 25.0, np.gradient(y, t)
+    ego["length"], ego["width"], ego["lane"] = 4.8, 1.8, np.floor(y / W)
+    others = {1: {"x": 60 + 25 * t, "y": np.full_like(t, 1.85), "vx": np.full_like(t, 25.0),
+                  "lane": np.zeros_like(t), "length": np.full_like(t, 4.8)},
+              2: {"x": -40 + 28 * t, "y": np.full_like(t, 5.55), "vx": np.full_like(t, 28.0),
+                  "lane": np.ones_like(t), "length": np.full_like(t, 4.8)}}
+    return {"t": t, "ego": ego, "others": others}
+
+
+TRANSITIONS = [{"t_s": 2.0, "event": "E4", "state": "LANE_CHANGE"}, {"t_s": 6.0, "event": "E14", "state": "CRUISE"}]
+
+
+def test_metrics_of_one_change_match_the_closed_forms():
+    mpc = [{"start_s": 2.0, "tracked": True, "how": "settled", "final_error_m": 0.2, "release_s": 6.0}]
+    (rc,) = lane_change_metrics(series(), TRANSITIONS, mpc, W)
+    assert (rc["start_s"], rc["end_s"], rc["duration_s"]) == (2.0, 6.0, 4.0)
+    assert (rc["from_lane"], rc["to_lane"]) == (0, 1)
+    b = rc["neighbours"]["2"]               # behind, closing at 3 m/s: gap 35.2 - 3 t, least at t = 6
+    assert b["position_at_start"] == "behind"
+    assert b["min_gap_m"] == pytest.approx(35.2 - 18.0)
+    assert b["min_ttc_s"] == pytest.approx((35.2 - 18.0) / 3.0)
+    assert b["min_time_gap_s"] == pytest.approx((35.2 - 18.0) / 28.0)
+    a = rc["neighbours"]["1"]               # ahead at the same speed: constant gap, no TTC
+    assert a["min_gap_m"] == pytest.approx(55.2) and a["min_ttc_s"] is None
+    assert a["min_time_gap_s"] == pytest.approx(55.2 / 25.0)
+    assert rc["min_time_gap_s"] == pytest.approx(17.2 / 28.0)
+    assert rc["peak_accel_mps2"] == 0.0
+    assert rc["mpc"] == {"tracked": True, "how": "settled", "release_s": 6.0, "final_error_m": 0.2}
+
+
+def test_a_vehicle_counts_only_while_the_ego_covers_its_lane():
+    """Vehicle 2 only enters the window once the ego's left side crosses into lane 1
+    (y + 0.9 >= 3.7, t >= 3.03 s): moving the change's end to 3.0 s leaves it out."""
+    short = [{"t_s": 2.0, "event": "E4", "state": "LANE_CHANGE"}, {"t_s": 3.0, "event": "E14", "state": "CRUISE"}]
+    (rc,) = lane_change_metrics(series(), short, None, W)
+    assert "2" not in rc["neighbours"] and "1" in rc["neighbours"]
+    assert "mpc" not in rc
+
+
+def test_intervals_pair_e4_with_the_next_exit_and_keep_an_unfinished_change():
+    tr = TRANSITIONS + [{"t_s": 8.0, "event": "E4", "state": "LANE_CHANGE"}]
+    assert intervals(tr, 10.0) == [(2.0, 6.0), (8.0, None)]
+    assert intervals([], 10.0) == []
