@@ -22,8 +22,12 @@ SCENARIOS = REPO / "bringup" / "scenarios"
 
 def change_of(bag) -> dict:
     """The tracked change as the bag shows it."""
-    ego, ref, cmd, v_ef = {}, {}, {}, None
-    for topic, _, msg in read_bag(str(bag), {"/sim/ground_truth", "/mpc/reference", "/mpc/cmd", "/maneuver/request"}):
+    ego, ref, cmd, v_ef, errors = {}, {}, {}, None, 0
+    for topic, _, msg in read_bag(str(bag), {"/sim/ground_truth", "/mpc/reference", "/mpc/cmd", "/maneuver/request",
+                                             "/maneuver/advice"}):
+        if topic == "/maneuver/advice":
+            errors += msg.level == b"\x02"
+            continue
         if topic == "/maneuver/request":
             v = {kv.key: kv.value for kv in msg.values}
             if v.get("phase") == "start":
@@ -42,7 +46,7 @@ def change_of(bag) -> dict:
     last = max(ref)
     return {"v_ef": v_ef, "ticks": ticks, "force": np.array([cmd[t] for t in ticks]),
             "err_end": ego[last][0] - ref[last], "v_end": ego[last][1],
-            "v": np.array([ego[t][1] for t in ticks])}
+            "v": np.array([ego[t][1] for t in ticks]), "error_advice": errors}
 
 
 def run(tmp_path, name: str, gain: float):
@@ -69,6 +73,9 @@ def test_over_steering_driver_ends_on_the_plan(name, tmp_path):
     assert np.abs(c["force"]).max() <= 10000.0 + 1e-6
     assert np.abs(np.diff(c["force"])).max() <= 3000.0 + 1e-6
     assert c["v"].max() <= 40.0
+    # the driver only follows the advice: never told "unsafe" (the indicator still on after
+    # the change is not a new request)
+    assert c["error_advice"] == 0
 
 
 @pytest.mark.parametrize("name", ["thesis_event3", "thesis_event11"])

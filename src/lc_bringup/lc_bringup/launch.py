@@ -248,7 +248,9 @@ def main(argv: list[str] | None = None) -> int:
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     if summary["series_ok"]:
         from .report import write_report
-        write_report(series, out / "report.png", sc, summary)
+        acc = load_yaml(str(graph.ACC.params_file), graph.ACC.name).get("acc", {})
+        write_report(series, out / "report.png", sc, summary, time_gap_s=sc.time_gap_s or acc.get("time_gap_s", 1.5),
+                     accel_bounds_mps2=(acc.get("a_max_mps2", 2.0), acc.get("a_min_mps2", -3.5)))
     code = summary["exit_code"]
     print(f"run_highway: {summary['headline']} (exit {code}); {out}")
     return code

@@ -3,7 +3,9 @@
 Panels: speeds of ego and lead (Fig. 2.8), ego lateral position (Fig. 2.9), gap
 to the lead against the desired gap (Fig. 2.10), longitudinal positions
 (Fig. 2.11), ego acceleration and jerk against the comfort limits, and the ACC
-state timeline with the driver's indicator.
+state timeline with the driver's indicator; with a planned lane change three more rows
+of chapters 4 and 5 (``report_lc``).  The desired gap and the comfort bounds drawn are
+the run's own (lc_acc's parameters), not constants.
 """
 from __future__ import annotations
 
@@ -15,14 +17,23 @@ import numpy as np
 STATE_ORDER = ["CRUISE", "APPROACH", "FOLLOW", "LANE_CHANGE"]
 
 
-def write_report(s: dict, png: Path, sc, summary: dict, time_gap_s: float = 1.5) -> None:
+def write_report(s: dict, png: Path, sc, summary: dict, time_gap_s: float = 1.5,
+                 accel_bounds_mps2: tuple[float, float] = (2.0, -3.5)) -> None:
     """Draw the run's series (``summary.load_series``) into ``png``."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from . import report_lc
+
     t, ego = s["t"], s["ego"]
-    fig, axes = plt.subplots(3, 2, figsize=(15, 11), sharex=True)
+    rows = 6 if s.get("plans") else 3
+    fig = plt.figure(figsize=(15, 3.7 * rows))
+    grid = fig.add_gridspec(rows, 2)
+    axes = np.empty((3, 2), dtype=object)
+    for r in range(3):
+        for c in range(2):
+            axes[r, c] = fig.add_subplot(grid[r, c], sharex=axes[0, 0] if (r or c) else None)
     fig.suptitle(f"{sc.name}: {summary['headline']}", fontsize=13)
 
     ax = axes[0, 0]
@@ -64,7 +75,7 @@ def write_report(s: dict, png: Path, sc, summary: dict, time_gap_s: float = 1.5)
     ax.plot(t, ego["ax"], lw=1.5, label="ego acceleration")
     dt = np.diff(t)
     ax.plot(t[1:], np.diff(ego["ax"]) / np.where(dt > 0, dt, np.nan), lw=0.8, alpha=0.7, label="jerk [m/s^3]")
-    for lim in (2.0, -3.5):
+    for lim in accel_bounds_mps2:
         ax.axhline(lim, color="r", ls="--", lw=0.8)
     ax.set_ylabel("[m/s^2], [m/s^3]")
     ax.set_xlabel("time [s]")
@@ -87,8 +98,11 @@ def write_report(s: dict, png: Path, sc, summary: dict, time_gap_s: float = 1.5)
     ax.set_title("ACC state machine (Fig. 2.6) and driver indicator")
     ax.legend(loc="upper left", fontsize=8)
 
-    for a in axes.flat:
+    if rows > 3:
+        lc_axes = np.array([[fig.add_subplot(grid[r, c]) for c in range(2)] for r in range(3, 6)])
+        report_lc.draw(lc_axes, s, summary, sc)
+    for a in fig.axes:
         a.grid(True, alpha=0.3)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.12 / rows))   # room for the title
     fig.savefig(png, dpi=90)
     plt.close(fig)

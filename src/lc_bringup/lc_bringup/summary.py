@@ -13,7 +13,20 @@ from .bag import read_bag
 from .lanechanges import lane_change_metrics
 
 SERIES_TOPICS = {"/sim/ground_truth", "/acc/state", "/control/cmd", "/driver/input", "/perception/objects",
-                 "/maneuver/state"}
+                 "/maneuver/state", "/maneuver/advice", "/maneuver/request", "/planner/trajectory", "/mpc/reference"}
+ADVICE_LEVELS = {0: "OK", 1: "WARN", 2: "ERROR"}
+
+
+def plan_arrays(msg) -> dict:
+    """A /planner/trajectory as arrays: t, x, y [m], vx, vy [m/s], ax, ay [m/s^2]."""
+    pts = msg.points
+    return {"t": np.array([p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in pts]),
+            "x": np.array([p.transforms[0].translation.x for p in pts]),
+            "y": np.array([p.transforms[0].translation.y for p in pts]),
+            "vx": np.array([p.velocities[0].linear.x for p in pts]),
+            "vy": np.array([p.velocities[0].linear.y for p in pts]),
+            "ax": np.array([p.accelerations[0].linear.x for p in pts]),
+            "ay": np.array([p.accelerations[0].linear.y for p in pts])}
 PERCEPTION_SERIES = (("id", UINT32), ("x", FLOAT64), ("vx", FLOAT64), ("role", UINT8))
 ROLE_A = 1
 
@@ -21,6 +34,7 @@ ROLE_A = 1
 def load_series(bag_dir: Path) -> dict:
     """Ego and traffic states per tick, ACC states, commands and driver inputs from a bag."""
     truth_t, rows, states, cmds, driver, track_a, mstates = [], [], [], [], [], {}, []
+    advice, mpc_ref, starts, trajs = [], [], set(), {}
     for topic, t_log, msg in read_bag(str(bag_dir), SERIES_TOPICS):
         if topic == "/sim/ground_truth":
             truth_t.append(stamp_ns(msg.header.stamp) * 1e-9)
@@ -29,6 +43,18 @@ def load_series(bag_dir: Path) -> dict:
             states.append((t_log * 1e-9, msg.data))
         elif topic == "/maneuver/state":
             mstates.append((t_log * 1e-9, msg.data))
+        elif topic in ("/maneuver/advice", "/maneuver/request"):
+            v = {kv.key: kv.value for kv in msg.values}
+            if topic == "/maneuver/advice":
+                advice.append((int(v.get("stamp_ns", t_log)) * 1e-9, ADVICE_LEVELS.get(msg.level[0], "?"),
+                               v.get("side", "")))
+            elif v.get("phase") == "start":
+                starts.add(int(v["stamp_ns"]))
+        elif topic == "/planner/trajectory":
+            if msg.points:
+                trajs[stamp_ns(msg.header.stamp)] = msg
+        elif topic == "/mpc/reference":
+            mpc_ref.append((stamp_ns(msg.header.stamp) * 1e-9, msg.point.x, msg.point.y, msg.point.z))
         elif topic == "/control/cmd":
             cmds.append((stamp_ns(msg.header.stamp) * 1e-9, msg.wrench.force.x))
         elif topic == "/perception/objects":
@@ -69,7 +95,10 @@ def load_series(bag_dir: Path) -> dict:
             "track_a": ta,
             # stable sorts on time only: messages of one tick keep their recorded order
             "states": sorted(states, key=lambda x: x[0]), "maneuver": sorted(mstates, key=lambda x: x[0]), "cmds": sorted(cmds, key=lambda x: x[0]),
-            "driver": sorted(driver, key=lambda x: x[0])}
+            "driver": sorted(driver, key=lambda x: x[0]),
+            "advice": sorted(advice, key=lambda x: x[0]), "mpc_ref": sorted(mpc_ref),
+            # the plan of every change the driver began (request phase start), by its start time
+            "plans": {k * 1e-9: plan_arrays(trajs[k]) for k in sorted(starts) if k in trajs}}
 
 
 def collapse(seq):

@@ -73,6 +73,7 @@ class ManeuverNode(LcNode):
         self.watch = LaneChangeWatch(mp.lane_width_m, mp.lanes, self.params.lc_lateral_tol_m)
         self.committed: Decision | None = None
         self.phase = "none"
+        self.held_over = False
         self.transitions: list[dict] = []
         self.last_state: State | None = None
 
@@ -103,6 +104,10 @@ class ManeuverNode(LcNode):
         lc = self.watch.update(bool(drv[1]), bool(drv[2]), odom[1]) if odom is not None and drv is not None else None
         if lc is not None and lc.kind in ("end", "abort"):
             self.committed = None
+            # the indicator of the change just finished is often still on: not a new intention
+            self.held_over = bool(drv[1] or drv[2])
+        if drv is not None and not (drv[1] or drv[2]):
+            self.held_over = False
         if objs is None or odom is None or drv is None:
             missing = [k for k in ("objects", "odom", "driver") if inputs[k] is None]
             dec = Decision(State.S2_WAIT, "bad_input", reason=f"no valid {', '.join(missing)}")
@@ -116,7 +121,7 @@ class ManeuverNode(LcNode):
             else:
                 dec = self.core.decide(sit)
                 self.phase = "advise" if dec.advised else "none"
-            signalled_side = 1 if drv[1] else (-1 if drv[2] else 0)
+            signalled_side = 0 if self.held_over else (1 if drv[1] else (-1 if drv[2] else 0))
             signalled = (dec if dec.side == signalled_side else self.core.decide_side(sit, signalled_side)) \
                 if signalled_side else None
             if lc is not None and lc.kind == "start" and signalled is not None and signalled.advised:
