@@ -1,0 +1,20 @@
+name: b_accelerates
+description: >
+  thesis_event3's situation (E3: b behind and faster, lead b), but b accelerates from
+  28 to 33 m/s at 2 m/s^2 while the ego changes lane - the constant-speed assumption of
+  the maneuver module (section 3.3) and of the plan no longer holds. lc_mpc predicts b
+  at its measured speed every tick, so its follower constraint (D33) sees b coming;
+  the ego must stay collision-free.
+duration_s: 10.0
+dt_s: 0.01
+seed: 43
+road: {lanes: 2, lane_width_m: 3.7}
+ego: {lane: 0, x_m: 0.0, v_mps: 25.0, set_speed_mps: 26.0, time_gap_s: 1.5}
+vehicles:
+  - {lane: 0, x_m: 42.3, v_mps: 25.0}                                   # vehicle a
+  - {lane: 1, x_m: -30.0, v_mps: 28.0, speed_profile: [[1.5, 28.0], [4.0, 33.0]]}   # b
+driver: {lane_change: on_advice, reaction_s: 0.5, signal_s: 0.5, duration_from_advice: true}
+expect:
+  no_collision: true
+  first_maneuver_state: S3_ACCEL_LEAD_B
+  lane_changes: 1

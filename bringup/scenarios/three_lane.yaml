@@ -1,0 +1,23 @@
+name: three_lane
+description: >
+  Three lanes, traffic on both sides (section 6.2's "more realistic traffic"). The ego
+  (middle lane, 25 m/s, set 30 m/s) closes on a slow vehicle a (20 m/s). On the left,
+  vehicle b drives alongside the ego at the ego's speed (E12: wait); on the right,
+  vehicle c is 80 m ahead at 27 m/s. The system advises the right lane, the only
+  one open, and the driver changes on the advice. (Past vehicle a the system would
+  advise going back to the middle lane, left of the slower c; the run ends at 11 s.)
+duration_s: 11.0
+dt_s: 0.01
+seed: 31
+road: {lanes: 3, lane_width_m: 3.7}
+ego: {lane: 1, x_m: 0.0, v_mps: 25.0, set_speed_mps: 30.0}
+vehicles:
+  - {lane: 1, x_m: 70.0, v_mps: 20.0}       # vehicle a
+  - {lane: 2, x_m: 1.0, v_mps: 25.0}        # b, alongside on the left
+  - {lane: 0, x_m: 80.0, v_mps: 27.0}       # c, ahead on the right
+driver: {lane_change: on_advice, reaction_s: 0.5, signal_s: 0.5, duration_from_advice: true}
+expect:
+  no_collision: true
+  final_lane: 0
+  lane_changes: 1
+  lane_change_min_time_gap_s: 0.45
