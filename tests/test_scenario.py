@@ -55,6 +55,9 @@ def test_good_document_parses():
     ("driver.lane_change", "sometimes", "driver.lane_change", "must be one of"),
     ("vehicles.0.speed_profile", [[0, 18.0], [0, 10.0]], "vehicles[0].speed_profile[1]", "strictly increasing"),
     ("vehicles.0.speed_profile", [[0, 12.0]], "vehicles[0].speed_profile[0]", "must equal v_mps"),
+    ("vehicles.0.lane_change_at_s", 3.0, "vehicles[0].to_lane", "needs the lane it goes to"),
+    ("vehicles.0.to_lane", 0, "vehicles[0].to_lane", "lane next to"),
+    ("vehicles.0.lane_change_s", 0.2, "vehicles[0].lane_change_s", "out of range"),
 ])
 def test_malformed_documents_name_key_and_reason(path, value, key, words):
     with pytest.raises(scn.ScenarioError) as exc:

@@ -41,6 +41,8 @@ SCHEMA: dict[str, Any] = {
         "lane": (int, True, 0, 5), "x_m": (float, True, -1e4, 1e4), "v_mps": (float, True, 0.0, 60.0),
         "accel_mps2": (float, False, -10.0, 5.0), "speed_profile": ("profile", False),
         "length_m": (float, False, 2.0, 25.0), "width_m": (float, False, 1.0, 3.5),
+        "to_lane": (int, False, 0, 5), "lane_change_at_s": (float, False, 0.0, 3600.0),
+        "lane_change_s": (float, False, 1.0, 12.0),
     }], False),
     "driver": ({
         "lane_change": ("choice:on_advice|at_time|never", True), "at_s": (float, False, 0.0, 3600.0),
@@ -150,6 +152,9 @@ class VehicleSpec:
     width_m: float = 1.8
     accel_mps2: float | None = None
     speed_profile: tuple = ()
+    to_lane: int | None = None          # one lane change (a cut-in) to this lane ...
+    lane_change_at_s: float = 0.0       # ... starting at this time ...
+    lane_change_s: float = 4.0          # ... over this duration (minimum-jerk lateral profile)
 
 
 @dataclass(frozen=True)
@@ -212,8 +217,17 @@ def parse(doc: Any, path: str) -> Scenario:
         prof = tuple(v.get("speed_profile", ()))
         if prof and prof[0][0] == 0.0 and abs(prof[0][1] - v["v_mps"]) > 1e-9:
             raise ScenarioError(path, f"{key}.speed_profile[0]", "speed at t = 0 must equal v_mps")
+        if ("lane_change_at_s" in v or "lane_change_s" in v) and "to_lane" not in v:
+            raise ScenarioError(path, f"{key}.to_lane", "a lane change needs the lane it goes to")
+        if "to_lane" in v and abs(v["to_lane"] - v["lane"]) != 1:
+            raise ScenarioError(path, f"{key}.to_lane", "must be a lane next to vehicles[].lane")
         vehicles.append(VehicleSpec(i + 1, v["lane"], v["x_m"], v["v_mps"], v.get("length_m", 4.8),
-                                    v.get("width_m", 1.8), v.get("accel_mps2"), prof))
+                                    v.get("width_m", 1.8), v.get("accel_mps2"), prof, v.get("to_lane"),
+                                    v.get("lane_change_at_s", 0.0), v.get("lane_change_s", 4.0)))
+    targets = [(f"vehicles[{i}].to_lane", v.to_lane) for i, v in enumerate(vehicles) if v.to_lane is not None]
+    for key, lane in targets:
+        if lane >= lanes:
+            raise ScenarioError(path, key, f"lane {lane} does not exist on a {lanes}-lane road (0..{lanes - 1})")
     for key, veh in [("ego.lane", ego)] + [(f"vehicles[{i}].lane", v) for i, v in enumerate(vehicles)]:
         if veh.lane >= lanes:
             raise ScenarioError(path, key, f"lane {veh.lane} does not exist on a {lanes}-lane road (0..{lanes - 1})")

@@ -1,6 +1,7 @@
-"""Traffic vehicles: lane-keeping, with a constant acceleration or a piecewise-linear
-speed profile.  They do not react to anyone (yet), so their whole motion is known
-in closed form and is evaluated on the simulation grid at once, vectorised.
+"""Traffic vehicles: a constant acceleration or a piecewise-linear speed profile, and
+at most one lane change (a cut-in) on a minimum-jerk lateral profile.  They do not
+react to anyone (yet), so their whole motion is known in closed form and is evaluated
+on the simulation grid at once, vectorised.
 """
 from __future__ import annotations
 
@@ -47,6 +48,20 @@ def motion(spec: VehicleSpec, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np
     return x, v, np.full_like(t, a0)
 
 
+def lateral(spec: VehicleSpec, t: np.ndarray, lane_width_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact y(t), vy(t): the lane centre, or the minimum-jerk change to ``to_lane``
+    y0 + dy (10 s^3 - 15 s^4 + 6 s^5), s = (t - t0) / T clipped to [0, 1]."""
+    y0 = lane_centre(spec.lane, lane_width_m)
+    if spec.to_lane is None:
+        return np.full_like(t, y0), np.zeros_like(t)
+    dy = lane_centre(spec.to_lane, lane_width_m) - y0
+    T = spec.lane_change_s
+    s = np.clip((t - spec.lane_change_at_s) / T, 0.0, 1.0)
+    y = y0 + dy * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)
+    vy = dy * (30 * s ** 2 - 60 * s ** 3 + 30 * s ** 4) / T
+    return y, vy
+
+
 class Traffic:
     """All traffic vehicles' motion on the step grid ``k * dt``, k = 0..n_steps."""
 
@@ -58,10 +73,13 @@ class Traffic:
         self.x = np.zeros((n_steps + 1, self.n))
         self.v = np.zeros_like(self.x)
         self.a = np.zeros_like(self.x)
+        self.y = np.zeros_like(self.x)
+        self.vy = np.zeros_like(self.x)
         for j, s in enumerate(specs):
             self.x[:, j], self.v[:, j], self.a[:, j] = motion(s, t)
+            self.y[:, j], self.vy[:, j] = lateral(s, t, lane_width_m)
         self.ids = np.array([s.id for s in specs], dtype=np.uint32)
-        self.lane = np.array([s.lane for s in specs], dtype=np.int32)
-        self.y = lane_centre(self.lane, lane_width_m)
+        # the lane a vehicle is in at each step: the one its centre is over
+        self.lane = np.floor(self.y / lane_width_m).astype(np.int32)
         self.length = np.array([s.length_m for s in specs], dtype=float)
         self.width = np.array([s.width_m for s in specs], dtype=float)

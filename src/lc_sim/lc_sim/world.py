@@ -111,7 +111,7 @@ class World:
         tr, k = self.traffic, self.k
         if tr.n == 0:
             return
-        xs, ys = tr.x[k], tr.y
+        xs, ys = tr.x[k], tr.y[k]
         # broad phase, vectorised: bounding circles
         r_ego = 0.5 * math.hypot(self.sc.ego.length_m, self.sc.ego.width_m)
         r_tr = 0.5 * np.hypot(tr.length, tr.width)
@@ -122,10 +122,11 @@ class World:
                 if rects_overlap(ce, rect_corners(xs[j], ys[j], 0.0, tr.length[j], tr.width[j])):
                     self.collision = Collision(self.t, 0, int(tr.ids[j]))
                     return
-        # traffic against traffic: same lane, overlapping extents (they never leave their lane)
-        order = np.lexsort((xs, tr.lane))
+        # traffic against traffic: same lane (the one the centre is over), overlapping extents
+        lane = tr.lane[k]
+        order = np.lexsort((xs, lane))
         for i, j in zip(order[:-1], order[1:]):
-            if tr.lane[i] == tr.lane[j] and xs[j] - xs[i] < 0.5 * (tr.length[i] + tr.length[j]):
+            if lane[i] == lane[j] and xs[j] - xs[i] < 0.5 * (tr.length[i] + tr.length[j]):
                 self.collision = Collision(self.t, int(tr.ids[i]), int(tr.ids[j]))
                 return
 
@@ -137,9 +138,9 @@ class World:
         out[0] = (0, self.s[X], self.s[Y], vx, vy, self.a_ego, self.sc.ego.length_m, self.sc.ego.width_m,
                   self.ego_lane())
         if tr.n:
-            out["id"][1:], out["x"][1:], out["y"][1:] = tr.ids, tr.x[k], tr.y
-            out["vx"][1:], out["ax"][1:] = tr.v[k], tr.a[k]
-            out["length"][1:], out["width"][1:], out["lane"][1:] = tr.length, tr.width, tr.lane
+            out["id"][1:], out["x"][1:], out["y"][1:] = tr.ids, tr.x[k], tr.y[k]
+            out["vx"][1:], out["vy"][1:], out["ax"][1:] = tr.v[k], tr.vy[k], tr.a[k]
+            out["length"][1:], out["width"][1:], out["lane"][1:] = tr.length, tr.width, tr.lane[k]
         return out
 
     def detections(self, sensor: SensorSpec) -> np.ndarray:
@@ -149,13 +150,13 @@ class World:
         # draws happen for every vehicle every call, so the random stream does not depend on geometry
         keep_draw = self.rng.random(n)
         noise = self.rng.standard_normal((n, 4))
-        dx, dy = tr.x[k] - self.s[X], tr.y - self.s[Y]
+        dx, dy = tr.x[k] - self.s[X], tr.y[k] - self.s[Y]
         keep = (np.hypot(dx, dy) <= sensor.range_m) & (keep_draw >= sensor.dropout_p)
         out = np.zeros(int(keep.sum()), dtype=SENSING_DTYPE)
         out["id"] = tr.ids[keep]
         out["x"] = tr.x[k][keep] + sensor.noise_pos_m * noise[keep, 0]
-        out["y"] = tr.y[keep] + sensor.noise_pos_m * noise[keep, 1]
+        out["y"] = tr.y[k][keep] + sensor.noise_pos_m * noise[keep, 1]
         out["vx"] = tr.v[k][keep] + sensor.noise_vel_mps * noise[keep, 2]
-        out["vy"] = sensor.noise_vel_mps * noise[keep, 3]
+        out["vy"] = tr.vy[k][keep] + sensor.noise_vel_mps * noise[keep, 3]
         out["length"], out["width"] = tr.length[keep], tr.width[keep]
         return out
