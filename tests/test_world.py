@@ -66,6 +66,27 @@ def test_driver_lane_change_settles_in_the_target_lane(model):
     assert any(left) and not left[-1]       # indicator on during the change, off after
 
 
+def test_driver_who_aborts_half_way_returns_to_the_original_lane():
+    """abort_at_progress 0.5: the reference reaches half the lateral distance (1.85 m), the
+    driver gives up - indicator off at once - and settles back in lane 0; no change counted,
+    no second attempt.  The car coasts on past the turning point of the reference (its
+    lateral speed is highest at mid-change) but never gets near the target lane's centre."""
+    sc = _scenario(driver={"lane_change": "at_time", "at_s": 1.0, "direction": "left", "duration_s": 5.0,
+                           "abort_at_progress": 0.5})
+    w = World(sc, P, "bicycle", 0)
+    ys, left = [], []
+    while not w.done:
+        w.step(hold_speed(w))
+        ys.append(w.s[1])
+        left.append(w.drv.left)
+    ys, left = np.array(ys), np.array(left)
+    k_max = int(np.argmax(ys))
+    assert 1.85 + 1.2 < ys.max() < sc.lane_center_m(1) - 1.0   # well into the change, far from its end
+    assert abs(ys[-1] - sc.lane_center_m(0)) < 0.02
+    assert left.any() and not left[k_max:].any()             # indicator off from the turning point on
+    assert w.driver.changes == 0 and w.driver.lane == 0
+
+
 def test_steer_gain_is_the_drivers_pace():
     """Over-steer (1.2) reaches mid-lane earlier than nominal, under-steer (0.8) later."""
     def t_mid(gain):

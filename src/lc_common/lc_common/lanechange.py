@@ -9,9 +9,12 @@ node's state of the previous tick.
 
 * start: the rising edge of an indicator towards a lane that exists (E4);
 * end (E14): the lateral position within ``tol_m`` of the target lane's centre;
-* abort: the driver, having left the original lane's centre by more than
-  ``abort_depart_m``, comes back within ``tol_m`` of it while the target is not
-  reached - the change is over, in the lane it started from.
+* abort: the indicator goes off before the ego's centre is over the lane line, or the
+  driver, having left the original lane's centre by more than ``abort_depart_m``, steers
+  back by more than ``abort_back_m`` from the furthest point reached - the change is over
+  and the ego returns to the lane it started from (lc_mpc releases it to lc_acc, which
+  follows that lane's lead).  Both read the driver, not the plan: the indicator is the
+  earlier sign (a driver who gives up cancels it); steering back catches one who does not.
 A new indicator edge during a change is ignored (the change in progress is finished first).
 """
 from __future__ import annotations
@@ -37,13 +40,14 @@ class LaneChangeEvent:
 
 
 class LaneChangeWatch:
-    def __init__(self, lane_width_m: float, lanes: int, tol_m: float = 0.3, abort_depart_m: float = 0.5):
-        self.w, self.lanes, self.tol, self.depart = lane_width_m, lanes, tol_m, abort_depart_m
+    def __init__(self, lane_width_m: float, lanes: int, tol_m: float = 0.3, abort_depart_m: float = 0.5,
+                 abort_back_m: float = 0.3):
+        self.w, self.lanes, self.tol, self.depart, self.back = lane_width_m, lanes, tol_m, abort_depart_m, abort_back_m
         self.active = False
         self.side = 0
         self.origin_lane = -1
         self.target_lane = -1
-        self._departed = False
+        self._furthest = 0.0      # furthest lateral progress towards the target [m]
         self._prev = (False, False)
 
     def centre(self, lane: int) -> float:
@@ -57,11 +61,15 @@ class LaneChangeWatch:
             if abs(y_m - self.centre(self.target_lane)) < self.tol:
                 self.active = False
                 return LaneChangeEvent("end", self.side, self.target_lane)
-            if abs(y_m - self.centre(self.origin_lane)) > self.depart:
-                self._departed = True
-            elif self._departed and abs(y_m - self.centre(self.origin_lane)) < self.tol:
+            progress = (y_m - self.centre(self.origin_lane)) * self.side
+            self._furthest = max(self._furthest, progress)
+            signalling = left if self.side > 0 else right
+            if not signalling and progress < 0.5 * self.w:
                 self.active = False
-                return LaneChangeEvent("abort", self.side, self.origin_lane, "back in the original lane")
+                return LaneChangeEvent("abort", self.side, self.origin_lane, "indicator off before the lane line")
+            if self._furthest > self.depart and self._furthest - progress > self.back:
+                self.active = False
+                return LaneChangeEvent("abort", self.side, self.origin_lane, "steering back to the original lane")
             return None
         if not (rising_l or rising_r):
             return None
@@ -71,5 +79,5 @@ class LaneChangeWatch:
         if not 0 <= target < self.lanes:
             return LaneChangeEvent("ignored", side, target, f"indicator towards lane {target}, which does not exist")
         self.active, self.side, self.origin_lane, self.target_lane = True, side, lane, target
-        self._departed = False
+        self._furthest = 0.0
         return LaneChangeEvent("start", side, target)

@@ -144,6 +144,8 @@ class PlanClock:
     _t_hi: float | None = None
     _tau_hi: float = 0.0
     _started: bool = False
+    _tau_last: float = 0.0
+    _t_last: float = 0.0
 
     def __post_init__(self):
         span = self.ref.y[-1] - self.ref.y[0]
@@ -167,7 +169,13 @@ class PlanClock:
         if not self._started and t_elapsed > self._tau_lo:
             # the driver crossed s_lo between two ticks: the wait was t - tau, not the ticks counted
             self.shift_m = self._v_lo * max(0.0, t_elapsed - tau)
+        elif self._started and tau < self._tau_last:
+            # the driver steers back (an abort begins): plan time does not run backwards - read
+            # literally, x_ref would and the MPC would brake; the plan waits, translated (D30)
+            self.shift_m += self.ref.v_at(self._tau_last) * max(0.0, t_elapsed - self._t_last)
+            tau = self._tau_last
         self._started = True
+        self._tau_last, self._t_last = tau, t_elapsed
         return tau
 
     def horizon(self, t_elapsed: float, y: float, n: int, dt: float) -> np.ndarray:

@@ -13,7 +13,9 @@ g < 1 under-steers.  T_lc is ``duration_s``, or with ``duration_from_advice`` th
 advised T of the change (the planner's quintic is this same minimum-jerk profile, so
 a driver with g = 1 steers exactly the planned lateral motion, ``signal_s`` late).
 The indicator goes on ``signal_s`` before steering and off once the car is settled
-in the target lane.
+in the target lane.  With ``abort_at_progress`` the driver gives up when that share of
+the lateral distance is covered: indicator off, a minimum-jerk path back to the
+original lane's centre from where they are, and no second attempt.
 """
 from __future__ import annotations
 
@@ -65,7 +67,9 @@ class Driver:
         self.advice_side = 0
         self.advice_T = math.nan
         self.duration_s = spec.duration_s    # T_lc of the change in progress
+        self.y_goal = 0.0
         self.changes = 0
+        self.aborted = False
 
     def on_advice(self, t: float, advised: bool, side: int, T_s: float = math.nan) -> None:
         """The system's advice (side +1 left, -1 right, planned duration T); acted on after the reaction time."""
@@ -81,9 +85,9 @@ class Driver:
         if self.phase is not Phase.KEEP:
             return 0
         s = self.spec
-        if s.lane_change == "at_time" and self.changes == 0 and t >= s.at_s:
+        if s.lane_change == "at_time" and self.changes == 0 and not self.aborted and t >= s.at_s:
             return 1 if s.direction == "left" else -1
-        if (s.lane_change == "on_advice" and self.advice_since is not None
+        if (s.lane_change == "on_advice" and self.advice_since is not None and not self.aborted
                 and t - self.advice_since >= s.reaction_s):
             return self.advice_side
         return 0
@@ -99,7 +103,7 @@ class Driver:
         """Minimum-jerk lateral path (position, speed, acceleration) at time tau into the steer."""
         g, T = self.spec.steer_gain, self.duration_s
         s = min(max(g * tau / T, 0.0), 1.0)
-        dy = (self.target - self.lane) * self.w
+        dy = self.y_goal - self.y_start
         q = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
         dq = (30 * s ** 2 - 60 * s ** 3 + 30 * s ** 4) * g / T
         ddq = (60 * s - 180 * s ** 2 + 120 * s ** 3) * (g / T) ** 2
@@ -116,9 +120,14 @@ class Driver:
         s = self.spec
         if self.phase is Phase.SIGNAL and t - self.t_phase >= s.signal_s:
             self.phase, self.t_phase = Phase.STEER, t
-            self.y_start = lane_centre(self.lane, self.w)
+            self.y_start, self.y_goal = lane_centre(self.lane, self.w), lane_centre(self.target, self.w)
         if self.phase is Phase.STEER:
             tau = t - self.t_phase
+            ab = s.abort_at_progress
+            if ab is not None and not self.aborted and s.steer_gain * tau / self.duration_s >= ab:
+                # give up: back to the original lane's centre from the reference reached
+                self.aborted, self.target, self.t_phase = True, self.lane, t
+                self.y_start, self.y_goal, tau = self._reference(tau)[0], lane_centre(self.lane, self.w), 0.0
             delta = self._track(y, psi, v, *self._reference(tau))
             if s.steer_gain * tau >= self.duration_s:
                 self.phase = Phase.SETTLE
@@ -128,7 +137,8 @@ class Driver:
         if self.phase is Phase.SETTLE:
             e = y - lane_centre(self.target, self.w)
             if abs(e) < SETTLED_Y_M and abs(vy_map) < SETTLED_VY_MPS:
-                self.phase, self.lane, self.changes = Phase.KEEP, self.target, self.changes + 1
+                self.phase, self.lane = Phase.KEEP, self.target
+                self.changes += 0 if self.aborted else 1
                 self.advice_since = None
         signalling = self.phase in (Phase.SIGNAL, Phase.STEER, Phase.SETTLE)
         left = signalling and self.target > self.lane

@@ -1,0 +1,44 @@
+"""Issue 8's scenario catalogue through the real processes: every expectation of each file
+(exit 0), plus what each scenario is about, read from summary.json and the bag."""
+import pytest
+
+from conftest import run_highway, summary_of
+
+pytestmark = pytest.mark.graph
+
+
+def run(tmp_path, name):
+    out = tmp_path / "run"
+    proc = run_highway("--scenario", name, "--out", str(out))
+    s = summary_of(out)
+    assert proc.returncode == 0, (s["headline"], s["expectations"])
+    assert set(s["late_answers"].values()) == {0} and s["lost_messages"] == {}
+    return s
+
+
+def test_cut_in_is_followed_within_the_comfort_bounds(tmp_path):
+    m = run(tmp_path, "cut_in")["metrics"]
+    assert m["acc_states"] == ["CRUISE", "APPROACH", "FOLLOW"]
+    assert m["min_accel_mps2"] >= -3.5 - 1e-6 and m["min_gap_m"] > 8.0
+    assert m["lane_changes"] == []                     # the ego itself never changes lane
+
+
+def test_abort_half_way_releases_the_ego_back_in_its_lane(tmp_path):
+    m = run(tmp_path, "abort_halfway")["metrics"]
+    (lc,) = m["lane_changes"]
+    assert lc["mpc"]["how"] == "abort" and lc["from_lane"] == lc["to_lane"] == 0
+    assert lc["duration_s"] < 3.0                      # ended when the driver gave up, not at a timeout
+    assert m["final_lane"] == 0 and m["acc_states"][-1] == "FOLLOW"   # following vehicle a again
+
+
+def test_three_lanes_take_the_open_side(tmp_path):
+    m = run(tmp_path, "three_lane")["metrics"]
+    (lc,) = m["lane_changes"]
+    assert (lc["from_lane"], lc["to_lane"]) == (1, 0)   # right: b blocks the left
+
+
+def test_b_accelerating_during_the_change_stays_behind(tmp_path):
+    m = run(tmp_path, "b_accelerates")["metrics"]
+    (lc,) = m["lane_changes"]
+    b = lc["neighbours"]["2"]
+    assert b["position_at_start"] == "behind" and b["min_gap_m"] > 2.0
