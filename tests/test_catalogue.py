@@ -42,3 +42,17 @@ def test_b_accelerating_during_the_change_stays_behind(tmp_path):
     (lc,) = m["lane_changes"]
     b = lc["neighbours"]["2"]
     assert b["position_at_start"] == "behind" and b["min_gap_m"] > 2.0
+
+
+def test_signalling_into_an_unsafe_gap_is_warned_and_braked_for(tmp_path):
+    """The driver ignores the advice: lc_maneuver answers ERROR from the first signalled tick,
+    nothing is planned (lc_mpc untracked), lc_acc's fallback brakes for b within the ISO bound."""
+    from lc_bringup.bag import read_bag
+    s = run(tmp_path, "unsafe_signal")
+    (lc,) = s["metrics"]["lane_changes"]
+    assert lc["mpc"]["tracked"] is False and lc["to_lane"] == 1
+    advice = [(int({kv.key: kv.value for kv in m.values}["stamp_ns"]), m.level[0])
+              for _, _, m in read_bag(str(tmp_path / "run" / "bag"), {"/maneuver/advice"})]
+    errors = [t for t, lvl in advice if lvl == 2]
+    assert errors and abs(min(errors) * 1e-9 - lc["start_s"]) < 0.06      # warned at once
+    assert lc["neighbours"]["1"]["min_gap_m"] > 5.0 and s["metrics"]["min_accel_mps2"] >= -3.5 - 1e-6

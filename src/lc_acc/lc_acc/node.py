@@ -45,7 +45,10 @@ class AccNode(LcNode):
         self.core = AccCore(self.acc_params, self.vehicle, self.params.period_s)
         keys = (("odom", "objects", "driver") + (("advice",) if self.params.use_maneuver else ())
                 + (("mpc",) if self.params.use_mpc else ()))
-        self.sync = self.params.input_sync_for(keys, "objects")
+        # lc_mpc is optional: if it dies, the arbiter's fallback takes over after one grace period
+        self.sync = self.params.input_sync_for(keys, "objects", optional=("mpc",) if self.params.use_mpc else ())
+        if self.params.use_mpc:
+            self.watch_optional_inputs()
         if self.params.use_maneuver:
             self.subscription(DiagnosticStatus, "/maneuver/advice", self.on_advice)
         self.pub_cmd = self.publisher(WrenchStamped, "/control/cmd")

@@ -22,6 +22,7 @@ class NodeSpec:
     module: str
     vehicle: bool
     publishes: tuple[str, ...]
+    optional: bool = False     # the graph goes on without it if it dies (reported in the summary)
 
     @property
     def params_file(self) -> Path:
@@ -37,7 +38,8 @@ MANEUVER = NodeSpec("lc_maneuver", "lc_maneuver.node", False, ("/maneuver/state"
 PLANNER = NodeSpec("lc_planner", "lc_planner.node", False, ("/planner/trajectory", "/planner/path"))
 RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", False, ("/recorder/progress",))
 
-MPC = NodeSpec("lc_mpc", "lc_mpc.node", True, ("/mpc/cmd", "/mpc/prediction", "/mpc/reference"))
+#: optional: if it dies, lc_acc stops waiting for /mpc/cmd and its fallback law drives
+MPC = NodeSpec("lc_mpc", "lc_mpc.node", True, ("/mpc/cmd", "/mpc/prediction", "/mpc/reference"), optional=True)
 
 #: in start order: upstream first.  The lock-step chain of one tick:
 #: lc_sim -> lc_perception -> lc_maneuver -> lc_planner -> lc_mpc -> lc_acc -> lc_sim

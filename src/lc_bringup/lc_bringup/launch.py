@@ -194,6 +194,7 @@ def main(argv: list[str] | None = None) -> int:
     t_wall = time.perf_counter()
     interrupted = False
     sim_code = None
+    failures: dict[str, dict] = {}      # optional nodes that died during the run
     try:
         if not args.no_record:
             g.start(graph.RECORDER, {"bag_dir": str(out / "bag"), "stats_dir": str(stats),
@@ -212,12 +213,17 @@ def main(argv: list[str] | None = None) -> int:
                             "seed": args.seed, "realtime": args.realtime, "expected_nodes": ",".join(expected)})
         if not args.quiet:
             print(f"run_highway: {sc.name} ({sc.duration_s:g} s) on ROS domain {domain} -> {out}")
+        optional = {c.name for c in controllers if c.optional}
         while True:
             codes = g.exited()
             if "lc_sim" in codes:
                 sim_code = codes["lc_sim"]
                 break
-            dead = {n: c for n, c in codes.items() if n != "lc_sim"}
+            for n in sorted(set(codes) & optional - set(failures)):
+                failures[n] = {"exit_code": codes[n], "wall_s": time.perf_counter() - t_wall}
+                print(f"run_highway: {n} exited ({codes[n]}); going on without it (see {out / 'logs'})",
+                      file=sys.stderr)
+            dead = {n: c for n, c in codes.items() if n != "lc_sim" and n not in optional}
             if dead:
                 print(f"run_highway: node(s) exited early: {dead}; see {out / 'logs'}", file=sys.stderr)
                 sim_code = g.stop("lc_sim")
@@ -244,7 +250,7 @@ def main(argv: list[str] | None = None) -> int:
             bag_error = f"could not read the bag: {exc}"
     summary = build_summary(sc, series, stats, wall_s=wall, sim_code=sim_code, interrupted=interrupted,
                             recorded=not args.no_record, domain=domain, proc_codes=g.exited(),
-                            bag_error=bag_error)
+                            bag_error=bag_error, node_failures=failures)
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     if summary["series_ok"]:
         from .report import write_report

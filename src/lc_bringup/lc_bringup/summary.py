@@ -186,7 +186,8 @@ def check_expectations(expect: dict, m: dict, collision) -> dict:
 
 
 def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_code, interrupted: bool,
-                  recorded: bool, domain: int, proc_codes: dict, bag_error: str | None = None) -> dict:
+                  recorded: bool, domain: int, proc_codes: dict, bag_error: str | None = None,
+                  node_failures: dict | None = None) -> dict:
     nodes = {}
     for f in sorted(stats_dir.glob("*.json")) if stats_dir.exists() else []:
         nodes[f.stem] = json.loads(f.read_text())
@@ -226,6 +227,8 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
     rtf = sim.get("real_time_factor")
     if code == 0 and rtf:
         headline += f" at {rtf:.1f}x real time"
+    if node_failures:
+        headline += " (degraded: " + ", ".join(f"{n} exited {f['exit_code']}" for n, f in node_failures.items()) + ")"
     return {"scenario": sc.name, "scenario_file": sc.path, "exit_code": code, "headline": headline,
             "interrupted": interrupted, "sim_exit_code": sim_code, "ros_domain_id": domain,
             "sim_duration_s": sim.get("sim_duration_s"), "wall_time_s": wall_s,
@@ -235,5 +238,5 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
             "message_counts": counts, "lost_messages": lost, "metrics": m, "expectations": expectations,
             "acc_transitions": nodes.get("lc_acc", {}).get("transitions"),
             "diagnostics": {n: v.get("diagnostics", {}) for n, v in nodes.items()},
-            "node_exit_codes": proc_codes, "series_ok": series_ok,
+            "node_exit_codes": proc_codes, "node_failures": node_failures or {}, "series_ok": series_ok,
             "dt_s": sc.dt_s}

@@ -149,9 +149,9 @@ class LcNode(Node):
 
     def _guard(self, callback: Callable, topic: str) -> Callable:
         # No exception escapes a callback: a bug in one message must not stop the car.
-        def wrapped(msg):
+        def wrapped(*args):         # a message, or nothing for a timer
             try:
-                callback(msg)
+                callback(*args)
             except Exception as exc:  # noqa: BLE001 - reported, counted, node keeps running
                 self.warn(f"callback:{topic}", f"{type(exc).__name__}: {exc}", level=2)
         return wrapped
@@ -166,6 +166,23 @@ class LcNode(Node):
             self.warn(res[1], res[2])
             return
         self.step(res[1], res[2])
+
+    def expire_optional_inputs(self) -> None:
+        """Run ticks whose optional inputs (``self.sync``'s) stopped arriving: checked on a
+        steady 50 ms timer, so a dead optional source (lc_mpc) delays one tick, once."""
+        import time
+        lost_before = set(self.sync.exact.lost)
+        for t_ns, inputs in self.sync.expire(time.monotonic()):
+            for key in self.sync.exact.lost - lost_before:
+                self.warn(f"lost:{key}", f"no {key} input for {self.sync.exact.grace_s:g} s: going on without it",
+                          level=2)
+            lost_before = set(self.sync.exact.lost)
+            self.step(t_ns, inputs)
+
+    def watch_optional_inputs(self) -> None:
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._expiry_timer = self.create_timer(0.05, self._guard(self.expire_optional_inputs, "expiry"),
+                                               clock=steady)
 
     def decode_objects(self, msg, fields):
         """The object list of a PointCloud2 in frame map, or None (refused, on /diagnostics)."""
@@ -200,8 +217,12 @@ class LcNode(Node):
         st.values = [KeyValue(key=k, value=v) for k, v in kv.items()]
         arr.status = [st]
         self._diag_pub.publish(arr)
-        log = self.get_logger().error if level >= 2 else self.get_logger().warning
-        log(f"{key}: {message}", throttle_duration_sec=1.0)
+        # one call site per severity: rclpy's throttled logging raises ValueError when the
+        # same line logs at two severities (an emergency after an arbiter warning did)
+        if level >= 2:
+            self.get_logger().error(f"{key}: {message}", throttle_duration_sec=1.0)
+        else:
+            self.get_logger().warning(f"{key}: {message}", throttle_duration_sec=1.0)
 
     # -- lock-step readiness ----------------------------------------------------------
     def _check_ready(self) -> None:

@@ -16,12 +16,21 @@ from .params import param
 
 
 class StampSync:
-    def __init__(self, keys: tuple[str, ...], max_pending: int = 20):
+    """``optional`` keys may be given up on: ``expire`` completes a tick without them once
+    it has waited ``grace_s`` (wall clock) for them, and from then on ticks complete without
+    a lost key until it sends again.  A healthy source answers within milliseconds, so
+    lock-step runs stay exact; a dead one (lc_mpc killed) costs one grace period, once."""
+
+    def __init__(self, keys: tuple[str, ...], max_pending: int = 20, optional: tuple[str, ...] = (),
+                 grace_s: float = 0.3):
         self.keys = keys
         self.pending: dict[int, dict[str, Any]] = {}
         self.last_done = -1
         self.dropped = 0
         self.max_pending = max_pending
+        self.optional, self.grace_s = set(optional), grace_s
+        self.lost: set[str] = set()
+        self._first_seen: dict[int, float] = {}
 
     def add(self, key: str, stamp_ns: int, msg: Any) -> tuple[int, dict[str, Any]] | None:
         """Store one input; returns (stamp, {key: msg}) when that tick is complete.
@@ -30,19 +39,46 @@ class StampSync:
         """
         if stamp_ns <= self.last_done:
             raise ValueError(f"{key} stamped {stamp_ns} ns is not newer than the last tick {self.last_done} ns")
+        self.lost.discard(key)                       # it sends again: wait for it again
         slot = self.pending.setdefault(stamp_ns, {})
         slot[key] = msg
-        if len(slot) < len(self.keys):
+        if not self._complete(slot):
             if len(self.pending) > self.max_pending:
                 self.pending.pop(min(self.pending))
                 self.dropped += 1
             return None
+        return self._done(stamp_ns)
+
+    def _complete(self, slot: dict) -> bool:
+        return all(k in slot or k in self.lost for k in self.keys)
+
+    def _done(self, stamp_ns: int) -> tuple[int, dict[str, Any]]:
         for old in [s for s in self.pending if s < stamp_ns]:
             del self.pending[old]
+            self._first_seen.pop(old, None)
             self.dropped += 1
-        del self.pending[stamp_ns]
+        slot = self.pending.pop(stamp_ns)
+        self._first_seen.pop(stamp_ns, None)
         self.last_done = stamp_ns
-        return stamp_ns, slot
+        return stamp_ns, {k: slot.get(k) for k in self.keys}
+
+    def expire(self, now_s: float) -> list[tuple[int, dict[str, Any]]]:
+        """Ticks that now complete without their optional keys (oldest first); the keys that
+        were missing are marked lost.  ``now_s``: a monotonic wall clock."""
+        out = []
+        for stamp in sorted(self.pending):
+            slot = self.pending[stamp]
+            missing = [k for k in self.keys if k not in slot and k not in self.lost]
+            if not missing:
+                out.append(self._done(stamp))
+                continue
+            if any(k not in self.optional for k in missing):
+                continue
+            first = self._first_seen.setdefault(stamp, now_s)
+            if now_s - first >= self.grace_s:
+                self.lost.update(missing)
+                out.append(self._done(stamp))
+        return out
 
 
 class InputSync:
@@ -61,16 +97,23 @@ class InputSync:
     node to report instead of raising.
     """
 
-    def __init__(self, keys: tuple[str, ...], trigger: str, mode: str, stale_s: float):
+    def __init__(self, keys: tuple[str, ...], trigger: str, mode: str, stale_s: float,
+                 optional: tuple[str, ...] = (), grace_s: float = 0.3):
         if mode not in ("exact", "latest"):
             raise ValueError(f"input sync mode must be exact or latest, not {mode!r}")
         self.keys, self.trigger, self.mode, self.stale_ns = keys, trigger, mode, int(stale_s * 1e9)
-        self.exact = StampSync(keys)
+        self.optional = optional
+        self.exact = StampSync(keys, optional=optional, grace_s=grace_s)
         self.latest: dict[str, tuple[int, Any]] = {}
 
     @property
     def dropped(self) -> int:
         return self.exact.dropped
+
+    def expire(self, now_s: float) -> list[tuple[int, dict[str, Any]]]:
+        """exact mode: ticks completed without optional inputs that stopped arriving
+        (StampSync.expire); latest mode needs none (a stale input is passed as None)."""
+        return self.exact.expire(now_s) if self.mode == "exact" and self.optional else []
 
     def add(self, key: str, t_ns: int, value: Any, now_ns: int = 0):
         """Returns ("step", stamp, inputs), ("refused", key, reason) or None (wait for more)."""
@@ -107,5 +150,5 @@ class SyncParams:
     stale_s: float = param(0.2, "s", 0.01, 5.0, "in latest mode, inputs older than this (against the node clock) "
                                                 "are refused")
 
-    def input_sync_for(self, keys: tuple[str, ...], trigger: str) -> InputSync:
-        return InputSync(keys, trigger, self.input_sync, self.stale_s)
+    def input_sync_for(self, keys: tuple[str, ...], trigger: str, optional: tuple[str, ...] = ()) -> InputSync:
+        return InputSync(keys, trigger, self.input_sync, self.stale_s, optional)

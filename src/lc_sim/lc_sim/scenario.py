@@ -54,6 +54,7 @@ SCHEMA: dict[str, Any] = {
     "sensor": ({
         "noise_pos_m": (float, False, 0.0, 5.0), "noise_vel_mps": (float, False, 0.0, 5.0),
         "dropout_p": (float, False, 0.0, 1.0), "range_m": (float, False, 1.0, 1000.0),
+        "nan_p": (float, False, 0.0, 1.0),
     }, False),
     "expect": ({
         "no_collision": (bool, False), "acc_states": ("strlist", False),
@@ -176,6 +177,7 @@ class SensorSpec:
     noise_pos_m: float = 0.0
     noise_vel_mps: float = 0.0
     dropout_p: float = 0.0
+    nan_p: float = 0.0          # fault injection: probability that a detection's x is NaN
     range_m: float = 200.0
 
 

@@ -159,4 +159,6 @@ class World:
         out["vx"] = tr.v[k][keep] + sensor.noise_vel_mps * noise[keep, 2]
         out["vy"] = tr.vy[k][keep] + sensor.noise_vel_mps * noise[keep, 3]
         out["length"], out["width"] = tr.length[keep], tr.width[keep]
+        if sensor.nan_p > 0:     # drawn only when asked for: other scenarios keep their random stream
+            out["x"][self.rng.random(len(out)) < sensor.nan_p] = np.nan
         return out

@@ -1,0 +1,46 @@
+"""Input synchronisation (lc_common.sync): exact stamps, refusals, and optional inputs that die."""
+import pytest
+
+from lc_common.sync import InputSync, StampSync
+
+MS = 1_000_000
+
+
+def test_a_tick_completes_when_every_key_of_its_stamp_is_in_whatever_the_order():
+    s = StampSync(("odom", "objects"))
+    assert s.add("objects", 50 * MS, "o1") is None
+    assert s.add("odom", 100 * MS, "d2") is None           # the next tick's odom first
+    assert s.add("odom", 50 * MS, "d1") == (50 * MS, {"odom": "d1", "objects": "o1"})
+    with pytest.raises(ValueError, match="not newer"):
+        s.add("objects", 50 * MS, "late")
+
+
+def test_an_optional_key_that_stops_is_waited_for_once_then_not_until_it_returns():
+    s = StampSync(("odom", "mpc"), optional=("mpc",), grace_s=0.3)
+    s.add("odom", 50 * MS, "d1")
+    assert s.expire(10.0) == []                             # first seen now ...
+    assert s.expire(10.29) == []                            # ... not yet given up
+    assert s.expire(10.31) == [(50 * MS, {"odom": "d1", "mpc": None})]
+    assert s.lost == {"mpc"}
+    assert s.add("odom", 100 * MS, "d2") == (100 * MS, {"odom": "d2", "mpc": None})   # no wait now
+    s.add("mpc", 150 * MS, "m3")                            # it is back: waited for again
+    assert s.lost == set()
+    assert s.add("odom", 150 * MS, "d3") == (150 * MS, {"odom": "d3", "mpc": "m3"})
+    s.add("odom", 200 * MS, "d4")
+    assert s.expire(20.0) == []
+
+
+def test_a_required_key_is_never_given_up():
+    s = StampSync(("odom", "mpc"), optional=("mpc",), grace_s=0.3)
+    s.add("mpc", 50 * MS, "m1")
+    s.expire(0.0)
+    assert s.expire(100.0) == [] and s.lost == set()
+
+
+def test_input_sync_expires_only_in_exact_mode_with_optional_keys():
+    plain = InputSync(("odom", "objects"), "objects", "exact", 0.2)
+    plain.add("odom", 50 * MS, "d")
+    assert plain.expire(1e9) == []
+    opt = InputSync(("objects", "mpc"), "objects", "exact", 0.2, optional=("mpc",), grace_s=0.0)
+    opt.add("objects", 50 * MS, "o")
+    assert opt.expire(1.0) == [(50 * MS, {"objects": "o", "mpc": None})]
