@@ -2,7 +2,8 @@
 """Lock-step real-time factor of a scenario through the full graph, and the plant's step time.
 
 Last stdout line: one JSON object {"scenario", "rtf", "sim_s", "wall_s", "step_ms",
-"late_answers", "messages_per_s"}. Not a test: numbers depend on the machine.
+"late_answers", "messages_per_s", "cpu_s" (per node process, start-up included)}. Not a
+test: numbers depend on the machine.
 """
 import argparse
 import json
@@ -45,7 +46,7 @@ def main() -> None:
               "step_ms": plant_step_ms(args.scenario), "late_answers": s["late_answers"],
               "messages_recorded": recorded,
               "messages_per_s": recorded / s["sim_wall_time_s"] if s["sim_wall_time_s"] else None,
-              "exit_code": proc.returncode}
+              "cpu_s": s.get("cpu_s"), "exit_code": proc.returncode}
     print(json.dumps(result))
 
 

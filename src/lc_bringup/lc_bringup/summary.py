@@ -238,5 +238,6 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
             "message_counts": counts, "lost_messages": lost, "metrics": m, "expectations": expectations,
             "acc_transitions": nodes.get("lc_acc", {}).get("transitions"),
             "diagnostics": {n: v.get("diagnostics", {}) for n, v in nodes.items()},
+            "cpu_s": {n: v.get("cpu_s") for n, v in nodes.items()},
             "node_exit_codes": proc_codes, "node_failures": node_failures or {}, "series_ok": series_ok,
             "dt_s": sc.dt_s}

@@ -263,7 +263,10 @@ class LcNode(Node):
             counts: dict[str, int] = {}
             for p in self._pubs:
                 counts[p.topic] = counts.get(p.topic, 0) + p.count
-            out = {"node": self.get_name(), "published": counts, "diagnostics": self.diag_counts}
+            import resource
+            ru = resource.getrusage(resource.RUSAGE_SELF)
+            out = {"node": self.get_name(), "published": counts, "diagnostics": self.diag_counts,
+                   "cpu_s": ru.ru_utime + ru.ru_stime}       # the whole process, start-up included
             out.update(self.stats_extra())
             Path(stats_dir).mkdir(parents=True, exist_ok=True)
             Path(stats_dir, f"{self.get_name()}.json").write_text(json.dumps(out, indent=1))
