@@ -138,12 +138,12 @@ def _ros_value(v: object) -> str:
     return repr(v)
 
 
-def node_overrides(sc, tick_s: float) -> dict:
+def node_overrides(sc, tick_s: float, acc: dict) -> dict:
     """Per controller node, the parameters bringup derives from the scenario (and the one
-    lc_maneuver and lc_mpc must share with lc_acc: where a lane change ends)."""
+    lc_maneuver and lc_mpc must share with lc_acc, from its ``acc.`` parameters ``acc``:
+    where a lane change ends)."""
     road = {"lane_width_m": sc.lane_width_m, "lanes": sc.lanes}
     ego = {"ego_length_m": sc.ego.length_m, "ego_width_m": sc.ego.width_m}
-    acc = load_yaml(str(graph.ACC.params_file), graph.ACC.name).get("acc", {})
     tol = {"lc_lateral_tol_m": acc["lc_lateral_tol_m"]} if "lc_lateral_tol_m" in acc else {}
     return {
         graph.MANEUVER: {**{f"maneuver.{k}": v for k, v in (road | ego).items()}, **tol},
@@ -175,6 +175,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         sc = scn.load(args.scenario)
         sim_params = load_yaml(str(graph.SIM.params_file), "lc_sim")
+        acc_params = load_yaml(str(graph.ACC.params_file), graph.ACC.name).get("acc", {})
     except scn.ScenarioError as exc:
         print(f"run_highway: bad scenario: {exc}", file=sys.stderr)
         return 2
@@ -199,7 +200,7 @@ def main(argv: list[str] | None = None) -> int:
         if not args.no_record:
             g.start(graph.RECORDER, {"bag_dir": str(out / "bag"), "stats_dir": str(stats),
                                      "topics": ",".join(graph.all_topics([graph.SIM, graph.RECORDER] + controllers))})
-        overrides = node_overrides(sc, tick)
+        overrides = node_overrides(sc, tick, acc_params)
         if args.no_mpc:
             overrides[graph.ACC]["use_mpc"] = False
         if args.realtime:
@@ -254,9 +255,9 @@ def main(argv: list[str] | None = None) -> int:
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     if summary["series_ok"]:
         from .report import write_report
-        acc = load_yaml(str(graph.ACC.params_file), graph.ACC.name).get("acc", {})
-        write_report(series, out / "report.png", sc, summary, time_gap_s=sc.time_gap_s or acc.get("time_gap_s", 1.5),
-                     accel_bounds_mps2=(acc.get("a_max_mps2", 2.0), acc.get("a_min_mps2", -3.5)))
+        write_report(series, out / "report.png", sc, summary,
+                     time_gap_s=sc.time_gap_s or acc_params.get("time_gap_s", 1.5),
+                     accel_bounds_mps2=(acc_params.get("a_max_mps2", 2.0), acc_params.get("a_min_mps2", -3.5)))
     code = summary["exit_code"]
     print(f"run_highway: {summary['headline']} (exit {code}); {out}")
     return code
