@@ -113,8 +113,10 @@ def _children_of_run(out: Path) -> list[int]:
 def test_loopback_only_ctrl_c_readable_bag_no_orphans(tmp_path):
     out = tmp_path / "run"
     env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    # started as a shell starts a background job (SIGINT ignored): Ctrl-C must still stop it
     p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "thesis_ch2", "--out", str(out),
-                          "--realtime"], cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+                          "--realtime"], cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
     deadline = time.time() + 60
     log = out / "logs" / "lc_sim.log"
     while time.time() < deadline and not (log.exists() and "graph connected" in log.read_text()):

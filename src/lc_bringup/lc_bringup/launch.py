@@ -171,6 +171,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # Ctrl-C / SIGINT stops the run however it was started: a shell starts background jobs
+    # with SIGINT ignored, and Python then leaves it ignored (seen: a test suite run with `&`)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     args = parse_args(argv)
     try:
         sc = scn.load(args.scenario)
