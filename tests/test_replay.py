@@ -49,3 +49,59 @@ def test_replay_republishes_every_recorded_message(tmp_path):
         os.environ.clear()
         os.environ.update(saved)
         lock.close()
+
+
+@pytest.fixture(scope="module")
+def event3_run(tmp_path_factory):
+    """thesis_event3 (a planned, MPC-controlled lane change), recorded once for the --through tests."""
+    out = tmp_path_factory.mktemp("through") / "run"
+    assert run_highway("--scenario", "thesis_event3", "--out", str(out), "--quiet").returncode == 0
+    return out
+
+
+def _through(bag, nodes, *extra):
+    return subprocess.run([sys.executable, str(REPO / "bringup" / "replay_bag.py"), str(bag), "--through", nodes,
+                           *extra], capture_output=True, text=True, timeout=180, cwd=REPO,
+                          env={k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"})
+
+
+def _rows(stdout):
+    """{topic: (recorded, new, differ)} from the comparison table."""
+    rows = {}
+    for line in stdout.splitlines():
+        parts = line.split()
+        if len(parts) >= 4 and parts[0].startswith("/") and parts[1].isdigit():
+            rows[parts[0]] = (int(parts[1]), int(parts[2]), int(parts[3]))
+    return rows
+
+
+def test_through_every_controller_reproduces_the_recorded_outputs(event3_run):
+    r = _through(event3_run / "bag", "lc_perception,lc_maneuver,lc_planner,lc_mpc,lc_acc")
+    assert r.returncode == 0, r.stdout + r.stderr
+    rows = _rows(r.stdout)
+    counts = summary_of(event3_run)["message_counts"]
+    for topic in ("/perception/objects", "/maneuver/state", "/planner/trajectory", "/mpc/cmd", "/mpc/prediction",
+                  "/control/cmd", "/acc/state"):
+        assert rows[topic] == (counts[topic]["recorded"], counts[topic]["recorded"], 0), topic
+    assert "/acc/state states (equal): CRUISE -> APPROACH -> FOLLOW -> LANE_CHANGE -> CRUISE" in r.stdout
+    assert "outputs equal" in r.stdout
+
+
+def test_through_finds_the_change_a_different_parameter_makes(event3_run, tmp_path):
+    # the recording's lc_acc with a 1.0 s instead of 1.5 s time gap: a regression to catch
+    import json
+    import shutil
+    run = tmp_path / "run"
+    shutil.copytree(event3_run, run)
+    launch = json.loads((run / "launch.json").read_text())
+    launch["nodes"]["lc_acc"]["acc.time_gap_s"] = 1.0
+    (run / "launch.json").write_text(json.dumps(launch))
+    r = _through(run / "bag", "lc_acc")
+    assert r.returncode == 1, r.stdout + r.stderr
+    rec, new, differ = _rows(r.stdout)["/control/cmd"]
+    assert rec == new and differ > 0 and "DIFFERENT outputs" in r.stdout
+
+
+def test_through_refuses_an_unknown_node(event3_run):
+    r = _through(event3_run / "bag", "lc_perception,lc_radar")
+    assert r.returncode == 2 and "unknown node 'lc_radar'" in r.stderr

@@ -39,6 +39,12 @@ def test_shipped_scenarios_are_valid():
         assert sc.name == f.stem
 
 
+def test_a_name_is_looked_up_in_the_catalogue_even_if_cwd_has_a_directory_of_that_name(tmp_path, monkeypatch):
+    (tmp_path / "follow_short").mkdir()          # e.g. a run directory named after the scenario
+    monkeypatch.chdir(tmp_path)
+    assert scn.load("follow_short").path == str(scn.scenario_dir() / "follow_short.yaml")
+
+
 def test_good_document_parses():
     sc = scn.parse(GOOD, "good.yaml")
     assert sc.vehicles[0].id == 1 and sc.lane_center_m(1) == pytest.approx(5.55)

@@ -37,6 +37,20 @@ def _msg_text(pkg: str, name: str) -> str:
     return (share_dir() / pkg / "msg" / f"{name}.msg").read_text(encoding="utf-8")
 
 
+def stamped_first(type_name: str) -> bool:
+    """True if the message's first field is a Header or a Time (stamp readable from the CDR)."""
+    pkg, _, name = type_name.split("/")
+    try:
+        text = (share_dir() / pkg / "msg" / f"{name}.msg").read_text(encoding="utf-8")
+    except OSError:
+        return False
+    for line in text.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line and "=" not in line:
+            return line.split()[0] in ("std_msgs/Header", "Header", "builtin_interfaces/Time")
+    return False
+
+
 def _deps(pkg: str, text: str) -> list[tuple[str, str]]:
     out = []
     for line in text.splitlines():

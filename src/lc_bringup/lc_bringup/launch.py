@@ -211,6 +211,9 @@ def main(argv: list[str] | None = None) -> int:
             # its best iterate or lc_mpc falls back); in lock-step a wall-clock limit would make
             # the result depend on the machine's load
             overrides[graph.MPC]["mpc.time_limit_s"] = 0.02
+        # what each node was started with beyond its params file: replay_bag --through repeats it
+        (out / "launch.json").write_text(json.dumps(
+            {"scenario": sc.name, "nodes": {c.name: overrides.get(c, {}) for c in controllers}}, indent=1))
         for spec in controllers:
             g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **overrides.get(spec, {})})
         g.start(graph.SIM, {"scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),

@@ -24,7 +24,7 @@ from std_msgs.msg import Header
 from lc_common.params import param
 from lc_common.rosnode import LcNode, run
 
-from .bag import BagWriter, msg_class, share_dir
+from .bag import BagWriter, msg_class, stamped_first
 
 PROGRESS_TOPIC = "/recorder/progress"
 PROGRESS_EVERY = 10  # /clock messages between two progress reports
@@ -38,20 +38,6 @@ class RecorderParams:
     topics: str = param("", doc="comma-separated topics that must be recorded from t = 0")
     exclude: str = param("/parameter_events", doc="comma-separated topics never recorded")
     discovery_period_s: float = param(0.05, "s", 0.005, 5.0, "wall-clock period of topic discovery")
-
-
-def stamped_first(type_name: str) -> bool:
-    """True if the message's first field is a Header or a Time (stamp readable from the CDR)."""
-    pkg, _, name = type_name.split("/")
-    try:
-        text = (share_dir() / pkg / "msg" / f"{name}.msg").read_text(encoding="utf-8")
-    except OSError:
-        return False
-    for line in text.splitlines():
-        line = line.split("#", 1)[0].strip()
-        if line and "=" not in line:
-            return line.split()[0] in ("std_msgs/Header", "Header", "builtin_interfaces/Time")
-    return False
 
 
 class RecorderNode(LcNode):

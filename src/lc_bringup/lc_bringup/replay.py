@@ -4,7 +4,10 @@ Messages go out as the serialized CDR bytes stored in the MCAP (no decoding), pa
 their log times divided by --rate, so any node started with use_sim_time (or a real
 vehicle stack) can be driven from a recording.  --loop starts over at the end.
 Runs on the shipped loopback DDS profile and the ROS domain of the environment.
-(The --through regression mode of issue 8 is not implemented yet.)
+
+``--through lc_perception,lc_maneuver,...`` instead feeds the recorded inputs to fresh
+instances of those nodes in lock-step and compares their outputs with the recorded
+ones (exit 1 on a difference): see :mod:`lc_bringup.through`.
 """
 from __future__ import annotations
 
@@ -29,6 +32,14 @@ def parse_args(argv):
     ap.add_argument("--rate", type=float, default=1.0, help="playback speed factor (default 1.0)")
     ap.add_argument("--loop", action="store_true", help="start over at the end")
     ap.add_argument("--topics", help="comma-separated topics to replay (default: all but plumbing)")
+    ap.add_argument("--through", metavar="NODES",
+                    help="comma-separated nodes (lc_perception, lc_maneuver, lc_planner, lc_mpc, lc_acc): run fresh "
+                         "ones on the recorded inputs, compare their outputs with the recorded; exit 1 on a difference")
+    ap.add_argument("--atol", type=float, default=1e-6, help="--through: absolute tolerance (default 1e-6)")
+    ap.add_argument("--rtol", type=float, default=1e-6, help="--through: relative tolerance (default 1e-6)")
+    ap.add_argument("--timeout-s", type=float, default=10.0,
+                    help="--through: wall-clock wait for the answer to one tick (default 10 s)")
+    ap.add_argument("--out", help="--through: directory for the nodes' logs and stats (default: a temp dir)")
     return ap.parse_args(argv)
 
 
@@ -43,6 +54,15 @@ def mcap_file(path: Path) -> Path:
 
 def main(argv=None) -> int:
     a = parse_args(argv)
+    if a.through is not None:
+        if a.loop or a.topics or a.rate != 1.0:
+            print("replay_bag: --through runs in lock-step: --rate, --loop and --topics do not apply", file=sys.stderr)
+            return 2
+        if not (a.atol >= 0 and a.rtol >= 0 and a.timeout_s > 0):
+            print("replay_bag: --atol and --rtol must be >= 0, --timeout-s > 0", file=sys.stderr)
+            return 2
+        from .through import run
+        return run(a.bag, a.through, a.atol, a.rtol, a.timeout_s, a.out)
     if not a.rate > 0:
         print("replay_bag: --rate must be > 0", file=sys.stderr)
         return 2

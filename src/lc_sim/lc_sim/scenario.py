@@ -268,7 +268,7 @@ def scenario_dir() -> Path:
 def resolve(name_or_path: str) -> Path:
     """A scenario NAME from the catalogue, or a PATH to a YAML file."""
     p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.exists():
+    if p.suffix in (".yaml", ".yml") or p.is_file():   # a directory named like a scenario is not one
         return p
     return scenario_dir() / f"{name_or_path}.yaml"
 

@@ -1,0 +1,213 @@
+"""replay_bag --through: a regression test on a recorded bag.
+
+Fresh instances of the named nodes are started (their own processes, the shipped
+params, and the overrides the recording run used, from ``launch.json`` next to the
+bag).  The bag's messages on their inputs are fed tick by tick in lock-step: all
+inputs stamped t (``/clock`` first), then wait until every output the recording has up
+to t has been answered.  So the comparison is exact and does not depend on the
+machine's speed.  The new outputs are then compared with the recorded ones, message by
+message (:mod:`lc_bringup.compare`): state sequences equal, numbers within tolerances.
+
+Inputs the named nodes produce among themselves are not fed but regenerated: with
+``--through lc_perception,lc_maneuver`` lc_maneuver runs on the new /perception/objects.
+Exit codes: 0 equal, 1 a difference (or a node stopped answering), 2 bad arguments or
+bag, 3 the nodes did not start.
+"""
+from __future__ import annotations
+
+import json
+import os
+import struct
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from pathlib import Path
+
+from mcap.reader import make_reader
+
+from . import graph
+from .bag import msg_class, stamped_first
+from .compare import compare_stream, format_table
+
+PLUMBING = {"/diagnostics", "/lockstep/ready", "/rosout", "/recorder/progress"}
+READY_TIMEOUT_S = 30.0
+
+
+class ThroughError(ValueError):
+    """Bad --through arguments or a bag that cannot serve them (exit 2)."""
+
+
+def select(names: str) -> list[graph.NodeSpec]:
+    specs = []
+    for n in (s.strip() for s in names.split(",") if s.strip()):
+        if n not in graph.BY_NAME:
+            raise ThroughError(f"--through: unknown node '{n}' (choose from {', '.join(graph.BY_NAME)})")
+        specs.append(graph.BY_NAME[n])
+    if not specs:
+        raise ThroughError("--through: no node named")
+    return [s for s in graph.CONTROLLERS if s in specs]   # upstream first
+
+
+def read_ticks(mcap: Path, inputs: set[str], outputs: set[str]):
+    """(ticks: {t: [(topic, bytes)]} of inputs, recorded: {topic: [(t, bytes)]}, types: {topic: type})."""
+    ticks: dict[int, list] = defaultdict(list)
+    recorded: dict[str, list] = defaultdict(list)
+    types: dict[str, str] = {}
+    with open(mcap, "rb") as fh:
+        for schema, channel, message in make_reader(fh).iter_messages(log_time_order=True):
+            topic = channel.topic
+            if topic in inputs:
+                ticks[message.log_time].append((topic, message.data))
+                types[topic] = schema.name
+            elif topic in outputs:
+                recorded[topic].append((message.log_time, message.data))
+                types[topic] = schema.name
+    times = sorted(ticks)
+    # An input without a stamp (DiagnosticStatus: the tick is in its values) was logged at the
+    # recorder's newest /clock, which can be a tick late: feed it one tick early, so it is there
+    # before its tick is waited for (the nodes' synchronisers hold it until then).
+    early = {tp for tp in inputs if tp in types and not stamped_first(types[tp])}
+    out = {t: [] for t in times}
+    for j, t in enumerate(times):
+        for topic, data in ticks[t]:
+            out[times[max(j - 1, 0)] if topic in early else t].append((topic, data))
+    for t in times:  # /clock first in each tick: the nodes' clocks are at t before its inputs arrive
+        out[t].sort(key=lambda m: m[0] != "/clock")
+    return out, recorded, types
+
+
+def launch_overrides(bag_dir: Path) -> tuple[dict, str]:
+    """The per-node parameter overrides of the recording run (launch.json), and where from."""
+    for f in (bag_dir / "launch.json", bag_dir.parent / "launch.json"):
+        if f.is_file():
+            return json.loads(f.read_text()).get("nodes", {}), str(f)
+    return {}, "none found: the shipped params only"
+
+
+def run(bag: str, names: str, atol: float, rtol: float, timeout_s: float, out: str | None) -> int:
+    from .replay import mcap_file
+    try:
+        specs = select(names)
+        bag_dir = Path(bag)
+        mcap = mcap_file(bag_dir)
+    except (ThroughError, OSError) as exc:
+        print(f"replay_bag: {exc}", file=sys.stderr)
+        return 2
+    outputs = {t for s in specs for t in s.publishes} - PLUMBING
+    inputs = {t for s in specs for t in s.subscribes} - outputs
+    ticks, recorded, types = read_ticks(mcap, inputs, outputs)
+    if not ticks:
+        print(f"replay_bag: {bag}: no message on the inputs of {names} ({', '.join(sorted(inputs))})",
+              file=sys.stderr)
+        return 2
+    overrides, source = launch_overrides(bag_dir if bag_dir.is_dir() else bag_dir.parent)
+    work = Path(out) if out else Path(tempfile.mkdtemp(prefix="lc_through_"))
+    print(f"replay_bag: --through {','.join(s.name for s in specs)}: {len(ticks)} ticks; parameters: {source}; "
+          f"logs in {work / 'logs'}", file=sys.stderr)
+    from .launch import Graph, claim_domain
+    from lc_common.rosnode import ros_environment
+    domain, lock = claim_domain()
+    env = ros_environment() | {"ROS_DOMAIN_ID": str(domain)}
+    saved = dict(os.environ)
+    os.environ.update(env)
+    g = Graph(work, env)
+    try:
+        new, stalled = _feed(g, specs, overrides, ticks, recorded, types, work, timeout_s)
+    finally:
+        g.stop(*(s.name for s in specs))
+        g.kill_all()
+        os.environ.clear()
+        os.environ.update(saved)
+        if lock is not None:
+            lock.close()
+    if new is None:
+        print(f"replay_bag: the nodes did not report ready within {READY_TIMEOUT_S:g} s; see {work / 'logs'}",
+              file=sys.stderr)
+        return 3
+    from rclpy.serialization import deserialize_message
+    diffs = []
+    for topic in sorted(outputs & (set(recorded) | set(new))):
+        cls = msg_class(types[topic])
+        diffs.append(compare_stream(topic, recorded.get(topic, []), new.get(topic, []), atol, rtol,
+                                    decode=lambda data, cls=cls: deserialize_message(data, cls)))
+    print(format_table(diffs))
+    ok = all(d.equal and d.changes_recorded == d.changes_new for d in diffs) and stalled is None
+    if stalled is not None:
+        print(f"replay_bag: no complete answer to the tick at t = {stalled * 1e-9:.3f} s within {timeout_s:g} s",
+              file=sys.stderr)
+    print(f"replay_bag: {'outputs equal' if ok else 'DIFFERENT outputs'} "
+          f"(atol {atol:g}, rtol {rtol:g}) over {len(ticks)} ticks")
+    return 0 if ok else 1
+
+
+def _feed(g, specs, overrides, ticks, recorded, types, work, timeout_s):
+    """Start the nodes, feed every tick, collect their outputs: ({topic: [(t, msg)]}, stalled t or None)."""
+    import rclpy
+    from std_msgs.msg import String
+    from lc_common.rosnode import QOS_LATCHED_SUB, QOS_PUB, QOS_SUB
+    rclpy.init()
+    node = rclpy.create_node("lc_replay_through")
+    try:
+        pubs = {t: node.create_publisher(msg_class(types[t]), t, QOS_PUB) for t in {m[0] for v in ticks.values()
+                                                                                  for m in v}}
+        new: dict[str, list] = defaultdict(list)
+        now = {"t": 0}
+
+        def collector(topic, stamped):
+            def cb(data: bytes) -> None:      # kept raw: decoded once, after the run
+                t = struct.unpack_from("<iI", data, 4) if stamped else None
+                new[topic].append((t[0] * 1_000_000_000 + t[1] if t else now["t"], data))
+            return cb
+        subs = [node.create_subscription(msg_class(ty), t, collector(t, stamped_first(ty)), QOS_SUB, raw=True)
+                for t, ty in types.items() if t in {o for s in specs for o in s.publishes}]
+        ready: set[str] = set()
+        node.create_subscription(String, "/lockstep/ready",
+                                 lambda m: ready.add(json.loads(m.data).get("node", "")), QOS_LATCHED_SUB)
+        for s in specs:
+            g.start(s, {**overrides.get(s.name, {}), "use_sim_time": True, "stats_dir": str(work / "stats")})
+        deadline = time.monotonic() + READY_TIMEOUT_S
+        while not {s.name for s in specs} <= ready:
+            if time.monotonic() > deadline or g.exited():
+                return None, None
+            rclpy.spin_once(node, timeout_sec=0.02)
+        # the answer to wait for after tick t: what the recording has on each output up to t.
+        # An output without a stamp was logged at the recorder's newest /clock, which can be a
+        # tick early or late (callbacks of different writers run in any order): wait for those
+        # one tick behind, and for all of them at the end.
+        due = {topic: [t for t, _ in msgs] for topic, msgs in recorded.items()}
+        lagged = {topic for topic in due if not stamped_first(types[topic])}
+        idx = {topic: 0 for topic in due}
+        times = list(ticks)
+
+        def wait(limit: dict) -> bool:
+            end = time.monotonic() + timeout_s
+            while any(len(new[tp]) < limit[tp] for tp in limit):
+                if time.monotonic() > end or g.exited():
+                    behind = {tp: f"{len(new[tp])}/{limit[tp]}" for tp in limit if len(new[tp]) < limit[tp]}
+                    print(f"replay_bag: waiting for {behind}; exited: {g.exited() or 'none'}", file=sys.stderr)
+                    return False
+                rclpy.spin_once(node, timeout_sec=0.01)
+            return True
+        for j, t in enumerate(times):
+            now["t"] = t
+            for topic, data in ticks[t]:
+                pubs[topic].publish(data)
+            for topic, ts in due.items():
+                if topic in lagged and j == 0:
+                    continue
+                upto = times[j - 1] if topic in lagged else t
+                while idx[topic] < len(ts) and ts[idx[topic]] <= upto:
+                    idx[topic] += 1
+            if not wait(idx):
+                return new, t
+        if not wait({topic: len(ts) for topic, ts in due.items()}):
+            return new, times[-1]
+        quiet = time.monotonic() + 0.5        # anything the nodes send after the last tick
+        while time.monotonic() < quiet:
+            rclpy.spin_once(node, timeout_sec=0.02)
+        del subs
+        return new, None
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
