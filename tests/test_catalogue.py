@@ -56,3 +56,23 @@ def test_signalling_into_an_unsafe_gap_is_warned_and_braked_for(tmp_path):
     errors = [t for t, lvl in advice if lvl == 2]
     assert errors and abs(min(errors) * 1e-9 - lc["start_s"]) < 0.06      # warned at once
     assert lc["neighbours"]["1"]["min_gap_m"] > 5.0 and s["metrics"]["min_accel_mps2"] >= -3.5 - 1e-6
+
+
+def test_a_platoon_of_eight_acc_vehicles_does_not_amplify_the_leads_braking(tmp_path):
+    """7 ACC-driven traffic vehicles (lc_acc's core in the plant) and the ego (the lc_acc node
+    behind lc_perception) at h = 1.5 s behind a lead braking 25 -> 15 m/s: the peak spacing
+    error delta = gap - h v (eq. 2.2.5) never grows down the traffic string (eq. 2.2.8, as the
+    in-process test of issue 3), and the ego's stays below the first follower's."""
+    import numpy as np
+    from lc_bringup.summary import load_series
+    s = run(tmp_path, "platoon")
+    assert s["metrics"]["min_time_gap_s"] > 1.45
+    ser = load_series(tmp_path / "run" / "bag")
+    o, ego = ser["others"], ser["ego"]
+    xs = [o[i]["x"] for i in range(1, 9)] + [ego["x"]]
+    vs = [o[i]["vx"] for i in range(1, 9)] + [ego["vx"]]
+    peaks = np.array([np.abs(xs[i - 1] - xs[i] - 4.8 - 1.5 * vs[i]).max() for i in range(1, 9)])
+    assert min(vs[0]) < 15.01 and min(vs[8]) < 16.0               # the disturbance reached the ego
+    assert peaks[0] > 0.01                                          # measurable at the first follower
+    assert np.all(np.diff(peaks[:7]) <= 1e-4), peaks                # ACC traffic: never amplified
+    assert peaks[7] <= peaks[0], peaks                               # the ego: not above follower 1

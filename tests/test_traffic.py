@@ -50,3 +50,45 @@ def test_traffic_lane_is_the_lane_under_the_centre_at_each_step():
     k_cross = int(np.argmax(tr.y[:, 0] < 3.7))
     assert 3.9 < k_cross * 0.01 < 4.1                          # the line is crossed at mid-change
     assert (tr.lane[:k_cross, 0] == 1).all() and (tr.lane[k_cross:, 0] == 0).all()
+
+
+def _acc_world(following: bool):
+    from lc_common.vehicle import VehicleParams
+    from lc_sim import scenario as scn
+    from lc_sim.world import World
+    doc = {"name": "t", "duration_s": 30.0, "road": {"lanes": 2, "lane_width_m": 3.7},
+           "ego": {"lane": 1, "x_m": 0.0, "v_mps": 25.0, "set_speed_mps": 25.0},
+           "vehicles": [{"lane": 0, "x_m": 100.0, "v_mps": 20.0},
+                        {"lane": 0, "x_m": 40.0, "v_mps": 25.0,
+                         "acc": {"time_gap_s": 1.5, "set_speed_mps": 25.0, "following": following}}]}
+    return World(scn.parse(doc, "t.yaml"), VehicleParams(), "point_mass", 0)
+
+
+def test_an_acc_driven_vehicle_settles_at_its_time_gap_behind_a_slower_one():
+    """Vehicle 2 (ACC, h = 1.5 s) closes on vehicle 1 at 20 m/s: after 30 s its gap is
+    h v = 30 m (eq. 2.2.4) and its speed the lead's; it never accelerates beyond the ISO bound."""
+    w = _acc_world(False)
+    while not w.done:
+        w.step(0.0)
+    tr = w.traffic
+    gap = tr.x[-1, 0] - tr.x[-1, 1] - 4.8
+    assert abs(tr.v[-1, 1] - 20.0) < 0.05 and abs(gap - 1.5 * tr.v[-1, 1]) < 0.3
+    assert tr.a[:, 1].max() <= 2.0 + 1e-6 and tr.a[:, 1].min() >= -3.5 - 1e-6
+    assert w.collision is None
+
+
+def test_an_acc_driven_vehicle_starts_in_follow_only_when_told():
+    from lc_acc.fsm import AccState
+    assert _acc_world(True).traffic.cores[1].fsm.state is AccState.FOLLOW
+    assert _acc_world(False).traffic.cores[1].fsm.state is AccState.CRUISE
+
+
+def test_an_acc_vehicle_cannot_also_have_a_profile():
+    from lc_sim import scenario as scn
+    doc = {"name": "t", "duration_s": 3.0, "road": {"lanes": 2, "lane_width_m": 3.7},
+           "ego": {"lane": 1, "x_m": 0.0, "v_mps": 25.0, "set_speed_mps": 25.0},
+           "vehicles": [{"lane": 0, "x_m": 40.0, "v_mps": 25.0, "accel_mps2": 1.0,
+                         "acc": {"time_gap_s": 1.5, "set_speed_mps": 25.0}}]}
+    with pytest.raises(scn.ScenarioError) as e:
+        scn.parse(doc, "t.yaml")
+    assert e.value.key == "vehicles[0].acc"

@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>lc_common</exec_depend>
+  <exec_depend>lc_acc</exec_depend>  <!-- ACC-driven traffic borrows lc_acc's core -->
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

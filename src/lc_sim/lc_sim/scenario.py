@@ -43,6 +43,8 @@ SCHEMA: dict[str, Any] = {
         "length_m": (float, False, 2.0, 25.0), "width_m": (float, False, 1.0, 3.5),
         "to_lane": (int, False, 0, 5), "lane_change_at_s": (float, False, 0.0, 3600.0),
         "lane_change_s": (float, False, 1.0, 12.0),
+        "acc": ({"time_gap_s": (float, True, 0.8, 3.0), "set_speed_mps": (float, True, 0.0, 60.0),
+                 "following": (bool, False)}, False),
     }], False),
     "driver": ({
         "lane_change": ("choice:on_advice|at_time|never", True), "at_s": (float, False, 0.0, 3600.0),
@@ -157,6 +159,9 @@ class VehicleSpec:
     to_lane: int | None = None          # one lane change (a cut-in) to this lane ...
     lane_change_at_s: float = 0.0       # ... starting at this time ...
     lane_change_s: float = 4.0          # ... over this duration (minimum-jerk lateral profile)
+    acc_time_gap_s: float | None = None  # driven by its own ACC (lc_acc's core) with this time gap ...
+    acc_set_speed_mps: float = 0.0       # ... and set speed, instead of a profile ...
+    acc_following: bool = False          # ... starting in FOLLOW (a formed platoon), not CRUISE
 
 
 @dataclass(frozen=True)
@@ -221,13 +226,18 @@ def parse(doc: Any, path: str) -> Scenario:
         prof = tuple(v.get("speed_profile", ()))
         if prof and prof[0][0] == 0.0 and abs(prof[0][1] - v["v_mps"]) > 1e-9:
             raise ScenarioError(path, f"{key}.speed_profile[0]", "speed at t = 0 must equal v_mps")
+        if "acc" in v and ({"accel_mps2", "speed_profile", "to_lane"} & set(v)):
+            raise ScenarioError(path, f"{key}.acc", "an ACC-driven vehicle has no accel_mps2, speed_profile or to_lane")
         if ("lane_change_at_s" in v or "lane_change_s" in v) and "to_lane" not in v:
             raise ScenarioError(path, f"{key}.to_lane", "a lane change needs the lane it goes to")
         if "to_lane" in v and abs(v["to_lane"] - v["lane"]) != 1:
             raise ScenarioError(path, f"{key}.to_lane", "must be a lane next to vehicles[].lane")
         vehicles.append(VehicleSpec(i + 1, v["lane"], v["x_m"], v["v_mps"], v.get("length_m", 4.8),
                                     v.get("width_m", 1.8), v.get("accel_mps2"), prof, v.get("to_lane"),
-                                    v.get("lane_change_at_s", 0.0), v.get("lane_change_s", 4.0)))
+                                    v.get("lane_change_at_s", 0.0), v.get("lane_change_s", 4.0),
+                                    v["acc"]["time_gap_s"] if "acc" in v else None,
+                                    v["acc"]["set_speed_mps"] if "acc" in v else 0.0,
+                                    v.get("acc", {}).get("following", False)))
     targets = [(f"vehicles[{i}].to_lane", v.to_lane) for i, v in enumerate(vehicles) if v.to_lane is not None]
     for key, lane in targets:
         if lane >= lanes:

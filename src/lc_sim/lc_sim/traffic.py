@@ -1,7 +1,13 @@
 """Traffic vehicles: a constant acceleration or a piecewise-linear speed profile, and
-at most one lane change (a cut-in) on a minimum-jerk lateral profile.  They do not
-react to anyone (yet), so their whole motion is known in closed form and is evaluated
-on the simulation grid at once, vectorised.
+at most one lane change (a cut-in) on a minimum-jerk lateral profile.  Those do not
+react to anyone, so their whole motion is known in closed form and is evaluated on the
+simulation grid at once, vectorised.
+
+A vehicle with ``acc`` is driven by its own ACC instead: lc_acc's ``AccCore`` (the
+thesis's chapter 2 cruise / approach / constant-time-gap law and state machine), fed
+the true positions of everyone, on the point-mass plant of eq. 2.1.1, stepped with the
+simulation (``Traffic.advance``).  It stays in its lane.  This is what a platoon of
+ACC vehicles is made of.
 """
 from __future__ import annotations
 
@@ -62,10 +68,16 @@ def lateral(spec: VehicleSpec, t: np.ndarray, lane_width_m: float) -> tuple[np.n
     return y, vy
 
 
-class Traffic:
-    """All traffic vehicles' motion on the step grid ``k * dt``, k = 0..n_steps."""
+ACC_PERIOD_S = 0.05   # control period of the ACC-driven traffic (the ego's lc_acc runs at tick_s = 0.05 s)
 
-    def __init__(self, specs: tuple, dt: float, n_steps: int, lane_width_m: float):
+
+class Traffic:
+    """All traffic vehicles' motion on the step grid ``k * dt``, k = 0..n_steps.
+
+    Rows of ACC-driven vehicles beyond the current step are filled by ``advance``."""
+
+    def __init__(self, specs: tuple, dt: float, n_steps: int, lane_width_m: float,
+                 vehicle=None, lanes: int = 2):
         self.specs = specs
         self.dt = dt
         self.n = len(specs)
@@ -83,3 +95,51 @@ class Traffic:
         self.lane = np.floor(self.y / lane_width_m).astype(np.int32)
         self.length = np.array([s.length_m for s in specs], dtype=float)
         self.width = np.array([s.width_m for s in specs], dtype=float)
+        self.acc = [j for j, s in enumerate(specs) if s.acc_time_gap_s is not None]
+        if self.acc:
+            self._setup_acc(vehicle, lane_width_m, lanes)
+
+    def _setup_acc(self, vehicle, lane_width_m: float, lanes: int) -> None:
+        # lc_acc only when a scenario has ACC traffic: the plant borrows the controller, not the node
+        from lc_acc.core import AccCore, AccParams
+        from lc_acc.fsm import AccState
+        from lc_common.params import build
+        from lc_common.vehicle import VehicleParams
+        self.vehicle = vehicle or VehicleParams()
+        self.every = max(1, int(round(ACC_PERIOD_S / self.dt)))
+        self.cores, self.force = {}, {}
+        for j in self.acc:
+            s = self.specs[j]
+            core = AccCore(build(AccParams, {"lane_width_m": lane_width_m, "lanes": lanes,
+                                             "ego_length_m": s.length_m}), self.vehicle, self.every * self.dt)
+            core.h = s.acc_time_gap_s
+            if s.acc_following:      # a formed platoon: already following, no cruise transient at t = 0
+                core.fsm.state = AccState.FOLLOW
+            self.cores[j], self.force[j] = core, 0.0
+            self.x[:, j], self.v[:, j], self.a[:, j] = s.x_m, s.v_mps, 0.0   # until advance() fills them
+
+    def advance(self, k: int, ego: np.ndarray) -> None:
+        """Step k -> k + 1 of the ACC-driven vehicles, from everyone's state at step k.
+
+        ``ego`` is one SENSING_FIELDS row (id 0) of the ego at step k.  Each ACC car sees
+        the true positions of all others; its force is held over its control period."""
+        if not self.acc:
+            return
+        from lc_common.cloud import SENSING_FIELDS, dtype_of
+        from .models import V, X, rk4_step
+        from lc_acc.core import AccInput
+        objs = np.zeros(self.n + 1, dtype=dtype_of(SENSING_FIELDS))
+        objs[0] = ego
+        objs["id"][1:], objs["x"][1:], objs["y"][1:] = self.ids, self.x[k], self.y[k]
+        objs["vx"][1:], objs["vy"][1:] = self.v[k], self.vy[k]
+        objs["length"][1:], objs["width"][1:] = self.length, self.width
+        for j in self.acc:
+            if k % self.every == 0:
+                others = np.delete(objs, j + 1)
+                out = self.cores[j].update(AccInput(k * self.dt, self.x[k, j], self.y[k, j], self.v[k, j],
+                                                    self.specs[j].acc_set_speed_mps, others))
+                self.force[j] = out.force_n
+            st = np.array([self.x[k, j], self.y[k, j], 0.0, self.v[k, j], 0.0, 0.0])
+            st = rk4_step(self.vehicle, "point_mass", st, self.force[j], 0.0, self.dt)
+            self.a[k, j] = self.a[k + 1, j] = (st[V] - self.v[k, j]) / self.dt   # k + 1: held until its step
+            self.x[k + 1, j], self.v[k + 1, j] = st[X], st[V]

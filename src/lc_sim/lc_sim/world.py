@@ -68,7 +68,7 @@ class World:
         self.s = np.zeros(6)
         self.s[X], self.s[Y], self.s[V] = sc.ego.x_m, sc.lane_center_m(sc.ego.lane), sc.ego.v_mps
         self.a_ego = 0.0
-        self.traffic = Traffic(sc.vehicles, sc.dt_s, self.n_steps, sc.lane_width_m)
+        self.traffic = Traffic(sc.vehicles, sc.dt_s, self.n_steps, sc.lane_width_m, vehicle, sc.lanes)
         self.driver = Driver(sc.driver, vehicle, self.model, sc.ego.lane, sc.lane_width_m, sc.lanes,
                              sc.set_speed_mps)
         self.drv = self.driver.update(0.0, self.s[Y], 0.0, self.s[V], 0.0)
@@ -103,6 +103,10 @@ class World:
             # never integrate on with NaN: end the run and say where (the input is in the bag)
             self.failure = f"ego state became non-finite at t = {self.t:.2f} s (force {force_n} N)"
             return
+        if self.traffic.acc:   # ACC-driven traffic reacts to everyone's state at this step, the ego's too
+            vx, vy = self.ego_velocity_map()
+            self.traffic.advance(self.k, np.array((0, self.s[X], self.s[Y], vx, vy, self.sc.ego.length_m,
+                                                   self.sc.ego.width_m), dtype=SENSING_DTYPE))
         self.s = s
         self.k += 1
         self._check_collisions()
