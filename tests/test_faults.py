@@ -69,3 +69,61 @@ def test_nan_detections_are_refused_and_the_ego_stays_safe(tmp_path):
     refused = s["diagnostics"]["lc_perception"]["bad_objects"]
     assert 30 < refused < 200                            # ~ 1 - 0.9^2 of 501 frames with 2 vehicles
     assert s["metrics"]["acc_states"][-1] == "FOLLOW" and s["metrics"]["min_gap_m"] > 20.0
+
+
+def _with_faults(tmp_path, base: str, name: str, faults: dict) -> Path:
+    doc = yaml.safe_load((REPO / "bringup" / "scenarios" / f"{base}.yaml").read_text())
+    doc["name"], doc["faults"] = name, faults
+    path = tmp_path / "sc.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return path
+
+
+CONTROLLERS = ("lc_perception", "lc_maneuver", "lc_planner", "lc_mpc", "lc_acc")
+
+
+def test_dropped_object_messages_skip_their_tick_everywhere_and_the_ego_still_follows(tmp_path):
+    """follow_short, lock-step, 20 % of /sensing/objects messages not sent: nobody can answer
+    those ticks, lc_sim holds the last force for them instead of waiting, and every controller
+    reports each skipped tick; the ego still settles behind vehicle a."""
+    out = tmp_path / "run"
+    proc = run_highway("--scenario", str(_with_faults(tmp_path, "follow_short", "drop", {"drop_objects_p": 0.2})),
+                       "--out", str(out))
+    s = summary_of(out)
+    assert proc.returncode == 0, s["headline"]
+    dropped = s["faults_injected"]["objects_dropped"]
+    assert 0.14 * 501 < dropped < 0.26 * 501
+    assert s["diagnostics"]["lc_sim"]["fault:objects_dropped"] == dropped
+    for n in CONTROLLERS:
+        assert s["diagnostics"][n]["skipped_tick"] == dropped, n
+    assert set(s["late_answers"].values()) == {0}               # the skipped ticks were not waited for
+    assert s["message_counts"]["/control/cmd"]["published"] == 501 - dropped
+    m = s["metrics"]
+    assert m["acc_states"][-1] == "FOLLOW" and m["min_gap_m"] > 20.0
+
+
+def test_a_50_ms_odometry_delay_and_dropped_objects_in_real_time_are_reported_and_safe(tmp_path):
+    """thesis_event3 paced to the wall clock with /vehicle/odom 50 ms late (one tick) and 20 %
+    of the object messages dropped: every node reports its late odometry, the commands come one
+    tick late (late answers, latency > 50 ms), and the lane change still completes safely."""
+    out = tmp_path / "run"
+    faults = {"drop_objects_p": 0.2, "odom_delay_s": 0.05}
+    proc = run_highway("--scenario", str(_with_faults(tmp_path, "thesis_event3", "faults", faults)), "--out", str(out),
+                       "--realtime")
+    s = summary_of(out)
+    assert proc.returncode == 0, s["headline"]
+    assert s["collision"] is None
+    ticks = s["message_counts"]["/clock"]["published"]
+    assert s["faults_injected"]["odom_delayed"] >= ticks - 2
+    for n in CONTROLLERS:
+        assert s["diagnostics"][n]["late:odom"] > 0.9 * s["faults_injected"]["odom_delayed"], n
+    assert s["latency_ms"]["p50"] > 50.0 and s["late_answers"]["/control/cmd"] > 0.5 * ticks
+    (lc,) = s["metrics"]["lane_changes"]
+    assert lc["end_s"] is not None and lc["to_lane"] == 1
+
+
+def test_an_odometry_delay_needs_real_time(tmp_path):
+    path = _with_faults(tmp_path, "follow_short", "delay", {"odom_delay_s": 0.05})
+    proc = run_highway("--scenario", str(path), "--out", str(tmp_path / "run"))
+    assert proc.returncode == 2 and "faults.odom_delay_s" in proc.stderr and "--realtime" in proc.stderr
+    assert not (tmp_path / "run").exists()

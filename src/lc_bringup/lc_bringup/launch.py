@@ -182,6 +182,10 @@ def main(argv: list[str] | None = None) -> int:
     except scn.ScenarioError as exc:
         print(f"run_highway: bad scenario: {exc}", file=sys.stderr)
         return 2
+    if sc.faults.odom_delay_s > 0 and not args.realtime:
+        # in lock-step the simulator waits for every answer: a wall-clock delay would only slow the run
+        print(f"run_highway: bad scenario: {sc.path}: faults.odom_delay_s: a delay needs --realtime", file=sys.stderr)
+        return 2
     out = Path(args.out) if args.out else default_out(sc.name)
     if out.exists() and any(out.iterdir()):
         print(f"run_highway: --out {out}: directory exists and is not empty", file=sys.stderr)
@@ -211,6 +215,8 @@ def main(argv: list[str] | None = None) -> int:
             # its best iterate or lc_mpc falls back); in lock-step a wall-clock limit would make
             # the result depend on the machine's load
             overrides[graph.MPC]["mpc.time_limit_s"] = 0.02
+            for spec in controllers:   # paced to the wall clock an input can be late: say so
+                overrides.setdefault(spec, {})["late_warn_s"] = 0.025
         # what each node was started with beyond its params file: replay_bag --through repeats it
         (out / "launch.json").write_text(json.dumps(
             {"scenario": sc.name, "nodes": {c.name: overrides.get(c, {}) for c in controllers}}, indent=1))

@@ -105,6 +105,7 @@ class LcNode(Node):
         self._diag_last: dict[str, int] = {}
         self.diag_counts: dict[str, int] = {}
         self.now_ns = 0  # latest simulation time seen in inputs
+        self._sync_dropped = 0
         self.declare_parameter("stats_dir", "")
         self.params = self._load_params(params_cls) if params_cls else None
         from diagnostic_msgs.msg import DiagnosticArray
@@ -159,7 +160,15 @@ class LcNode(Node):
     # -- inputs -----------------------------------------------------------------------
     def feed(self, key: str, t_ns: int, value) -> None:
         """Hand one input to ``self.sync`` (an InputSync); run ``self.step`` when a tick is complete."""
-        res = self.sync.add(key, t_ns, value, self.get_clock().now().nanoseconds)
+        now_ns = self.get_clock().now().nanoseconds
+        res = self.sync.add(key, t_ns, value, now_ns)
+        late_s = getattr(self.params, "late_warn_s", 0.0)
+        if late_s > 0 and now_ns > 0 and now_ns - t_ns > late_s * 1e9:
+            self.warn(f"late:{key}", f"{key} arrived {(now_ns - t_ns) * 1e-6:.0f} ms after its stamp")
+        while self._sync_dropped < self.sync.dropped:   # a tick that never completed (a lost input): count each
+            self._sync_dropped += 1
+            self.warn("skipped_tick", f"an incomplete tick given up ({self.sync.dropped} in all): an input of "
+                                      "that tick never came")
         if res is None:
             return
         if res[0] == "refused":

@@ -149,6 +149,9 @@ class SyncParams:
                                 "each trigger message with the newest of the other inputs (a real vehicle stack)")
     stale_s: float = param(0.2, "s", 0.01, 5.0, "in latest mode, inputs older than this (against the node clock) "
                                                 "are refused")
+    late_warn_s: float = param(0.0, "s", 0.0, 10.0, "report an input on /diagnostics (late:<key>) when it arrives "
+                                                   "this much after its stamp (node clock); 0 = off, as in lock-step "
+                                                   "(run_highway --realtime sets 0.025)")
 
     def input_sync_for(self, keys: tuple[str, ...], trigger: str, optional: tuple[str, ...] = ()) -> InputSync:
         return InputSync(keys, trigger, self.input_sync, self.stale_s, optional)

@@ -5,7 +5,14 @@ Each tick (``tick_s``) it publishes /clock, /vehicle/odom, /driver/input,
 every answer topic (default /control/cmd) carries a message with that stamp
 (bounded by ``ack_timeout_s``; late answers are counted), then integrates the
 plant to the next tick with the commanded force held.  With ``realtime`` it
-paces ticks to the wall clock instead.  Exit 0 at the end, 1 on a collision,
+paces ticks to the wall clock instead.
+
+Faults (the scenario's ``faults``): a dropped /sensing/objects message leaves its whole
+tick unanswered (every controller waits for the objects), so lc_sim does not wait for
+that tick and holds the last force, as an actuator holds its last command; a delayed
+/vehicle/odom is sent ``odom_delay_s`` after its tick (--realtime).  Both are counted in
+the stats and reported on /diagnostics.  The sensor-to-command latency (tick sent ->
+/control/cmd of that stamp back, wall clock) is in the stats too.  Exit 0 at the end, 1 on a collision,
 2 on a bad scenario or parameter, 3 when the graph never connected.
 """
 from __future__ import annotations
@@ -33,6 +40,7 @@ from lc_common.rosnode import QOS_LATCHED, QOS_LATCHED_SUB, QOS_SUB, READY_TOPIC
 from . import scenario as scn
 from lc_common.vehicle import VehicleParams
 
+from .faults import FaultInjector, latency_stats
 from .models import PSI, R, V, VY, X, Y
 from .viz import scene_markers
 from .world import World
@@ -64,7 +72,12 @@ class SimNode(LcNode):
         p = self.params
         self.vehicle = self.load_params(VehicleParams, "vehicle.")
         self.sc = scn.load(p.scenario)
-        self.world = World(self.sc, self.vehicle, p.lateral_model, self.sc.seed if p.seed < 0 else p.seed)
+        seed = self.sc.seed if p.seed < 0 else p.seed
+        self.world = World(self.sc, self.vehicle, p.lateral_model, seed)
+        self.faults = FaultInjector(self.sc.faults, seed)
+        self.skip_answers = False
+        self.sent_wall: dict[int, float] = {}
+        self.latency_s: list[float] = []
         ratio = p.tick_s / self.sc.dt_s
         if abs(ratio - round(ratio)) > 1e-6:
             raise scn.ScenarioError(self.sc.path, "dt_s", f"tick_s {p.tick_s} is not a multiple of dt_s {self.sc.dt_s}")
@@ -127,6 +140,9 @@ class SimNode(LcNode):
                 return
             a = self.answers[topic]
             a["stamp"], a["force"] = stamp_ns(msg.header.stamp), f
+            sent = self.sent_wall.pop(a["stamp"], None)
+            if sent is not None and topic == "/control/cmd":
+                self.latency_s.append(time.perf_counter() - sent)
         return cb
 
     def _on_advice(self, msg: DiagnosticStatus) -> None:
@@ -153,12 +169,25 @@ class SimNode(LcNode):
         odom.pose.pose.orientation.z, odom.pose.pose.orientation.w = math.sin(w.s[PSI] / 2), math.cos(w.s[PSI] / 2)
         odom.twist.twist.linear.x, odom.twist.twist.linear.y = float(w.s[V]), float(w.s[VY])
         odom.twist.twist.angular.z = float(w.s[R])
-        self.pub_odom.publish(odom)
+        if not w.done and self.faults.delay_odom(odom, time.perf_counter()):
+            self.warn("fault:odom_delayed", f"/vehicle/odom sent {self.sc.faults.odom_delay_s * 1e3:g} ms after "
+                      "its tick (injected)")
+        else:
+            self.pub_odom.publish(odom)
         d = w.drv
         self.pub_joy.publish(Joy(header=Header(stamp=stamp, frame_id="base_link"),
                                  axes=[float(d.steer_wheel_rad), float(d.set_speed_mps)],
                                  buttons=[int(d.left), int(d.right)]))
-        self.pub_obj.publish(encode(PointCloud2, PointField, hdr, w.detections(self.sc.sensor)))
+        dets = w.detections(self.sc.sensor)
+        self.skip_answers = not w.done and self.faults.drop_objects()
+        if self.skip_answers:
+            self.warn("fault:objects_dropped", "/sensing/objects not sent this tick (injected): no controller "
+                      "answers it, the last force is held")
+        else:
+            self.pub_obj.publish(encode(PointCloud2, PointField, hdr, dets))
+        self.sent_wall[t_ns] = time.perf_counter()
+        if len(self.sent_wall) > 100:
+            self.sent_wall.pop(min(self.sent_wall))
         truth = w.ground_truth()
         self.pub_truth.publish(encode(PointCloud2, PointField, hdr, truth))
         viz_every = max(1, int(round(self.params.viz_period_s / self.params.tick_s)))
@@ -176,11 +205,27 @@ class SimNode(LcNode):
                 return False
         return all(s.get_publisher_count() > 0 for s in self.answer_subs)
 
+    def flush_deferred(self, everything: bool = False) -> float:
+        """Send the delayed odometry that is due; returns the wall time of the next one."""
+        for msg in self.faults.due(time.perf_counter(), everything):
+            self.pub_odom.publish(msg)
+        return self.faults.next_due_s
+
+    def spin_until(self, executor, deadline: float, done=lambda: False) -> None:
+        """Spin until ``deadline`` (wall) or ``done()``, sending delayed messages when due."""
+        while not done() and time.perf_counter() < deadline and not self.stop_requested():
+            nxt = self.flush_deferred()
+            executor.spin_once(timeout_sec=max(0.0, min(0.05, min(deadline, nxt) - time.perf_counter())))
+
     def wait_answers(self, executor, t_ns: int, deadline: float) -> None:
+        if self.skip_answers:   # a dropped frame: nobody answers this tick; hold the last force
+            return
         pending = [t for t, a in self.answers.items() if a["stamp"] != t_ns]
-        while pending and time.perf_counter() < deadline and not self.stop_requested():
-            executor.spin_once(timeout_sec=max(0.0, min(0.05, deadline - time.perf_counter())))
-            pending = [t for t in pending if self.answers[t]["stamp"] != t_ns]
+
+        def answered() -> bool:
+            pending[:] = [t for t in pending if self.answers[t]["stamp"] != t_ns]
+            return not pending
+        self.spin_until(executor, deadline, answered)
         for t in pending:
             self.answers[t]["late"] += 1
         self.force_n = sum(a["force"] for t, a in self.answers.items() if t != ADVICE)
@@ -191,7 +236,8 @@ class SimNode(LcNode):
                 "real_time_factor": (w.t / self.wall_total) if self.wall_total > 0 else None,
                 "collision": None if w.collision is None else vars(w.collision),
                 "late_answers": {t: a["late"] for t, a in self.answers.items()},
-                "steps": w.k, "tick_s": self.params.tick_s, "failure": w.failure, "recorder_waits": self.recorder_waits}
+                "steps": w.k, "tick_s": self.params.tick_s, "failure": w.failure, "recorder_waits": self.recorder_waits,
+                "faults": dict(self.faults.counts), "latency_ms": latency_stats(self.latency_s)}
 
 
 def loop(node: SimNode) -> int:
@@ -215,8 +261,7 @@ def loop(node: SimNode) -> int:
         if p.realtime:
             tick_deadline = node.wall_start + w.t + p.tick_s
             node.wait_answers(executor, t_ns, min(tick_deadline, time.perf_counter() + p.ack_timeout_s))
-            while time.perf_counter() < tick_deadline:
-                executor.spin_once(timeout_sec=max(0.0, tick_deadline - time.perf_counter()))
+            node.spin_until(executor, tick_deadline)
         else:
             node.wait_answers(executor, t_ns, time.perf_counter() + p.ack_timeout_s)
         for _ in range(node.steps_per_tick):
@@ -224,6 +269,7 @@ def loop(node: SimNode) -> int:
             if w.done:
                 break
     node.wall_total = time.perf_counter() - node.wall_start
+    node.flush_deferred(everything=True)
     node.publish_tick()  # the final state, so the bag shows where the run ended
     result = String()
     result.data = json.dumps(node.stats_extra())

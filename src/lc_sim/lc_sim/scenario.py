@@ -58,6 +58,9 @@ SCHEMA: dict[str, Any] = {
         "dropout_p": (float, False, 0.0, 1.0), "range_m": (float, False, 1.0, 1000.0),
         "nan_p": (float, False, 0.0, 1.0),
     }, False),
+    "faults": ({
+        "drop_objects_p": (float, False, 0.0, 1.0), "odom_delay_s": (float, False, 0.0, 1.0),
+    }, False),
     "expect": ({
         "no_collision": (bool, False), "acc_states": ("strlist", False),
         "max_speed_mps": (float, False, 0.0, 100.0), "max_accel_mps2": (float, False, 0.0, 20.0),
@@ -187,6 +190,13 @@ class SensorSpec:
 
 
 @dataclass(frozen=True)
+class FaultSpec:
+    """Fault injection by lc_sim (reported on /diagnostics and in summary.json)."""
+    drop_objects_p: float = 0.0   # a /sensing/objects message is not sent (the whole tick's frame)
+    odom_delay_s: float = 0.0     # /vehicle/odom is sent this long after its tick (--realtime only)
+
+
+@dataclass(frozen=True)
 class Scenario:
     name: str
     path: str
@@ -204,6 +214,7 @@ class Scenario:
     lateral_model: str | None = None
     time_gap_s: float | None = None
     expect: dict = field(default_factory=dict)
+    faults: FaultSpec = field(default_factory=FaultSpec)
 
     def lane_center_m(self, lane: int) -> float:
         """Lane k (0 = rightmost) is centred at y = (k + 0.5) * lane_width."""
@@ -267,7 +278,7 @@ def parse(doc: Any, path: str) -> Scenario:
                     lane_width_m=width, ego=ego, set_speed_mps=e["set_speed_mps"], vehicles=tuple(vehicles),
                     driver=drv, sensor=SensorSpec(**d.get("sensor", {})), description=d.get("description", ""),
                     seed=d.get("seed", 0), lateral_model=e.get("lateral_model"), time_gap_s=e.get("time_gap_s"),
-                    expect=d.get("expect", {}))
+                    expect=d.get("expect", {}), faults=FaultSpec(**d.get("faults", {})))
 
 
 def scenario_dir() -> Path:
