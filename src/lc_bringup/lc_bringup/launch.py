@@ -165,6 +165,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--no-record", action="store_true", help="do not record a bag (no report either)")
     ap.add_argument("--seed", type=int, default=-1, help="random seed (default: the scenario's)")
     ap.add_argument("--quiet", action="store_true", help="print only the summary line")
+    ap.add_argument("--executor", choices=("single", "events"), default="events",
+                    help="rclpy executor of every node: the EventsExecutor (default: thesis_ch2 1.7x faster, "
+                         "half the CPU, same results) or the SingleThreadedExecutor (see bench/bench_graph.py)")
     ap.add_argument("--no-mpc", action="store_true",
                     help="without lc_mpc: lc_acc's fallback law drives the lane changes (for comparison)")
     return ap.parse_args(argv)
@@ -204,10 +207,13 @@ def main(argv: list[str] | None = None) -> int:
     sim_code = None
     failures: dict[str, dict] = {}      # optional nodes that died during the run
     try:
+        ex = {"executor": args.executor}
         if not args.no_record:
-            g.start(graph.RECORDER, {"bag_dir": str(out / "bag"), "stats_dir": str(stats),
+            g.start(graph.RECORDER, {**ex, "bag_dir": str(out / "bag"), "stats_dir": str(stats),
                                      "topics": ",".join(graph.all_topics([graph.SIM, graph.RECORDER] + controllers))})
         overrides = node_overrides(sc, tick, acc_params)
+        for spec in controllers:
+            overrides.setdefault(spec, {}).update(ex)
         if args.no_mpc:
             overrides[graph.ACC]["use_mpc"] = False
         if args.realtime:
@@ -222,7 +228,7 @@ def main(argv: list[str] | None = None) -> int:
             {"scenario": sc.name, "nodes": {c.name: overrides.get(c, {}) for c in controllers}}, indent=1))
         for spec in controllers:
             g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **overrides.get(spec, {})})
-        g.start(graph.SIM, {"scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),
+        g.start(graph.SIM, {**ex, "scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),
                             "seed": args.seed, "realtime": args.realtime, "expected_nodes": ",".join(expected)})
         if not args.quiet:
             print(f"run_highway: {sc.name} ({sc.duration_s:g} s) on ROS domain {domain} -> {out}")

@@ -22,7 +22,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from std_msgs.msg import Header
 
 from lc_common.params import param
-from lc_common.rosnode import LcNode, run
+from lc_common.rosnode import LcNode, make_executor, run
 
 from .bag import BagWriter, msg_class, stamped_first
 
@@ -114,7 +114,7 @@ class RecorderNode(LcNode):
 
 
 def loop(node: RecorderNode) -> int:
-    executor = rclpy.executors.SingleThreadedExecutor()
+    executor = make_executor(node.executor_kind)
     executor.add_node(node)
     while not node.stop_requested() and rclpy.ok():
         executor.spin_once(timeout_sec=0.05)

@@ -69,6 +69,20 @@ def ros_environment(base: dict[str, str] | None = None) -> dict[str, str]:
     return env
 
 
+#: rclpy executors a node can spin with (parameter ``executor``, default events: on thesis_ch2 it
+#: ran the graph 1.7x faster with half the CPU and identical messages; bench/bench_graph.py)
+EXECUTORS = ("single", "events")
+
+
+def make_executor(kind: str):
+    """``single``: rclpy's SingleThreadedExecutor; ``events``: rclpy.experimental.EventsExecutor
+    (callbacks dispatched from C++ events instead of a Python wait-set rebuild per spin)."""
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor()
+    return rclpy.executors.SingleThreadedExecutor()
+
+
 def stamp_ns(stamp) -> int:
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
@@ -107,6 +121,9 @@ class LcNode(Node):
         self.now_ns = 0  # latest simulation time seen in inputs
         self._sync_dropped = 0
         self.declare_parameter("stats_dir", "")
+        self.executor_kind = self.declare_parameter("executor", "events").value
+        if self.executor_kind not in EXECUTORS:
+            raise ParamError(name, "executor", self.executor_kind, f"must be one of {sorted(EXECUTORS)}")
         self.params = self._load_params(params_cls) if params_cls else None
         from diagnostic_msgs.msg import DiagnosticArray
         from std_msgs.msg import String
@@ -307,7 +324,7 @@ def run(make_node: Callable[[], LcNode], loop: Callable[[LcNode], int] | None = 
         if loop is not None:
             code = loop(node)
         else:
-            executor = rclpy.executors.SingleThreadedExecutor()
+            executor = make_executor(node.executor_kind)
             executor.add_node(node)
             while not stop["flag"] and rclpy.ok():
                 executor.spin_once(timeout_sec=0.05)

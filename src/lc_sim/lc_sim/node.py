@@ -23,7 +23,6 @@ import sys
 import time
 from dataclasses import dataclass
 
-import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
@@ -35,7 +34,8 @@ from visualization_msgs.msg import MarkerArray
 
 from lc_common.cloud import encode
 from lc_common.params import param
-from lc_common.rosnode import QOS_LATCHED, QOS_LATCHED_SUB, QOS_SUB, READY_TOPIC, LcNode, run, stamp_ns, to_stamp
+from lc_common.rosnode import (QOS_LATCHED, QOS_LATCHED_SUB, QOS_SUB, READY_TOPIC, LcNode, make_executor, run,
+                               stamp_ns, to_stamp)
 
 from . import scenario as scn
 from lc_common.vehicle import VehicleParams
@@ -241,7 +241,7 @@ class SimNode(LcNode):
 
 
 def loop(node: SimNode) -> int:
-    executor = rclpy.executors.SingleThreadedExecutor()
+    executor = make_executor(node.executor_kind)
     executor.add_node(node)
     p, w = node.params, node.world
     deadline = time.perf_counter() + p.startup_timeout_s
