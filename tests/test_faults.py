@@ -71,9 +71,11 @@ def test_nan_detections_are_refused_and_the_ego_stays_safe(tmp_path):
     assert s["metrics"]["acc_states"][-1] == "FOLLOW" and s["metrics"]["min_gap_m"] > 20.0
 
 
-def _with_faults(tmp_path, base: str, name: str, faults: dict) -> Path:
+def _with_faults(tmp_path, base: str, name: str, faults: dict, drop_expect: tuple = ()) -> Path:
     doc = yaml.safe_load((REPO / "bringup" / "scenarios" / f"{base}.yaml").read_text())
     doc["name"], doc["faults"] = name, faults
+    for key in drop_expect:
+        del doc["expect"][key]
     path = tmp_path / "sc.yaml"
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
     return path
@@ -105,11 +107,14 @@ def test_dropped_object_messages_skip_their_tick_everywhere_and_the_ego_still_fo
 def test_a_50_ms_odometry_delay_and_dropped_objects_in_real_time_are_reported_and_safe(tmp_path):
     """thesis_event3 paced to the wall clock with /vehicle/odom 50 ms late (one tick) and 20 %
     of the object messages dropped: every node reports its late odometry, the commands come one
-    tick late (late answers, latency > 50 ms), and the lane change still completes safely."""
+    tick late (late answers, latency > 50 ms), and the lane change still completes safely.
+    Comfort suffers: a late command means the previous force is held one tick more, and the
+    next one, rate-limited against lc_mpc's own previous output, then steps by up to two
+    moves, so the jerk bound (5.1 m/s^3 in the file) may be exceeded, by at most 2x."""
     out = tmp_path / "run"
     faults = {"drop_objects_p": 0.2, "odom_delay_s": 0.05}
-    proc = run_highway("--scenario", str(_with_faults(tmp_path, "thesis_event3", "faults", faults)), "--out", str(out),
-                       "--realtime")
+    path = _with_faults(tmp_path, "thesis_event3", "faults", faults, drop_expect=("max_jerk_mps3",))
+    proc = run_highway("--scenario", str(path), "--out", str(out), "--realtime")
     s = summary_of(out)
     assert proc.returncode == 0, s["headline"]
     assert s["collision"] is None
@@ -120,6 +125,7 @@ def test_a_50_ms_odometry_delay_and_dropped_objects_in_real_time_are_reported_an
     assert s["latency_ms"]["p50"] > 50.0 and s["late_answers"]["/control/cmd"] > 0.5 * ticks
     (lc,) = s["metrics"]["lane_changes"]
     assert lc["end_s"] is not None and lc["to_lane"] == 1
+    assert s["metrics"]["max_jerk_mps3"] <= 2 * 5.1
 
 
 def test_an_odometry_delay_needs_real_time(tmp_path):

@@ -19,3 +19,9 @@ expect:
   acc_states: [CRUISE, APPROACH, FOLLOW]
   min_gap_m: 8.0
   final_lane: 0
+  first_maneuver_state: S1_NORMAL_LC
+  min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
+  min_time_gap_s: 0.45        # the cut-in leaves 0.75 s; braking at -3.5 m/s^2 stops the shrinking
+  max_accel_mps2: 2.0         # ISO 15622
+  min_accel_mps2: -3.5        # ISO 15622
+  max_jerk_mps3: 5.0          # lc_acc's bound at low speed (ISO 15622: 2.5 above 20 m/s)

@@ -15,3 +15,9 @@ driver: {lane_change: on_advice, reaction_s: 1.0, signal_s: 0.5, duration_s: 4.0
 expect:
   no_collision: true
   first_maneuver_state: S2_WAIT
+  acc_states: [CRUISE, APPROACH, FOLLOW]
+  min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
+  min_time_gap_s: 1.35        # 0.9 h: following at h = 1.5 s, approach undershoot at most 10 %
+  max_accel_mps2: 2.0         # ISO 15622
+  min_accel_mps2: -3.5        # ISO 15622
+  max_jerk_mps3: 5.0          # lc_acc's bound at low speed (ISO 15622: 2.5 above 20 m/s)

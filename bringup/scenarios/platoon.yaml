@@ -27,3 +27,7 @@ expect:
   acc_states: [CRUISE, APPROACH, FOLLOW]
   min_time_gap_s: 1.3
   min_accel_mps2: -3.5
+  first_maneuver_state: S1_NORMAL_LC
+  min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
+  max_accel_mps2: 2.0         # ISO 15622
+  max_jerk_mps3: 5.0          # lc_acc's bound at low speed (ISO 15622: 2.5 above 20 m/s)

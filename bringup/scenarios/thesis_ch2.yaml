@@ -23,3 +23,7 @@ expect:
   max_accel_mps2: 2.05
   min_accel_mps2: -3.55
   lane_changes: 1
+  first_maneuver_state: S1_NORMAL_LC
+  min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
+  min_time_gap_s: 0.5         # the TIV lc_maneuver plans with (lc_mpc's h_min, D31)
+  max_jerk_mps3: 5.1          # lc_mpc's 5 m/s^3 (|dF| <= m j dT, D31) + the drag term alpha a / m

@@ -20,3 +20,10 @@ expect:
   no_collision: true
   final_lane: 1
   lane_changes: 1
+  acc_states: [CRUISE, LANE_CHANGE, CRUISE, APPROACH, FOLLOW]
+  first_maneuver_state: S1_NORMAL_LC
+  min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
+  min_time_gap_s: 0.5         # the TIV lc_maneuver plans with (lc_mpc's h_min, D31)
+  max_accel_mps2: 2.0         # ISO 15622
+  min_accel_mps2: -3.5        # ISO 15622
+  max_jerk_mps3: 5.0          # lc_acc's bound at low speed (ISO 15622: 2.5 above 20 m/s)
