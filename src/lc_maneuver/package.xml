@@ -3,7 +3,7 @@
 <package format="3">
   <name>lc_maneuver</name>
   <version>0.1.0</version>
-  <description>Lane-change maneuver decision state machine (thesis ch. 3) - issue 5, not implemented yet.</description>
+  <description>Lane-change maneuver decision state machine (thesis ch. 3): advice and plan requests.</description>
   <maintainer email="maintainers@lc-highway.invalid">lc_highway maintainers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>rclpy</exec_depend>

@@ -18,11 +18,11 @@ setup(
     zip_safe=True,
     maintainer="lc_highway maintainers",
     maintainer_email="maintainers@lc-highway.invalid",
-    description="Lane-change maneuver decision state machine (thesis ch. 3) - issue 5, not implemented yet.",
+    description="Lane-change maneuver decision state machine (thesis ch. 3): advice and plan requests.",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            
+            "lc_maneuver_node = lc_maneuver.node:main"
         ],
     },
 )

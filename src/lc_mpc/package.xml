@@ -3,7 +3,7 @@
 <package format="3">
   <name>lc_mpc</name>
   <version>0.1.0</version>
-  <description>OSQP model-predictive longitudinal control during the lane change (thesis ch. 5) - issue 7, not implemented yet.</description>
+  <description>OSQP model-predictive longitudinal control during the lane change (thesis ch. 5).</description>
   <maintainer email="maintainers@lc-highway.invalid">lc_highway maintainers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>rclpy</exec_depend>

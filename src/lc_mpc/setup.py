@@ -18,11 +18,11 @@ setup(
     zip_safe=True,
     maintainer="lc_highway maintainers",
     maintainer_email="maintainers@lc-highway.invalid",
-    description="OSQP model-predictive longitudinal control during the lane change (thesis ch. 5) - issue 7, not implemented yet.",
+    description="OSQP model-predictive longitudinal control during the lane change (thesis ch. 5).",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            
+            "lc_mpc_node = lc_mpc.node:main"
         ],
     },
 )
