@@ -176,3 +176,24 @@ def test_eq_2_2_1_as_written_overshoots_which_is_why_we_weight_the_setpoint():
         return vmax
     assert run("pi") > 25.0 + 0.5        # the textbook form overshoots by more than 0.5 m/s
     assert run("ip") <= 25.0 + 1e-6
+
+
+@pytest.mark.parametrize("y_m, lanes", [(1.85, [0]), (5.55, [1]), (3.7, [0, 1]), (4.5, [0, 1]), (4.65, [1]),
+                                        (0.5, [0]), (7.2, [1])])
+def test_covered_lanes_are_the_lanes_under_the_body(y_m, lanes):
+    from lc_acc.core import covered_lanes
+    # 1.8 m wide on 3.7 m lanes: the body [y - 0.9, y + 0.9] crosses the line at 3.7 for y in (2.8, 4.6)
+    assert list(covered_lanes(y_m, 1.8, 3.7, 2)) == lanes
+
+
+def test_a_vehicle_ahead_in_a_lane_the_body_still_covers_is_the_lead():
+    """D34: back from an aborted change the ego's centre is over lane 1 (y = 4.2) but its body
+    covers lane 0, where vehicle a is 30 m ahead: a stays the lead, so FOLLOW does not end in
+    E2 ("no lead") and a cruise towards the set speed at a.  Centred in lane 1 it is no lead."""
+    core = AccCore(build(AccParams, {}), VEH, DT)
+    obj = objects((1, 40.0, 1.85, 20.0))
+    core.fsm.state = AccState.FOLLOW
+    out = core.update(AccInput(0.0, 0.0, 4.2, 20.0, 30.0, obj))
+    assert out.lead is not None and out.lead.id == 1 and out.state is AccState.FOLLOW
+    out = core.update(AccInput(0.05, 1.0, 5.55, 20.0, 30.0, obj))
+    assert out.lead is None and out.event == "E2"

@@ -48,6 +48,8 @@ class AccParams:
     lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane width: lane k centred at (k + 0.5) w")
     lanes: int = param(2, "", 1, 6, "number of lanes (0 = rightmost)")
     ego_length_m: float = param(4.8, "m", 2.0, 25.0, "ego length, for bumper gaps")
+    ego_width_m: float = param(1.8, "m", 1.0, 3.5, "ego width: a vehicle ahead in any lane the ego's body covers "
+                                                 "is in its path (D34)")
 
     def check(self) -> None:
         if self.a_min_mps2 < self.emergency_a_min_mps2:
@@ -77,6 +79,18 @@ def select_lead(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: in
         return None
     j = np.flatnonzero(ahead)[np.argmin(gap[ahead])]
     return Lead(int(objects["id"][j]), float(max(gap[j], 0.0)), float(objects["vx"][j]))
+
+
+def covered_lanes(y_m: float, width_m: float, lane_width_m: float, lanes: int) -> range:
+    """The lanes the ego's body overlaps (one when it is inside a lane, two when it straddles a line)."""
+    lo = int(math.floor((y_m - 0.5 * width_m) / lane_width_m))
+    hi = int(math.floor((y_m + 0.5 * width_m) / lane_width_m))
+    return range(max(lo, 0), min(hi, lanes - 1) + 1)
+
+
+def nearest(*leads: Lead | None) -> Lead | None:
+    have = [ld for ld in leads if ld is not None]
+    return min(have, key=lambda ld: ld.gap_m) if have else None
 
 
 ROLE_A = 1  # lc_perception's role code of vehicle a (nearest ahead in the ego lane)
@@ -147,10 +161,14 @@ class AccCore:
         objs = inp.objects if have_objects else np.zeros(0, dtype=[("x", "f8")])
         if not have_objects:
             lead = None
-        elif "role" in objs.dtype.names:
-            lead = lead_from_roles(objs, inp.x_m, p.ego_length_m)
         else:
-            lead = select_lead(objs, inp.x_m, p.ego_length_m, lane, p.lane_width_m)
+            lead = (lead_from_roles(objs, inp.x_m, p.ego_length_m) if "role" in objs.dtype.names
+                    else select_lead(objs, inp.x_m, p.ego_length_m, lane, p.lane_width_m))
+            # D34: straddling a line (an abort, a drift) the vehicle ahead in the other lane is in
+            # the path too; by the centre's lane alone the ACC would "lose" it and cruise at it
+            for other in covered_lanes(inp.y_m, p.ego_width_m, p.lane_width_m, p.lanes):
+                if other != lane:
+                    lead = nearest(lead, select_lead(objs, inp.x_m, p.ego_length_m, other, p.lane_width_m))
         lc = self.watch.update(inp.left, inp.right, inp.y_m)
         if lc is not None and lc.kind == "ignored":
             warnings.append(f"{lc.reason}: ignored")

@@ -150,7 +150,7 @@ def node_overrides(sc, tick_s: float, acc: dict) -> dict:
         graph.PLANNER: {**road, **ego},
         graph.MPC: {"mpc.dt_s": tick_s, "ego_length_m": sc.ego.length_m, **road, **tol},
         graph.PERCEPTION: {f"tracker.{k}": v for k, v in road.items()},
-        graph.ACC: {"period_s": tick_s, "acc.ego_length_m": sc.ego.length_m,
+        graph.ACC: {"period_s": tick_s, "acc.ego_length_m": sc.ego.length_m, "acc.ego_width_m": sc.ego.width_m,
                     **{f"acc.{k}": v for k, v in road.items()},
                     **({"acc.time_gap_s": sc.time_gap_s} if sc.time_gap_s else {})},
     }
