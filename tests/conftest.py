@@ -23,6 +23,20 @@ def run_highway(*args: str, timeout: float = 300.0, env: dict | None = None) -> 
                           timeout=timeout, env=e, cwd=REPO)
 
 
+def pids_with(*parts: str, exclude: str | None = None) -> list[int]:
+    """Processes whose command line contains every one of ``parts`` (and not ``exclude``), from /proc."""
+    pids = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                cmd = (d / "cmdline").read_bytes().decode(errors="replace")
+            except OSError:
+                continue
+            if all(p in cmd for p in parts) and not (exclude and exclude in cmd):
+                pids.append(int(d.name))
+    return pids
+
+
 def summary_of(out: Path) -> dict:
     return json.loads((out / "summary.json").read_text())
 

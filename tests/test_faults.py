@@ -10,21 +10,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from conftest import REPO, RUN_HIGHWAY, run_highway, summary_of
+from conftest import REPO, RUN_HIGHWAY, pids_with, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
-
-
-def _pid_of(module: str, out: Path) -> int | None:
-    for d in Path("/proc").iterdir():
-        if d.name.isdigit():
-            try:
-                cmd = (d / "cmdline").read_bytes().decode(errors="replace")
-            except OSError:
-                continue
-            if module in cmd and str(out) in cmd:
-                return int(d.name)
-    return None
 
 
 def test_killing_the_mpc_mid_change_hands_the_change_to_the_fallback(tmp_path):
@@ -40,8 +28,9 @@ def test_killing_the_mpc_mid_change_hands_the_change_to_the_fallback(tmp_path):
     while time.time() < deadline and not (log.exists() and "graph connected" in log.read_text()):
         time.sleep(0.05)
     time.sleep(1.6)
-    pid = _pid_of("lc_mpc.node", out)
-    assert pid is not None
+    pids = pids_with("lc_mpc.node", str(out))
+    assert pids
+    pid = pids[0]
     os.kill(pid, signal.SIGKILL)
     text, _ = p.communicate(timeout=180)
     s = summary_of(out)

@@ -14,7 +14,7 @@ import yaml
 from lc_bringup.bag import read_bag
 from lc_bringup.summary import load_series
 
-from conftest import REPO, RUN_HIGHWAY, run_highway, summary_of
+from conftest import REPO, RUN_HIGHWAY, pids_with, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 
@@ -97,19 +97,6 @@ def _sockets_of(pid: int) -> list[str]:
     return addrs
 
 
-def _children_of_run(out: Path) -> list[int]:
-    pids = []
-    for d in Path("/proc").iterdir():
-        if d.name.isdigit():
-            try:
-                cmd = (d / "cmdline").read_bytes().decode(errors="replace")
-            except OSError:
-                continue
-            if str(out) in cmd and "run_highway.py" not in cmd:
-                pids.append(int(d.name))
-    return pids
-
-
 def test_loopback_only_ctrl_c_readable_bag_no_orphans(tmp_path):
     out = tmp_path / "run"
     env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
@@ -122,7 +109,7 @@ def test_loopback_only_ctrl_c_readable_bag_no_orphans(tmp_path):
     while time.time() < deadline and not (log.exists() and "graph connected" in log.read_text()):
         time.sleep(0.2)
     time.sleep(3.0)  # the graph is running now, in real time
-    kids = _children_of_run(out)
+    kids = pids_with(str(out), exclude="run_highway.py")
     from lc_bringup import graph
     assert len(kids) == len(graph.CONTROLLERS) + 2  # + lc_sim and lc_recorder
     addrs = [a for pid in kids for a in _sockets_of(pid)]
@@ -136,7 +123,7 @@ def test_loopback_only_ctrl_c_readable_bag_no_orphans(tmp_path):
         logs = {f.name: f.read_text()[-800:] for f in (out / "logs").glob("*.log")}
         pytest.fail(f"run_highway did not stop within 60 s of SIGINT; {p.communicate()[0].decode()[-2000:]}; {logs}")
     assert p.returncode == 1, out_text.decode()  # interrupted: not a complete run
-    assert not _children_of_run(out)  # no orphan left
+    assert not pids_with(str(out), exclude="run_highway.py")  # no orphan left
     s = summary_of(out)
     assert s["interrupted"] and s["lost_messages"] == {}
     counts = _check_bag_with_rosbags(out / "bag")
