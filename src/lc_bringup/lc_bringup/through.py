@@ -55,7 +55,12 @@ def read_ticks(mcap: Path, inputs: set[str], outputs: set[str]):
     recorded: dict[str, list] = defaultdict(list)
     types: dict[str, str] = {}
     with open(mcap, "rb") as fh:
-        for schema, channel, message in make_reader(fh).iter_messages(log_time_order=True):
+        reader = make_reader(fh)
+        summary = reader.get_summary()
+        if summary is not None:   # every recorded topic, also one without a message (an output to watch)
+            types.update({ch.topic: summary.schemas[ch.schema_id].name for ch in summary.channels.values()
+                          if ch.topic in inputs | outputs})
+        for schema, channel, message in reader.iter_messages(log_time_order=True):
             topic = channel.topic
             if topic in inputs:
                 ticks[message.log_time].append((topic, message.data))
@@ -159,8 +164,10 @@ def _feed(g, specs, overrides, ticks, recorded, types, work, timeout_s):
                 t = struct.unpack_from("<iI", data, 4) if stamped else None
                 new[topic].append((t[0] * 1_000_000_000 + t[1] if t else now["t"], data))
             return cb
-        subs = [node.create_subscription(msg_class(ty), t, collector(t, stamped_first(ty)), QOS_SUB, raw=True)
-                for t, ty in types.items() if t in {o for s in specs for o in s.publishes}]
+        produced = {o for s in specs for o in s.publishes}
+        for t, ty in types.items():           # the node keeps the subscriptions
+            if t in produced:
+                node.create_subscription(msg_class(ty), t, collector(t, stamped_first(ty)), QOS_SUB, raw=True)
         ready: set[str] = set()
         node.create_subscription(String, "/lockstep/ready",
                                  lambda m: ready.add(json.loads(m.data).get("node", "")), QOS_LATCHED_SUB)
@@ -175,7 +182,7 @@ def _feed(g, specs, overrides, ticks, recorded, types, work, timeout_s):
         # An output without a stamp was logged at the recorder's newest /clock, which can be a
         # tick early or late (callbacks of different writers run in any order): wait for those
         # one tick behind, and for all of them at the end.
-        due = {topic: [t for t, _ in msgs] for topic, msgs in recorded.items()}
+        due = {topic: [t for t, _ in recorded.get(topic, [])] for topic in types if topic in produced - PLUMBING}
         lagged = {topic for topic in due if not stamped_first(types[topic])}
         idx = {topic: 0 for topic in due}
         times = list(ticks)
@@ -206,7 +213,6 @@ def _feed(g, specs, overrides, ticks, recorded, types, work, timeout_s):
         quiet = time.monotonic() + 0.5        # anything the nodes send after the last tick
         while time.monotonic() < quiet:
             rclpy.spin_once(node, timeout_sec=0.02)
-        del subs
         return new, None
     finally:
         node.destroy_node()
