@@ -13,7 +13,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from lc_common.cloud import SENSING_FIELDS, dtype_of
 from lc_common.road import lane_centre
+
+from .models import V, X, rk4_step
 
 from .scenario import VehicleSpec
 
@@ -101,17 +104,18 @@ class Traffic:
 
     def _setup_acc(self, vehicle, lane_width_m: float, lanes: int) -> None:
         # lc_acc only when a scenario has ACC traffic: the plant borrows the controller, not the node
-        from lc_acc.core import AccCore, AccParams
+        from lc_acc.core import AccCore, AccInput, AccParams
         from lc_acc.fsm import AccState
         from lc_common.params import build
         from lc_common.vehicle import VehicleParams
         self.vehicle = vehicle or VehicleParams()
         self.every = max(1, int(round(ACC_PERIOD_S / self.dt)))
-        self.cores, self.force = {}, {}
+        self.cores, self.force, self._input = {}, {}, AccInput
+        self._objs = np.zeros(self.n + 1, dtype=dtype_of(SENSING_FIELDS))   # reused every step
         for j in self.acc:
             s = self.specs[j]
-            core = AccCore(build(AccParams, {"lane_width_m": lane_width_m, "lanes": lanes,
-                                             "ego_length_m": s.length_m}), self.vehicle, self.every * self.dt)
+            core = AccCore(build(AccParams, {"lane_width_m": lane_width_m, "lanes": lanes, "ego_length_m": s.length_m,
+                                             "ego_width_m": s.width_m}), self.vehicle, self.every * self.dt)
             core.h = s.acc_time_gap_s
             if s.acc_following:      # a formed platoon: already following, no cruise transient at t = 0
                 core.fsm.state = AccState.FOLLOW
@@ -125,10 +129,7 @@ class Traffic:
         the true positions of all others; its force is held over its control period."""
         if not self.acc:
             return
-        from lc_common.cloud import SENSING_FIELDS, dtype_of
-        from .models import V, X, rk4_step
-        from lc_acc.core import AccInput
-        objs = np.zeros(self.n + 1, dtype=dtype_of(SENSING_FIELDS))
+        objs = self._objs
         objs[0] = ego
         objs["id"][1:], objs["x"][1:], objs["y"][1:] = self.ids, self.x[k], self.y[k]
         objs["vx"][1:], objs["vy"][1:] = self.v[k], self.vy[k]
@@ -136,7 +137,7 @@ class Traffic:
         for j in self.acc:
             if k % self.every == 0:
                 others = np.delete(objs, j + 1)
-                out = self.cores[j].update(AccInput(k * self.dt, self.x[k, j], self.y[k, j], self.v[k, j],
+                out = self.cores[j].update(self._input(k * self.dt, self.x[k, j], self.y[k, j], self.v[k, j],
                                                     self.specs[j].acc_set_speed_mps, others))
                 self.force[j] = out.force_n
             st = np.array([self.x[k, j], self.y[k, j], 0.0, self.v[k, j], 0.0, 0.0])
