@@ -166,7 +166,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--seed", type=int, default=-1, help="random seed (default: the scenario's)")
     ap.add_argument("--quiet", action="store_true", help="print only the summary line")
     ap.add_argument("--executor", choices=("single", "events"), default="events",
-                    help="rclpy executor of every node: the EventsExecutor (default: thesis_ch2 1.7x faster, "
+                    help="rclpy executor of every node: the EventsExecutor (default: thesis_ch2 1.3-1.7x faster, "
                          "half the CPU, same results) or the SingleThreadedExecutor (see bench/bench_graph.py)")
     ap.add_argument("--no-mpc", action="store_true",
                     help="without lc_mpc: lc_acc's fallback law drives the lane changes (for comparison)")

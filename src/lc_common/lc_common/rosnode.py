@@ -70,7 +70,7 @@ def ros_environment(base: dict[str, str] | None = None) -> dict[str, str]:
 
 
 #: rclpy executors a node can spin with (parameter ``executor``, default events: on thesis_ch2 it
-#: ran the graph 1.7x faster with half the CPU and identical messages; bench/bench_graph.py)
+#: ran the graph 1.3-1.7x faster with half the CPU and identical messages; bench/bench_graph.py)
 EXECUTORS = ("single", "events")
 
 
