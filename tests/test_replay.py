@@ -105,3 +105,12 @@ def test_through_finds_the_change_a_different_parameter_makes(event3_run, tmp_pa
 def test_through_refuses_an_unknown_node(event3_run):
     r = _through(event3_run / "bag", "lc_perception,lc_radar")
     assert r.returncode == 2 and "unknown node 'lc_radar'" in r.stderr
+
+
+def test_through_refuses_a_missing_or_damaged_bag(tmp_path):
+    r = _through(tmp_path / "nothing", "lc_acc")
+    assert r.returncode == 2 and "cannot read" in r.stderr and "Traceback" not in r.stderr
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(b"\x89MCAP0\r\n" + bytes(range(200)))
+    r = _through(bad, "lc_acc")
+    assert r.returncode == 2 and "cannot read" in r.stderr and "Traceback" not in r.stderr

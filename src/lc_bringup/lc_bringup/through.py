@@ -24,6 +24,7 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
+from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
 from . import graph
@@ -101,7 +102,11 @@ def run(bag: str, names: str, atol: float, rtol: float, timeout_s: float, out: s
         return 2
     outputs = {t for s in specs for t in s.publishes} - PLUMBING
     inputs = {t for s in specs for t in s.subscribes} - outputs
-    ticks, recorded, types = read_ticks(mcap, inputs, outputs)
+    try:
+        ticks, recorded, types = read_ticks(mcap, inputs, outputs)
+    except (OSError, ValueError, McapError) as exc:
+        print(f"replay_bag: cannot read {bag}: {exc}", file=sys.stderr)
+        return 2
     if not ticks:
         print(f"replay_bag: {bag}: no message on the inputs of {names} ({', '.join(sorted(inputs))})",
               file=sys.stderr)
