@@ -107,6 +107,14 @@ def test_through_refuses_an_unknown_node(event3_run):
     assert r.returncode == 2 and "unknown node 'lc_radar'" in r.stderr
 
 
+def test_replay_refuses_a_damaged_bag(tmp_path):
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(b"\x89MCAP0\r\n" + bytes(range(200)))
+    r = subprocess.run([sys.executable, str(REPO / "bringup" / "replay_bag.py"), str(bad)], capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 2 and "cannot read" in r.stderr and "Traceback" not in r.stderr
+
+
 def test_through_refuses_a_missing_or_damaged_bag(tmp_path):
     r = _through(tmp_path / "nothing", "lc_acc")
     assert r.returncode == 2 and "cannot read" in r.stderr and "Traceback" not in r.stderr

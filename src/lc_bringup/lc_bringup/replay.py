@@ -17,6 +17,7 @@ import sys
 import time
 from pathlib import Path
 
+from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
 from lc_common.rosnode import QOS_PUB, ros_environment
@@ -70,7 +71,7 @@ def main(argv=None) -> int:
         f = mcap_file(Path(a.bag))
         with open(f, "rb") as fh:
             summary = make_reader(fh).get_summary()
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, McapError) as exc:
         print(f"replay_bag: cannot read {a.bag}: {exc}", file=sys.stderr)
         return 2
     wanted = set(a.topics.split(",")) if a.topics else None
@@ -85,7 +86,7 @@ def main(argv=None) -> int:
             continue
         schema = summary.schemas[ch.schema_id]
         pubs[ch.id] = node.create_publisher(msg_class(schema.name), ch.topic, QOS_PUB)
-    count = 0
+    count, code = 0, 0
     try:
         while True:
             t_wall0 = t_log0 = None
@@ -106,12 +107,15 @@ def main(argv=None) -> int:
                 break
     except KeyboardInterrupt:
         pass
+    except McapError as exc:     # damaged after its summary: what came before it was sent
+        print(f"replay_bag: {f}: {exc}", file=sys.stderr)
+        code = 2
     finally:
         print(f"replay_bag: {count} messages on {len(pubs)} topics", file=sys.stderr)
         node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
-    return 0
+    return code
 
 
 if __name__ == "__main__":
