@@ -18,12 +18,12 @@ TR = trajectory(REQ, 0.0, np.linspace(0, REQ.T_s, 201))
 REF = Reference.from_arrays(TR.t, TR.x[0], TR.y[0], 28.0)
 
 
-def closed_loop(gain, seconds=None, leads=(), delay_s=0.0, params=P, follower=None):
+def closed_loop(gain, seconds=None, leads=(), delay_s=0.0, params=P, follower=None, pace_min=0.0):
     """The MPC on the plant; the driver steers the plan's lateral profile at ``gain`` times
     its pace, starting ``delay_s`` after the change began."""
     mpc = LongitudinalMpc(params, VEH.mass_kg, VEH.damping_n_s_per_m)
     mpc.reset(VEH.damping_n_s_per_m * 25.0)
-    clock = PlanClock(REF)
+    clock = PlanClock(REF, pace_min=pace_min)
     s = np.array([0.0, 1.85, 0.0, 25.0, 0.0, 0.0])
     out = {"t": [], "F": [], "v": [], "a": [], "err": [], "ok": []}
     t = 0.0
@@ -88,6 +88,29 @@ def test_faster_steering_accelerates_slower_steering_decelerates():
     assert fast["v"][k] > nominal["v"][k] + 0.3
     assert slow["v"][k] < nominal["v"][k] - 0.3
     assert fast["F"][:k].mean() > nominal["F"][:k].mean() > slow["F"][:k].mean()
+
+
+def test_a_pace_bound_keeps_a_slow_driver_from_slowing_the_reference():
+    """D35: with pace_min = 1 the look-up may not make x_ref slower than the plan's own pace:
+    for a driver at 0.8 the reference moves at the plan's speed v(tau) (the lag in tau is
+    translated), so the ego is not slowed; a faster driver is not affected."""
+    slow0, slow1 = closed_loop(0.8, params=THESIS), closed_loop(0.8, params=THESIS, pace_min=1.0)
+    nominal = closed_loop(1.0, params=THESIS)
+    k = int(1.5 / P.dt_s)
+    assert slow0["v"][k] < nominal["v"][k] - 0.3                  # as written: slowed
+    assert slow1["v"][k] > slow0["v"][k] + 0.3                      # bounded: not slowed that much
+    assert np.abs(slow1["err"]).max() < 1.0                         # and it tracks that reference
+    fast0, fast1 = closed_loop(1.2, params=THESIS), closed_loop(1.2, params=THESIS, pace_min=1.0)
+    np.testing.assert_allclose(fast1["F"], fast0["F"])             # ahead of the plan: the look-up as written
+    # the reference itself: never slower than v(tau) per tick while the driver lags
+    clock = PlanClock(REF, pace_min=1.0)
+    xs = []
+    for t in np.arange(0.0, REQ.T_s, P.dt_s):
+        y = float(np.interp(0.8 * t, TR.t, TR.y[0]))
+        xs.append((clock.x_ref(clock.tau(t, y)), REF.v_at(clock.tau(t, y))))
+    dx = np.diff([x for x, _ in xs]) / P.dt_s
+    v = np.array([v for _, v in xs])
+    assert np.all(dx >= np.minimum(v[:-1], v[1:]) - 0.02)          # at least the plan's speed over the tick
 
 
 def test_soft_gap_to_a_lead_keeps_the_qp_feasible_and_the_ego_back():
@@ -155,8 +178,10 @@ def test_tracking_releases_when_settled_or_at_the_timeout():
     tr = Tracking(PlanClock(REF), 0.0, sp)
     _drive_as_planned(tr, t)
     why, tau, x_ref = tr.update(t, x_plan + 0.2, y_end, 28.1, lateral_end=True)
-    # tau crossed s_hi between two ticks: within one tick's discretisation of the plan's end
-    assert why == "settled" and tau == pytest.approx(t, abs=0.01) and x_ref == pytest.approx(x_plan, abs=0.05)
+    # tau crossed s_hi between two ticks: just short of the plan's end, so not its end state yet
+    assert why is None and t - P.dt_s < tau < t and x_ref == pytest.approx(x_plan, abs=0.05)
+    why, tau, x_ref = tr.update(t + P.dt_s, x_plan + 0.2 + 28.0 * P.dt_s, y_end, 28.1, lateral_end=False)
+    assert why == "settled" and tau >= t                 # the first tick on the end state (D35)
     assert tr.record["final_error_m"] == pytest.approx(0.2, abs=0.05)
     tr = Tracking(PlanClock(REF), 0.0, sp)                       # 3 m behind: kept until the timeout
     _drive_as_planned(tr, t)
@@ -165,6 +190,8 @@ def test_tracking_releases_when_settled_or_at_the_timeout():
     assert tr.update(t + 2.0, x_plan - 3.0 + 28.0 * 2.0, y_end, 28.0, lateral_end=False)[0] == "timeout"
     tr = Tracking(PlanClock(REF), 0.0, sp)                       # 3 m behind, held by a gap constraint
     _drive_as_planned(tr, t)
-    assert tr.update(t, x_plan - 3.0, y_end, 28.0, lateral_end=True, gap_limited=True)[0] == "settled"
+    assert tr.update(t, x_plan - 3.0, y_end, 28.0, lateral_end=True, gap_limited=True)[0] is None   # tau < T
+    assert tr.update(t + P.dt_s, x_plan - 3.0 + 28.0 * P.dt_s, y_end, 28.0, lateral_end=False,
+                     gap_limited=True)[0] == "settled"
     tr = Tracking(PlanClock(REF), 0.0, sp)                       # on the plan mid-change: no release
     _drive_as_planned(tr, t - 1.0)

@@ -79,12 +79,13 @@ def test_over_steering_driver_ends_on_the_plan(name, tmp_path):
 
 
 @pytest.mark.parametrize("name", ["thesis_event3", "thesis_event11"])
-def test_under_steering_driver_stays_safe(name, tmp_path):
-    """Gain 0.8: the look-up asks for a slower ego.  In thesis_event3 that would let the faster
-    b (behind) close in; the follower constraint (D33) keeps the ego ahead, so the hand-back is
-    metres ahead of the look-up reference - safety before tracking.  Asserted: no collision,
-    the MPC in charge through the change, its bounds on every command, the time gap to every
-    lead above the MPC's h_min (softened), and the end speed near v_Ef."""
+def test_under_steering_driver_ends_on_the_plan_and_stays_safe(name, tmp_path):
+    """Gain 0.8: read literally the look-up asks for a slower ego (dx_ref/dt = v dtau/dt); in
+    thesis_event3 that let the faster b close in and the ego ended 8.9 m off the reference.
+    With lc_mpc's pace bound (D35: x_ref never slower than the plan's pace) the ego ends, at
+    the hand-back on the plan's end state, within 1 m of the reference lc_mpc tracks and
+    within 0.5 m/s of v_Ef.  Also: no collision, the MPC in charge through the change, its
+    bounds on every command, the time gap to every lead above the MPC's h_min."""
     proc, s, out = run(tmp_path, name, 0.8)
     assert proc.returncode == 0, s["headline"]
     assert s["collision"] is None
@@ -92,5 +93,6 @@ def test_under_steering_driver_stays_safe(name, tmp_path):
     assert len(c["ticks"]) > 40                                  # the MPC drove the change
     assert np.abs(c["force"]).max() <= 10000.0 + 1e-6
     assert np.abs(np.diff(c["force"])).max() <= 3000.0 + 1e-6
-    assert s["metrics"]["min_time_gap_s"] > 0.8 * 0.5
-    assert abs(c["v_end"] - c["v_ef"]) < 1.0
+    assert s["metrics"]["min_time_gap_s"] > 0.5
+    assert abs(c["err_end"]) < 1.0
+    assert abs(c["v_end"] - c["v_ef"]) < 0.5

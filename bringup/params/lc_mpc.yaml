@@ -20,6 +20,8 @@ lc_mpc:
       time_limit_s: 0.0          # no wall-clock limit in lock-step (reproducible); run_highway --realtime sets 0.02
       a_min_mps2: -2.94          # acceleration bounds of the moves (D31), the planner's 0.3 g
       a_max_mps2: 2.94
+    lookup:
+      pace_min: 1.0              # x_ref never slower than the plan's pace: a slow driver does not slow the ego (D35)
     settle:                      # after the lateral end, keep control until on the plan's end state (D32)
       pos_tol_m: 0.5
       speed_tol_mps: 0.3

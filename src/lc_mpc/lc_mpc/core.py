@@ -140,6 +140,7 @@ class PlanClock:
     ref: Reference
     s_lo: float = 0.05
     s_hi: float = 0.95
+    pace_min: float = 0.0     # lowest plan pace (dtau/dt) the look-up may impose; the rest is translated
     shift_m: float = 0.0
     _t_hi: float | None = None
     _tau_hi: float = 0.0
@@ -174,6 +175,12 @@ class PlanClock:
             # literally, x_ref would and the MPC would brake; the plan waits, translated (D30)
             self.shift_m += self.ref.v_at(self._tau_last) * max(0.0, t_elapsed - self._t_last)
             tau = self._tau_last
+        elif self._started and self.pace_min > 0.0:
+            # a driver slower than pace_min: tau follows the look-up, but x_ref does not fall
+            # behind pace_min of the plan's speed - the deficit is translated as in D30
+            deficit = self.pace_min * (t_elapsed - self._t_last) - (tau - self._tau_last)
+            if deficit > 0.0:
+                self.shift_m += self.ref.v_at(tau) * deficit
         self._started = True
         self._tau_last, self._t_last = tau, t_elapsed
         return tau
@@ -194,6 +201,12 @@ class PlanClock:
     def x_ref(self, tau: float) -> float:
         """The reference position at plan time tau (with the late-start shift)."""
         return float(self.ref.x_at(np.array([tau]))[0]) + self.shift_m
+
+
+@dataclass(frozen=True)
+class LookupParams:
+    pace_min: float = param(0.0, "", 0.0, 1.0, "lowest pace dtau/dt the look-up may impose on the reference: a driver "
+                                              "slower than this does not slow x_ref further (0 = section 5.2 as written)")
 
 
 @dataclass(frozen=True)
@@ -235,8 +248,10 @@ class Tracking:
             self.record.update(lateral_end_s=t_s, error_at_lateral_end_m=x - x_ref)
         if self.lateral_end_s is None:
             return None, tau, x_ref
-        v_ref = ref.vx_end if tau >= ref.t[-1] else ref.v_at(tau)
-        settled = abs(v - v_ref) < self.p.speed_tol_mps and (abs(x - x_ref) < self.p.pos_tol_m or gap_limited)
+        at_end = tau >= ref.t[-1]         # the plan's end state: x_f (translated) and v_Ef
+        v_ref = ref.vx_end if at_end else ref.v_at(tau)
+        settled = at_end and abs(v - v_ref) < self.p.speed_tol_mps and (abs(x - x_ref) < self.p.pos_tol_m
+                                                                        or gap_limited)
         why = "settled" if settled else ("timeout" if t_s - self.lateral_end_s >= self.p.timeout_s else None)
         if why:
             self.record.update(release_s=t_s, how=why, final_error_m=x - x_ref, final_speed_mps=v,

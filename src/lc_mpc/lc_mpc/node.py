@@ -36,7 +36,8 @@ from lc_common.sync import SyncParams
 from lc_common.vehicle import VehicleParams
 from lc_perception.tracker import PERCEPTION_FIELDS
 
-from .core import LongitudinalMpc, MpcParams, PlanClock, Reference, SettleParams, Tracking, TrajectoryError
+from .core import (LongitudinalMpc, LookupParams, MpcParams, PlanClock, Reference, SettleParams, Tracking,
+                   TrajectoryError)
 
 
 @dataclass(frozen=True)
@@ -76,6 +77,7 @@ class MpcNode(LcNode):
         self.subscription(Joy, "/driver/input", self.on_driver)
         self.subscription(MultiDOFJointTrajectory, "/planner/trajectory", self.on_traj)
         self.settle = self.load_params(SettleParams, "settle.")
+        self.lookup = self.load_params(LookupParams, "lookup.")
         self.track: Tracking | None = None
         self.gap_limited = False
         self.solves = {"ok": 0, "failed": 0}
@@ -134,7 +136,7 @@ class MpcNode(LcNode):
                 self.changes.append({"start_s": t_s, "tracked": False, "reason": str(exc)})
                 self.warn("bad_trajectory", f"no reference for the change the driver began: {exc}", level=2)
                 return None, None, None
-            self.track, self.gap_limited = Tracking(PlanClock(ref), t_s, self.settle), False
+            self.track, self.gap_limited = Tracking(PlanClock(ref, pace_min=self.lookup.pace_min), t_s, self.settle), False
             self.changes.append(self.track.record)
             # bumpless: start from the force applied now, estimated from the last two speeds
             a_now = 0.0 if v_prev is None else (odom[2] - v_prev) / self.p.dt_s
