@@ -56,16 +56,22 @@ def test_follow_short_end_to_end_and_nothing_lost(tmp_path):
     assert (out / "report.png").stat().st_size > 10_000
 
 
-def test_parallel_runs_are_isolated_and_identical(tmp_path):
-    """Two runs at once never see each other's topics, and the same scenario gives the same bag."""
+def _run_twice_at_once(scenario: str, tmp_path: Path) -> list[Path]:
+    """Two runs of ``scenario`` started together, each on its own domain; both must exit 0."""
     outs = [tmp_path / "a", tmp_path / "b"]
     env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
-    procs = [subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "follow_short", "--out", str(o),
+    procs = [subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", scenario, "--out", str(o),
                                "--quiet"], cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
              for o in outs]
     for p in procs:
         out, _ = p.communicate(timeout=300)   # drain the pipe: wait() on a full pipe deadlocks
         assert p.returncode == 0, out.decode()
+    return outs
+
+
+def test_parallel_runs_are_isolated_and_identical(tmp_path):
+    """Two runs at once never see each other's topics, and the same scenario gives the same bag."""
+    outs = _run_twice_at_once("follow_short", tmp_path)
     sa, sb = summary_of(outs[0]), summary_of(outs[1])
     assert sa["ros_domain_id"] != sb["ros_domain_id"]
     for s in (sa, sb):  # a run that heard the other would have recorded twice as much
@@ -204,14 +210,7 @@ def test_collision_ends_the_run_with_exit_1(tmp_path, scenario_file):
 def test_a_run_with_an_mpc_lane_change_is_reproducible(tmp_path):
     """Issue 8's determinism with the whole chain in charge: thesis_event3 (advice, plan, MPC,
     hand-back) run twice at once gives the same truth, command and decision streams."""
-    outs = [tmp_path / "a", tmp_path / "b"]
-    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
-    procs = [subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "thesis_event3", "--out", str(o),
-                               "--quiet"], cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-             for o in outs]
-    for p in procs:
-        out, _ = p.communicate(timeout=300)
-        assert p.returncode == 0, out.decode()
+    outs = _run_twice_at_once("thesis_event3", tmp_path)
     for o in outs:     # a late lock-step answer would make the runs differ by design
         s = summary_of(o)
         assert set(s["late_answers"].values()) == {0} and s["lost_messages"] == {}, (s["late_answers"], s["lost_messages"])
