@@ -83,9 +83,8 @@ def select_lead(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: in
 
 def covered_lanes(y_m: float, width_m: float, lane_width_m: float, lanes: int) -> range:
     """The lanes the ego's body overlaps (one when it is inside a lane, two when it straddles a line)."""
-    lo = int(math.floor((y_m - 0.5 * width_m) / lane_width_m))
-    hi = int(math.floor((y_m + 0.5 * width_m) / lane_width_m))
-    return range(max(lo, 0), min(hi, lanes - 1) + 1)
+    return range(lane_index(y_m - 0.5 * width_m, lane_width_m, lanes),
+                 lane_index(y_m + 0.5 * width_m, lane_width_m, lanes) + 1)
 
 
 def nearest(*leads: Lead | None) -> Lead | None:
