@@ -212,8 +212,10 @@ def main(argv: list[str] | None = None) -> int:
             g.start(graph.RECORDER, {**ex, "bag_dir": str(out / "bag"), "stats_dir": str(stats),
                                      "topics": ",".join(graph.all_topics([graph.SIM, graph.RECORDER] + controllers))})
         overrides = node_overrides(sc, tick, acc_params)
+        # paced to the wall clock an input can be late: every controller says so (late_warn_s)
+        common = {**ex, **({"late_warn_s": 0.025} if args.realtime else {})}
         for spec in controllers:
-            overrides.setdefault(spec, {}).update(ex)
+            overrides.setdefault(spec, {}).update(common)
         if args.no_mpc:
             overrides[graph.ACC]["use_mpc"] = False
         if args.realtime:
@@ -221,8 +223,6 @@ def main(argv: list[str] | None = None) -> int:
             # its best iterate or lc_mpc falls back); in lock-step a wall-clock limit would make
             # the result depend on the machine's load
             overrides[graph.MPC]["mpc.time_limit_s"] = 0.02
-            for spec in controllers:   # paced to the wall clock an input can be late: say so
-                overrides.setdefault(spec, {})["late_warn_s"] = 0.025
         # what each node was started with beyond its params file: replay_bag --through repeats it
         (out / "launch.json").write_text(json.dumps(
             {"scenario": sc.name, "nodes": {c.name: overrides.get(c, {}) for c in controllers}}, indent=1))
