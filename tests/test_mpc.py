@@ -45,9 +45,10 @@ def closed_loop(gain, seconds=None, leads=(), delay_s=0.0, params=P, follower=No
     return {k: np.array(v) for k, v in out.items()}
 
 
+@pytest.mark.parametrize("solver", ["daqp", "osqp"])
 @pytest.mark.parametrize("gain", [1.0, 1.2, 0.8])
-def test_constraints_hold_on_every_step(gain):
-    r = closed_loop(gain)
+def test_constraints_hold_on_every_step(gain, solver):
+    r = closed_loop(gain, params=build(MpcParams, {"solver": solver}))
     assert r["ok"].all()
     assert r["F"].max() <= P.f_max_n and r["F"].min() >= P.f_min_n                 # eq. 5.2.1
     dF = np.diff(np.concatenate([[VEH.damping_n_s_per_m * 25.0], r["F"]]))
@@ -133,15 +134,19 @@ def test_bad_trajectories_are_refused():
 
 
 def test_failed_solve_falls_back_to_a_bounded_move():
-    mpc = LongitudinalMpc(build(MpcParams, {"time_limit_s": 1e-4, "eps": 1e-8}), VEH.mass_kg,
+    """A solve cut off by the time limit (OSQP at eps 1e-8 in 10 us cannot finish) holds the
+    force applied, within dF; so does a NaN reference, which no solver gets to see."""
+    mpc = LongitudinalMpc(build(MpcParams, {"solver": "osqp", "time_limit_s": 1e-5, "eps": 1e-8}), VEH.mass_kg,
                           VEH.damping_n_s_per_m)
     mpc.reset(500.0)
     res = mpc.step(np.array([0.0, 25.0]), REF.horizon(0.0, P.np_steps, P.dt_s), [])
-    if not res.ok:
-        assert abs(res.force_n - 500.0) <= P.df_max_n
+    assert not res.ok and "time limit" in res.status
+    assert res.force_n == 500.0
     # a NaN reference cannot be solved: the fallback holds within dF and says so
+    mpc = LongitudinalMpc(P, VEH.mass_kg, VEH.damping_n_s_per_m)
+    mpc.reset(500.0)
     bad = mpc.step(np.array([0.0, 25.0]), np.full(P.np_steps, np.nan), [])
-    assert not bad.ok and abs(bad.force_n - mpc.u_prev) < 1e-9 and np.isfinite(bad.force_n)
+    assert not bad.ok and "non-finite" in bad.status and bad.force_n == 500.0
 
 
 def test_a_slow_driver_does_not_slow_the_ego_into_the_follower():

@@ -16,7 +16,8 @@ lc_mpc:
       v_max_mps: 40.0
       h_min_s: 0.5               # soft time gap to the leads [s]: the TIV threshold lc_maneuver planned with (section 3.2, D31)
       slack_weight: 10000.0
-      eps: 0.001
+      solver: daqp               # daqp: dual active set, exact, p99 < 0.1 ms; osqp: ADMM to eps (docs/mpc.md)
+      eps: 0.001                 # OSQP's eps_abs = eps_rel (solver: osqp only)
       time_limit_s: 0.0          # no wall-clock limit in lock-step (reproducible); run_highway --realtime sets 0.02
       a_min_mps2: -2.94          # acceleration bounds of the moves (D31), the planner's 0.3 g
       a_max_mps2: 2.94

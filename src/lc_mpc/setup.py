@@ -18,7 +18,7 @@ setup(
     zip_safe=True,
     maintainer="lc_highway maintainers",
     maintainer_email="maintainers@lc-highway.invalid",
-    description="OSQP model-predictive longitudinal control during the lane change (thesis ch. 5).",
+    description="Model-predictive longitudinal control during the lane change (thesis ch. 5).",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [

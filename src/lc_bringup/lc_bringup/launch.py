@@ -219,9 +219,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.no_mpc:
             overrides[graph.ACC]["use_mpc"] = False
         if args.realtime:
-            # paced to the wall clock a late solve is a late command: bound it (OSQP then returns
-            # its best iterate or lc_mpc falls back); in lock-step a wall-clock limit would make
-            # the result depend on the machine's load
+            # paced to the wall clock a late solve is a late command: bound it (lc_mpc then falls
+            # back); in lock-step a wall-clock limit would make the result depend on the machine's load
             overrides[graph.MPC]["mpc.time_limit_s"] = 0.02
         # what each node was started with beyond its params file: replay_bag --through repeats it
         (out / "launch.json").write_text(json.dumps(

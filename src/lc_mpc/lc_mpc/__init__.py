@@ -1,1 +1,1 @@
-"""OSQP model-predictive longitudinal control during the lane change (thesis ch. 5) - issue 7, not implemented yet."""
+"""Model-predictive longitudinal control during the driver-steered lane change (thesis ch. 5): core (ROS-free), qp (the QP solvers), node."""

@@ -17,9 +17,10 @@ lateral position to its longitudinal position: for the lateral position the driv
 reached, the plan says when (tau) and where (x) the ego should be; over the horizon the
 reference follows the plan's timing from tau on (past the end: constant final speed).
 
-OSQP solves it; the problem is set up once (P and A constant) and each step updates only
-q, l and u, warm-started.  A failed or late solve returns the previous plan's next move,
-bounded by dF, and says so.
+The QP (11 variables for Nc = 10) is set up once (P and A constant) and each step updates
+only q, l and u, warm-started; DAQP (a dense dual active-set method, exact) solves it, or
+OSQP with ``solver: osqp`` (lc_mpc.qp says why DAQP is shipped).  A failed or late solve
+returns the previous plan's next move, bounded by dF, and says so.
 """
 from __future__ import annotations
 
@@ -28,10 +29,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import osqp
 from scipy import sparse
 
 from lc_common.params import param
+from lc_mpc.qp import make_backend
 
 
 @dataclass(frozen=True)
@@ -54,9 +55,11 @@ class MpcParams:
     a_max_mps2: float = param(2.94, "m/s^2", 0.1, 12.0, "acceleration bound of the moves (eq. 4.2.36, 0.3 g)")
     h_min_s: float = param(0.5, "s", 0.0, 3.0, "time gap kept to the leads (soft); the TIV threshold of section 3.2")
     slack_weight: float = param(1e4, "1/m^2", 1.0, 1e9, "rho, penalty of the gap slack")
-    eps: float = param(1e-3, "", 1e-8, 1e-1, "OSQP eps_abs and eps_rel")
-    time_limit_s: float = param(0.0, "s", 0.0, 1.0, "OSQP wall-clock limit per solve; 0 = none, so a lock-step run "
-                                                   "does not depend on the machine's load (max_iter bounds it)")
+    solver: str = param("daqp", "", doc="QP solver: daqp (dual active set, exact; shipped) or osqp (ADMM to eps)",
+                        choices=("daqp", "osqp"))
+    eps: float = param(1e-3, "", 1e-8, 1e-1, "OSQP eps_abs and eps_rel (solver: osqp)")
+    time_limit_s: float = param(0.0, "s", 0.0, 1.0, "the solver's wall-clock limit per solve; 0 = none, so a lock-step "
+                                                   "run does not depend on the machine's load (its iteration limit bounds it)")
 
     def check(self) -> None:
         if self.nc_steps > self.np_steps:
@@ -273,6 +276,7 @@ class MpcResult:
     predicted_v: np.ndarray
     slack: float
     gap_limited: bool = False      # a lead's time-gap constraint is (nearly) active over the horizon
+    iterations: int = 0            # the solver's iterations this step
 
 
 class LongitudinalMpc:
@@ -319,16 +323,13 @@ class LongitudinalMpc:
         rows.append(np.hstack([np.zeros((1, Nc)), np.ones((1, 1))]))  # s >= 0
         self.A = sparse.csc_matrix(np.vstack(rows))
         self.nc, self.N = Nc, N
-        self._solver = None
+        self.qp = self.new_solver()
         self._u_prev = 0.0
         self._last_plan: np.ndarray | None = None
 
-    def _setup(self, q, l, u):
-        s = osqp.OSQP()
-        s.setup(P=self.P, q=q, A=self.A, l=l, u=u, eps_abs=self.p.eps, eps_rel=self.p.eps, warm_starting=True,
-                verbose=False, polishing=False, max_iter=4000,
-                **({"time_limit": self.p.time_limit_s} if self.p.time_limit_s > 0 else {}))
-        return s
+    def new_solver(self):
+        """A QP back-end for this problem, not set up yet (it sets up on its first solve)."""
+        return make_backend(self.p.solver, self.P, self.A, self.p.eps, self.p.time_limit_s)
 
     def vectors(self, x0: np.ndarray, u_prev: float, r: np.ndarray, leads: list, follower=None) -> tuple:
         """q, l, u of the QP for the current state, previous force, reference and leads.
@@ -371,16 +372,11 @@ class LongitudinalMpc:
         import time
         q, l, u = self.vectors(np.asarray(x0, dtype=float), self._u_prev, r, leads, follower)
         t0 = time.perf_counter()
-        if self._solver is None:
-            self._solver = self._setup(q, l, u)
-        else:
-            self._solver.update(q=q, l=l, u=u)
-        res = self._solver.solve(raise_error=False)
+        sol = self.qp.solve(q, l, u)
         dt = time.perf_counter() - t0
-        status = str(res.info.status)
-        ok = res.info.status_val in (1, 2) and res.x is not None and np.all(np.isfinite(res.x))
+        status, ok = sol.status, sol.ok
         if ok:
-            U = res.x[:self.nc]
+            U = sol.x[:self.nc]
             self._last_plan = U
             # the solver meets the bounds to its tolerance (eps); the command meets them exactly
             drag = self.alpha * float(x0[1])
@@ -388,7 +384,7 @@ class LongitudinalMpc:
             hi = min(self.p.f_max_n, self._u_prev + self.p.df_max_n, self.m * self.p.a_max_mps2 + drag)
             force = float(np.clip(U[0], lo, hi)) if lo <= hi else float(np.clip(U[0], self._u_prev - self.p.df_max_n,
                                                                                  self._u_prev + self.p.df_max_n))
-            slack = float(res.x[self.nc])
+            slack = float(sol.x[self.nc])
         else:
             # safe fallback: the previous plan's next move, within the force-rate bound
             nxt = self._last_plan[1] if self._last_plan is not None and len(self._last_plan) > 1 else self._u_prev
@@ -407,7 +403,7 @@ class LongitudinalMpc:
         lhs = self.G @ Ufull
         f_lo = l[n0 + self.n_leads * self.N:n0 + (self.n_leads + 1) * self.N]
         gap_limited = bool(np.any(gap_hi - lhs < 0.5) or np.any(pu - f_lo < 0.5))
-        return MpcResult(force, ok, status, dt, pp, pv, slack, gap_limited)
+        return MpcResult(force, ok, status, dt, pp, pv, slack, gap_limited, sol.iterations)
 
     def reset(self, u_prev: float) -> None:
         """Start a new lane change from the force currently applied (bumpless)."""

@@ -154,7 +154,7 @@ class MpcNode(LcNode):
         self.gap_limited = res.gap_limited
         self.solves["ok" if res.ok else "failed"] += 1
         if not res.ok:
-            self.warn("solver", f"OSQP {res.status}: holding the previous plan's next move", level=2)
+            self.warn("solver", f"{self.p.solver} {res.status}: holding the previous plan's next move", level=2)
         path = Path(header=Header(stamp=to_stamp(Time, t_ns), frame_id="map"))
         for p in res.predicted_p:
             ps = PoseStamped(header=path.header)
