@@ -34,7 +34,6 @@ def run(np_steps: int, repeats: int = 5, steps: int = 200) -> dict:
     (q, l, u) also goes to the other back-ends, each warm-started from its own last solve."""
     p = build(MpcParams, {"np_steps": np_steps, "nc_steps": min(10, np_steps)})
     mpc = LongitudinalMpc(p, VEH.mass_kg, VEH.damping_n_s_per_m)
-    osqp_warm = make_backend("osqp", mpc.P, mpc.A, p.eps, 0.0)
     t = {k: [] for k in ("step", "daqp", "daqp_naive", "osqp", "osqp_naive")}
     it = {"daqp": [], "osqp": []}
     dF0 = []

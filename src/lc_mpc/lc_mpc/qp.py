@@ -24,7 +24,9 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+import daqp
 import numpy as np
+import osqp
 from scipy import sparse
 
 # DAQP takes no inf in its bounds; it ignores a bound at or beyond +-1e30
@@ -64,7 +66,6 @@ class DaqpBackend:
         self._model = None
 
     def solve(self, q: np.ndarray, l: np.ndarray, u: np.ndarray) -> QpSolution:
-        import daqp
         why = check_data(q, l, u)
         if why:
             return QpSolution(None, False, why, 0)
@@ -104,7 +105,6 @@ class OsqpBackend:
         self._solver = None
 
     def solve(self, q: np.ndarray, l: np.ndarray, u: np.ndarray) -> QpSolution:
-        import osqp
         why = check_data(q, l, u)
         if why:
             return QpSolution(None, False, why, 0)

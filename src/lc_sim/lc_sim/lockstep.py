@@ -1,5 +1,6 @@
-"""The bookkeeping of lc_sim's lock-step, ROS-free: which answer topics have answered this
-tick, the force they command, the late answers, and the sensor-to-command latency.
+"""lc_sim's lock-step, ROS-free: the tick loop (LockStep) and its bookkeeping (AnswerBook:
+which answer topics have answered this tick, the force they command, the late answers,
+and the sensor-to-command latency).
 
 A tick is answered when every answer topic carries a message stamped with it.  A force
 topic (WrenchStamped) answers with its stamp and force; /maneuver/advice (a
