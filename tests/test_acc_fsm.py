@@ -20,6 +20,9 @@ TABLE = [
     # priorities: the global exits win
     (C, Events(e1=True, e4=True), L, "E4"), (F, Events(e2=True, e4=True), L, "E4"),
     (L, Events(e2=True, e14=True), C, "E14"), (A, Events(e2=True, e3=True), C, "E2"),
+    # D36: E14 hands over to the state the new lane's events call for
+    (L, Events(e14=True, e3=True), F, "E14"), (L, Events(e14=True, e1=True), A, "E14"),
+    (L, Events(e14=True, e1=True, e3=True), F, "E14"), (L, Events(e4=True, e14=True, e3=True), F, "E14"),
 ]
 
 

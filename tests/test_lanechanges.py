@@ -56,3 +56,13 @@ def test_intervals_pair_e4_with_the_next_exit_and_keep_an_unfinished_change():
     tr = TRANSITIONS + [{"t_s": 8.0, "event": "E4", "state": "LANE_CHANGE"}]
     assert intervals(tr, 10.0) == [(2.0, 6.0), (8.0, None)]
     assert intervals([], 10.0) == []
+
+
+def test_an_infinite_ttc_meets_the_ttc_expectation_and_a_missing_gap_does_not():
+    """min_ttc_s is None when the ego never closed on a lead (TTC infinite): that meets any
+    bound; a missing min_time_gap_s (no lead at all) does not meet a time-gap bound."""
+    from lc_bringup.summary import check_expectations
+    m = {"min_ttc_s": None, "min_time_gap_s": None, "min_gap_m": 12.0}
+    res = check_expectations({"min_ttc_s": 1.5, "min_time_gap_s": 0.5, "min_gap_m": 15.0}, m, None)
+    assert res["min_ttc_s"]["ok"] and not res["min_time_gap_s"]["ok"] and not res["min_gap_m"]["ok"]
+    assert not check_expectations({"min_ttc_s": 1.5}, {"min_ttc_s": 1.2}, None)["min_ttc_s"]["ok"]

@@ -15,7 +15,7 @@ vehicles:
   - {lane: 0, x_m: 70.0, v_mps: 20.0}       # vehicle a
 driver: {lane_change: on_advice, reaction_s: 0.5, signal_s: 0.5, duration_from_advice: true, abort_at_progress: 0.5}
 expect:
-  acc_states: [CRUISE, APPROACH, LANE_CHANGE, CRUISE, APPROACH, FOLLOW]   # back behind a (E14 -> CRUISE -> E1), no E2 while over the line (D34)
+  acc_states: [CRUISE, APPROACH, LANE_CHANGE, APPROACH, FOLLOW]   # back behind a: E14 with E1 -> APPROACH (D36); no E2 while over the line (D34)
   no_collision: true
   final_lane: 0
   lane_changes: 1

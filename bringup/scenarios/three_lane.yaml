@@ -21,7 +21,7 @@ expect:
   final_lane: 0
   lane_changes: 1
   lane_change_min_time_gap_s: 0.45
-  acc_states: [CRUISE, APPROACH, LANE_CHANGE, CRUISE, APPROACH]
+  acc_states: [CRUISE, APPROACH, LANE_CHANGE, APPROACH]
   first_maneuver_state: S4_ACCEL_FOLLOW_B
   min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
   min_time_gap_s: 0.5         # the TIV lc_maneuver plans with (lc_mpc's h_min, D31)

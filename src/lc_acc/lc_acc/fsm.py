@@ -13,6 +13,12 @@ lead (the nearest vehicle ahead in the ego's lane) and the speeds V_x (ego), V_p
 with d_max = T * V_x (T = 3 s) and d_set+ = h * V_x + d_tol (eq. 2.2.4 on bumper gaps).
 ``update()`` checks the global exits first (E4, then E14 or E2), then one branch per
 state, and returns the event that caused a transition (or None).
+
+E14 hands over to the state the new lane's events call for (D36): FOLLOW on E3, APPROACH
+on E1, else CRUISE (section 2.4: "back to cruise control states", its target lane being
+empty).  The MPC ends a change behind b at v_Ef = v_b, in area C: Fig. 2.6 has no edge
+from CRUISE to FOLLOW, and E1 needs V_x > V_p, so back in CRUISE the ego would first
+speed up towards b until it is faster than b.
 """
 from __future__ import annotations
 
@@ -65,7 +71,7 @@ class AccFsm:
             return "E4"
         if s is AccState.LANE_CHANGE:
             if ev.e14:
-                self.state = AccState.CRUISE
+                self.state = AccState.FOLLOW if ev.e3 else AccState.APPROACH if ev.e1 else AccState.CRUISE
                 return "E14"
             return None
         if ev.e2 and s is not AccState.CRUISE:

@@ -160,7 +160,11 @@ def check_expectations(expect: dict, m: dict, collision) -> dict:
         elif key in ("max_speed_mps", "max_accel_mps2", "max_jerk_mps3"):
             got = m.get(key)
             ok = got is not None and got <= want
-        elif key in ("min_accel_mps2", "min_gap_m", "min_ttc_s", "min_time_gap_s"):
+        elif key == "min_ttc_s":
+            # None: the ego never closed on a lead, so the TTC stayed infinite
+            got = m.get(key)
+            ok = got is None or got >= want
+        elif key in ("min_accel_mps2", "min_gap_m", "min_time_gap_s"):
             got = m.get(key)
             ok = got is not None and got >= want
         elif key == "lane_changes":
