@@ -23,6 +23,10 @@ TABLE = [
     # D36: E14 hands over to the state the new lane's events call for
     (L, Events(e14=True, e3=True), F, "E14"), (L, Events(e14=True, e1=True), A, "E14"),
     (L, Events(e14=True, e1=True, e3=True), F, "E14"), (L, Events(e4=True, e14=True, e3=True), F, "E14"),
+    (L, Events(e14=True, near=True), A, "E14"),          # too close to cruise, though not faster
+    # near alone moves nothing outside a hand-over (Fig. 2.6's edges)
+    (C, Events(near=True), C, None), (A, Events(near=True), A, None), (F, Events(near=True), F, None),
+    (L, Events(near=True), L, None),
 ]
 
 
@@ -36,7 +40,7 @@ def test_state_by_event(state, ev, nxt, name):
 
 def test_table_covers_every_state_and_event():
     for s in AccState:
-        for field in ("e1", "e2", "e3", "e4", "e14"):
+        for field in ("e1", "e2", "e3", "e4", "e14", "near"):
             assert any(st is s and getattr(ev, field) and sum(vars(ev).values()) == 1 for st, ev, _, _ in TABLE)
 
 
@@ -65,4 +69,14 @@ def test_e3_needs_gap_and_speed_both():
     assert ev(d_set_plus - 0.1, 20.0, 19.8).e3
     assert not ev(d_set_plus - 0.1, 20.0, 15.0).e3   # close but still closing fast
     assert not ev(d_set_plus + 20.0, 20.0, 19.9).e3  # matched speed but far
-    assert ev(20.0, 19.8, 20.0).e3                   # |V_x - V_p| < V_tol either sign
+    assert ev(d_set_plus - 10.0, 19.8, 20.0).e3      # |V_x - V_p| < V_tol either sign
+
+
+def test_e3_needs_the_gap_inside_area_c_not_below_it():
+    """D37: area C is the band d_set- .. d_set+ (Table 2.2); closer (a cut-in, a short
+    hand-back) the transitional controller brings the ego back to the desired gap."""
+    d_set = H * 20.0                                  # 30 m at 20 m/s
+    assert ev(d_set - DTOL + 0.1, 20.0, 20.0).e3 and ev(d_set + DTOL - 0.1, 20.0, 20.0).e3
+    assert not ev(d_set - DTOL - 0.1, 20.0, 20.0).e3  # 19.9 m: too close for area C
+    assert ev(d_set - DTOL - 0.1, 20.0, 20.0).near and not ev(d_set + DTOL + 0.1, 20.0, 20.0).near
+    assert ev(2.0, 3.0, 3.0).e3                       # at low speed d_set- < 0: no lower bound

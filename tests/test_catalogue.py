@@ -17,10 +17,20 @@ def run(tmp_path, name):
 
 
 def test_cut_in_is_followed_within_the_comfort_bounds(tmp_path):
+    """The cut-in leaves the ego 15 m behind (far below d_set-): the transitional law opens
+    the gap (D37) without braking to far below the lead's 22 m/s - the CTG law, handed a
+    20 m spacing error, took the ego 4.3 m/s below it at the comfort bound."""
+    import numpy as np
+    from lc_bringup.bag import read_bag
+    from lc_common.cloud import TRUTH_FIELDS, decode
     m = run(tmp_path, "cut_in")["metrics"]
     assert m["acc_states"] == ["CRUISE", "APPROACH", "FOLLOW"]
     assert m["min_accel_mps2"] >= -3.5 - 1e-6 and m["min_gap_m"] > 8.0
     assert m["lane_changes"] == []                     # the ego itself never changes lane
+    v = np.array([(r[r["id"] == 0]["vx"][0], r[r["id"] == 1]["vx"][0]) for r in
+                  (decode(msg, TRUTH_FIELDS) for _, _, msg in read_bag(str(tmp_path / "run" / "bag"),
+                                                                        {"/sim/ground_truth"}))])
+    assert (v[:, 1] - v[:, 0]).max() < 3.0             # never 3 m/s below the lead
 
 
 def test_abort_half_way_releases_the_ego_back_in_its_lane(tmp_path):

@@ -4,7 +4,8 @@ description: >
   slower car (22 m/s) 30 m ahead in lane 1 changes into lane 0 from t = 2 s over 3 s
   and becomes the ego's lead with a 15 m gap (0.6 s) when it crosses the line. lc_acc
   takes it as vehicle a once lc_perception assigns it to the ego's lane, brakes (emergency
-  deceleration allowed below TTC 1.5 s) and settles into following at its time gap.
+  deceleration allowed below TTC 1.5 s), opens the gap with the transitional law (it is
+  far inside d_set-, D37) and settles into following at its time gap.
 duration_s: 25.0
 dt_s: 0.01
 seed: 51
@@ -21,7 +22,7 @@ expect:
   final_lane: 0
   first_maneuver_state: S1_NORMAL_LC
   min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
-  min_time_gap_s: 0.45        # the cut-in leaves 0.75 s; braking at -3.5 m/s^2 stops the shrinking
+  min_time_gap_s: 0.45        # the cut-in leaves 0.75 s; the transitional law's braking stops the shrinking (D37)
   max_accel_mps2: 2.0         # ISO 15622
   min_accel_mps2: -3.5        # ISO 15622
   max_jerk_mps3: 5.0          # lc_acc's bound at low speed (ISO 15622: 2.5 above 20 m/s)

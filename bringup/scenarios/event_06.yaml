@@ -15,7 +15,7 @@ driver: {lane_change: on_advice, reaction_s: 1.0, signal_s: 0.5, duration_s: 4.0
 expect:
   no_collision: true
   first_maneuver_state: S2_WAIT
-  acc_states: [CRUISE, APPROACH, LANE_CHANGE, FOLLOW]   # behind b at v_b: E14 with E3 -> FOLLOW (D36)
+  acc_states: [CRUISE, APPROACH, LANE_CHANGE, APPROACH, FOLLOW]   # behind b closer than d_set-: APPROACH (D36, D37), then FOLLOW
   min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
   min_time_gap_s: 0.5         # the TIV lc_maneuver plans with (lc_mpc's h_min, D31)
   max_accel_mps2: 2.943       # 0.3 g: lc_mpc's bound in a lane change (D31)

@@ -21,7 +21,7 @@ expect:
   first_maneuver_state: S6_DECEL_FOLLOW_B
   lane_changes: 1
   lane_change_min_time_gap_s: 0.45     # lc_mpc's soft h_min (0.5 s, the TIV of section 3.2), 10 % softened
-  acc_states: [CRUISE, APPROACH, LANE_CHANGE, FOLLOW]
+  acc_states: [CRUISE, APPROACH, LANE_CHANGE, APPROACH]   # ends 0.5 s behind b: the transitional law opens the gap (D36, D37)
   min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
   min_time_gap_s: 0.5         # the TIV lc_maneuver plans with (lc_mpc's h_min, D31)
   max_accel_mps2: 2.943       # 0.3 g: lc_mpc's bound in a lane change (D31)

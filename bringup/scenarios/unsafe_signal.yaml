@@ -20,7 +20,7 @@ expect:
   no_collision: true
   final_lane: 1
   lane_changes: 1
-  acc_states: [CRUISE, LANE_CHANGE, CRUISE, APPROACH, FOLLOW]
+  acc_states: [CRUISE, LANE_CHANGE, APPROACH]   # b inside d_set+ at E14 (D36): the transitional law opens the gap
   first_maneuver_state: S1_NORMAL_LC
   min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
   min_time_gap_s: 0.5         # the TIV lc_maneuver plans with (lc_mpc's h_min, D31)

@@ -6,19 +6,26 @@ lead (the nearest vehicle ahead in the ego's lane) and the speeds V_x (ego), V_p
 
 * E1: e <= d_max and V_x > V_p                      (enter area B: approach)
 * E2: e > d_max and V_x <= V_p, or no lead at all   (back to cruise)
-* E3: e <= d_set+ and |V_x - V_p| < V_tol           (area C: follow; AND, see D5)
+* E3: d_set- <= e <= d_set+ and |V_x - V_p| < V_tol (area C: follow; AND, D5; d_set-, D37)
 * E4: lane change commanded (rising edge of an indicator towards an existing lane)
 * E14: lane change finished: |y - y_target| < tol   (thesis Table 3.2's E14)
 
-with d_max = T * V_x (T = 3 s) and d_set+ = h * V_x + d_tol (eq. 2.2.4 on bumper gaps).
+with d_max = T * V_x (T = 3 s) and d_set+- = h * V_x +- d_tol (eq. 2.2.4 on bumper gaps).
 ``update()`` checks the global exits first (E4, then E14 or E2), then one branch per
 state, and returns the event that caused a transition (or None).
 
 E14 hands over to the state the new lane's events call for (D36): FOLLOW on E3, APPROACH
-on E1, else CRUISE (section 2.4: "back to cruise control states", its target lane being
-empty).  The MPC ends a change behind b at v_Ef = v_b, in area C: Fig. 2.6 has no edge
-from CRUISE to FOLLOW, and E1 needs V_x > V_p, so back in CRUISE the ego would first
-speed up towards b until it is faster than b.
+on E1 or with the lead inside d_set+ (too close to cruise), else CRUISE (section 2.4:
+"back to cruise control states", its target lane being empty).  lc_mpc ends a change
+behind b at v_Ef = v_b, in area C or closer (down to the 0.5 s TIV lc_maneuver plans
+with); Fig. 2.6 has no edge from CRUISE to FOLLOW and E1 needs V_x > V_p, so back in
+CRUISE the ego would first speed up towards b until it is faster than b.
+
+Below d_set- the ego is not in area C (Table 2.2: the band of "tolerance for oscillation"
+around d_set) but too close - a cut-in, a short hand-back.  Section 2.2.4's transitional
+controller is there for that case; the CTG law given a 20 m spacing error asks for an
+opening speed lambda * delta of 8 m/s and brakes at the comfort bound to far below the
+lead's speed (D37).
 """
 from __future__ import annotations
 
@@ -40,6 +47,7 @@ class Events:
     e3: bool = False
     e4: bool = False
     e14: bool = False
+    near: bool = False     # the lead inside d_set+ (area C or closer)
 
 
 def events(gap_m: float | None, v_ego: float, v_lead: float | None, h_s: float, t_dmax_s: float,
@@ -48,13 +56,14 @@ def events(gap_m: float | None, v_ego: float, v_lead: float | None, h_s: float, 
     if gap_m is None or v_lead is None:
         return Events(e2=True, e4=lc_command, e14=lc_done)
     d_max = t_dmax_s * v_ego
-    d_set_plus = h_s * v_ego + d_tol_m
+    d_set_plus, d_set_minus = h_s * v_ego + d_tol_m, h_s * v_ego - d_tol_m
     return Events(
         e1=gap_m <= d_max and v_ego > v_lead,
         e2=gap_m > d_max and v_ego <= v_lead,
-        e3=gap_m <= d_set_plus and abs(v_ego - v_lead) < v_tol_mps,
+        e3=d_set_minus <= gap_m <= d_set_plus and abs(v_ego - v_lead) < v_tol_mps,
         e4=lc_command,
         e14=lc_done,
+        near=gap_m <= d_set_plus,
     )
 
 
@@ -71,7 +80,8 @@ class AccFsm:
             return "E4"
         if s is AccState.LANE_CHANGE:
             if ev.e14:
-                self.state = AccState.FOLLOW if ev.e3 else AccState.APPROACH if ev.e1 else AccState.CRUISE
+                self.state = (AccState.FOLLOW if ev.e3 else AccState.APPROACH if ev.e1 or ev.near
+                              else AccState.CRUISE)
                 return "E14"
             return None
         if ev.e2 and s is not AccState.CRUISE:
