@@ -99,7 +99,8 @@ if __name__ == "__main__":
     for n in (20, 50, 100):
         r = run(n)
         out[str(n)] = {
-            "solver": "daqp", "p50_ms": pct(r["daqp"], 50), "p99_ms": pct(r["daqp"], 99), "max_ms": float(r["daqp"].max()),
+            "solver": "daqp", "p50_ms": pct(r["daqp"], 50), "p99_ms": pct(r["daqp"], 99),
+            "max_ms": float(r["daqp"].max()),
             "naive_p99_ms": pct(r["daqp_naive"], 99), "iters_p99": pct(r["it_daqp"], 99),
             "step_p99_ms": pct(r["step"], 99),
             "osqp": {"p50_ms": pct(r["osqp"], 50), "p99_ms": pct(r["osqp"], 99), "max_ms": float(r["osqp"].max()),

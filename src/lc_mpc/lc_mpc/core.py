@@ -58,8 +58,9 @@ class MpcParams:
     solver: str = param("daqp", "", doc="QP solver: daqp (dual active set, exact; shipped) or osqp (ADMM to eps)",
                         choices=("daqp", "osqp"))
     eps: float = param(1e-3, "", 1e-8, 1e-1, "OSQP eps_abs and eps_rel (solver: osqp)")
-    time_limit_s: float = param(0.0, "s", 0.0, 1.0, "the solver's wall-clock limit per solve; 0 = none, so a lock-step "
-                                                   "run does not depend on the machine's load (its iteration limit bounds it)")
+    time_limit_s: float = param(0.0, "s", 0.0, 1.0, "the solver's wall-clock limit per solve; 0 = none, so a "
+                                                   "lock-step run does not depend on the machine's load "
+                                                   "(its iteration limit bounds it)")
 
     def check(self) -> None:
         if self.nc_steps > self.np_steps:

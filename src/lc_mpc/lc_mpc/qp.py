@@ -101,7 +101,8 @@ class OsqpBackend:
     name = "osqp"
 
     def __init__(self, P_upper: sparse.spmatrix, A: sparse.spmatrix, eps: float, time_limit_s: float = 0.0):
-        self.P, self.A, self.eps, self.time_limit_s = sparse.csc_matrix(P_upper), sparse.csc_matrix(A), eps, time_limit_s
+        self.P, self.A = sparse.csc_matrix(P_upper), sparse.csc_matrix(A)
+        self.eps, self.time_limit_s = eps, time_limit_s
         self._solver = None
 
     def solve(self, q: np.ndarray, l: np.ndarray, u: np.ndarray) -> QpSolution:

@@ -104,7 +104,8 @@ class LockStep:
             return
         self.recorder_waits += 1
         deadline = time.perf_counter() + self.p.ack_timeout_s
-        while t_ns - self.node.recorder_ns > lag_ns and time.perf_counter() < deadline and not self.node.stop_requested():
+        node = self.node
+        while t_ns - node.recorder_ns > lag_ns and time.perf_counter() < deadline and not node.stop_requested():
             self.executor.spin_once(timeout_sec=0.01)
 
     def flush_deferred(self, everything: bool = False) -> float:

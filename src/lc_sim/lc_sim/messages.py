@@ -23,5 +23,5 @@ def odometry(hdr: Header, s) -> Odometry:
 def driver_input(stamp, d) -> Joy:
     """/driver/input (docs/interfaces.md): axes [steering wheel angle rad, set speed m/s],
     buttons [left indicator, right indicator]."""
-    return Joy(header=Header(stamp=stamp, frame_id="base_link"), axes=[float(d.steer_wheel_rad), float(d.set_speed_mps)],
-               buttons=[int(d.left), int(d.right)])
+    return Joy(header=Header(stamp=stamp, frame_id="base_link"),
+               axes=[float(d.steer_wheel_rad), float(d.set_speed_mps)], buttons=[int(d.left), int(d.right)])

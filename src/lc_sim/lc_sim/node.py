@@ -177,7 +177,8 @@ class SimNode(LcNode):
                 "real_time_factor": (w.t / wall) if wall > 0 else None,
                 "collision": None if w.collision is None else vars(w.collision),
                 "late_answers": dict(self.answers.late),
-                "steps": w.k, "tick_s": self.params.tick_s, "failure": w.failure, "recorder_waits": ls.recorder_waits if ls else 0,
+                "steps": w.k, "tick_s": self.params.tick_s, "failure": w.failure,
+                "recorder_waits": ls.recorder_waits if ls else 0,
                 "faults": dict(self.faults.counts), "latency_ms": self.answers.latency_ms()}
 
 
