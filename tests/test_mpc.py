@@ -106,12 +106,29 @@ def test_a_pace_bound_keeps_a_slow_driver_from_slowing_the_reference():
     # the reference itself: never slower than v(tau) per tick while the driver lags
     clock = PlanClock(REF, pace_min=1.0)
     xs = []
-    for t in np.arange(0.0, REQ.T_s, P.dt_s):
-        y = float(np.interp(0.8 * t, TR.t, TR.y[0]))
+    for t in np.arange(0.0, REQ.T_s / 0.8 + 1.0, P.dt_s):    # through s_hi (at 3.65 s) and the end
+        y = float(np.interp(min(0.8 * t, REQ.T_s), TR.t, TR.y[0]))
         xs.append((clock.x_ref(clock.tau(t, y)), REF.v_at(clock.tau(t, y))))
     dx = np.diff([x for x, _ in xs]) / P.dt_s
     v = np.array([v for _, v in xs])
     assert np.all(dx >= np.minimum(v[:-1], v[1:]) - 0.02)          # at least the plan's speed over the tick
+
+
+@pytest.mark.parametrize("gain", [0.8, 1.2])
+def test_the_reference_does_not_stall_where_the_look_up_hands_over_to_the_clock(gain):
+    """D29: past s_hi (95 % of the lateral distance) tau runs on with the clock.  It starts
+    from the tick's own look-up: the driver is already past s_hi then, and starting from
+    tau(s_hi) held x_ref back by up to 1 m for one tick - a step the MPC braked for.  Over
+    every tick the reference moves at least at the plan's speed for a driver at or above the
+    plan's pace (1.2 as written; 0.8 with D35's bound)."""
+    clock = PlanClock(REF, pace_min=1.0 if gain < 1.0 else 0.0)
+    xs, vs = [], []
+    for t in np.arange(0.0, REQ.T_s / gain + 1.0, P.dt_s):
+        tau = clock.tau(t, float(np.interp(min(gain * t, REQ.T_s), TR.t, TR.y[0])))
+        xs.append(clock.x_ref(tau))
+        vs.append(REF.v_at(tau))
+    dx, v = np.diff(xs) / P.dt_s, np.array(vs)
+    assert np.all(dx >= np.minimum(v[:-1], v[1:]) - 0.02)
 
 
 def test_soft_gap_to_a_lead_keeps_the_qp_feasible_and_the_ego_back():

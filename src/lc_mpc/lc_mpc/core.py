@@ -163,9 +163,15 @@ class PlanClock:
         if self._t_hi is not None:
             return self._tau_hi + (t_elapsed - self._t_hi)
         if s >= self.s_hi:
+            # from here tau runs on with the clock, starting from this tick's look-up: the
+            # driver is past s_hi already, and landing on tau(s_hi) stalled x_ref for a tick
+            # (up to 1 m); the pace bound holds for this tick too
+            tau = self.ref.tau_of_y(y) if self._started else self._tau_hi0
+            if self._started and self.pace_min > 0.0:
+                self._translate_deficit(t_elapsed, tau)
             self._started = True
-            self._t_hi, self._tau_hi = t_elapsed, self._tau_hi0
-            return self._tau_hi
+            self._t_hi, self._tau_hi = t_elapsed, tau
+            return tau
         if s < self.s_lo and not self._started:
             if t_elapsed > self._tau_lo:
                 self.shift_m = self._v_lo * (t_elapsed - self._tau_lo)
@@ -180,14 +186,17 @@ class PlanClock:
             self.shift_m += self.ref.v_at(self._tau_last) * max(0.0, t_elapsed - self._t_last)
             tau = self._tau_last
         elif self._started and self.pace_min > 0.0:
-            # a driver slower than pace_min: tau follows the look-up, but x_ref does not fall
-            # behind pace_min of the plan's speed - the deficit is translated as in D30
-            deficit = self.pace_min * (t_elapsed - self._t_last) - (tau - self._tau_last)
-            if deficit > 0.0:
-                self.shift_m += self.ref.v_at(tau) * deficit
+            self._translate_deficit(t_elapsed, tau)
         self._started = True
         self._tau_last, self._t_last = tau, t_elapsed
         return tau
+
+    def _translate_deficit(self, t_elapsed: float, tau: float) -> None:
+        """A driver slower than pace_min: tau follows the look-up, but x_ref does not fall
+        behind pace_min of the plan's speed - the deficit is translated as in D30 (D35)."""
+        deficit = self.pace_min * (t_elapsed - self._t_last) - (tau - self._tau_last)
+        if deficit > 0.0:
+            self.shift_m += self.ref.v_at(tau) * deficit
 
     def horizon(self, t_elapsed: float, y: float, n: int, dt: float) -> np.ndarray:
         """r_1 .. r_n (eq. 5.1.12's reference) for the driver at lateral position y now.
