@@ -200,11 +200,28 @@ def test_tracking_releases_when_settled_or_at_the_timeout():
     tr = Tracking(PlanClock(REF), 0.0, sp)
     _drive_as_planned(tr, t)
     why, tau, x_ref = tr.update(t, x_plan + 0.2, y_end, 28.1, lateral_end=True)
-    # tau crossed s_hi between two ticks: just short of the plan's end, so not its end state yet
-    assert why is None and t - P.dt_s < tau < t and x_ref == pytest.approx(x_plan, abs=0.05)
-    why, tau, x_ref = tr.update(t + P.dt_s, x_plan + 0.2 + 28.0 * P.dt_s, y_end, 28.1, lateral_end=False)
-    assert why == "settled" and tau >= t                 # the first tick on the end state (D35)
-    assert tr.record["final_error_m"] == pytest.approx(0.2, abs=0.05)
+    # a driver on the plan: plan time is the clock (D29), so the lateral end is the plan's end state
+    assert why == "settled" and tau == pytest.approx(t) and x_ref == pytest.approx(x_plan, abs=1e-6)
+    assert tr.record["final_error_m"] == pytest.approx(0.2, abs=1e-6)
+    # a driver 25 % faster reaches the lateral end at 0.8 T, exactly on x_ref and at v_ref (a
+    # twin clock fed the same inputs says what they are): not the plan's end state while
+    # tau < T - released on the first tick with tau >= T (D35)
+    tr, twin, whys, ended = Tracking(PlanClock(REF), 0.0, sp), PlanClock(REF), [], False
+    for k in range(int(np.ceil(t / P.dt_s)) + 5):
+        tk = k * P.dt_s
+        y = float(np.interp(min(1.25 * tk, t), TR.t, TR.y[0]))
+        tau_twin = twin.tau(tk, y)
+        v_ref = REF.vx_end if tau_twin >= t else REF.v_at(tau_twin)
+        end_now = 1.25 * tk >= t and not ended                      # the driver reaches y_end at 0.8 T
+        ended = ended or end_now
+        why, tau, _ = tr.update(tk, twin.x_ref(tau_twin), y, v_ref, lateral_end=end_now)
+        whys.append((tk, why, tau, end_now))
+        if why:
+            break
+    t_end = next(tk for tk, _, _, e in whys if e)
+    assert t_end == pytest.approx(0.8 * t, abs=P.dt_s) and whys[-1][0] > t_end + P.dt_s  # kept after the lateral end
+    assert why == "settled" and tau >= t and tau - P.dt_s < t        # the first tick with tau >= T
+    assert all(w is None for _, w, _, _ in whys[:-1])
     tr = Tracking(PlanClock(REF), 0.0, sp)                       # 3 m behind: kept until the timeout
     _drive_as_planned(tr, t)
     assert tr.update(t, x_plan - 3.0, y_end, 28.0, lateral_end=True)[0] is None
@@ -212,8 +229,7 @@ def test_tracking_releases_when_settled_or_at_the_timeout():
     assert tr.update(t + 2.0, x_plan - 3.0 + 28.0 * 2.0, y_end, 28.0, lateral_end=False)[0] == "timeout"
     tr = Tracking(PlanClock(REF), 0.0, sp)                       # 3 m behind, held by a gap constraint
     _drive_as_planned(tr, t)
-    assert tr.update(t, x_plan - 3.0, y_end, 28.0, lateral_end=True, gap_limited=True)[0] is None   # tau < T
-    assert tr.update(t + P.dt_s, x_plan - 3.0 + 28.0 * P.dt_s, y_end, 28.0, lateral_end=False,
-                     gap_limited=True)[0] == "settled"
+    # at the plan's end state (tau = T) and at its speed, but 3 m back: settled, because held
+    assert tr.update(t, x_plan - 3.0, y_end, 28.0, lateral_end=True, gap_limited=True)[0] == "settled"
     tr = Tracking(PlanClock(REF), 0.0, sp)                       # on the plan mid-change: no release
     _drive_as_planned(tr, t - 1.0)

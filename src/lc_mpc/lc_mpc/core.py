@@ -163,12 +163,12 @@ class PlanClock:
         if self._t_hi is not None:
             return self._tau_hi + (t_elapsed - self._t_hi)
         if s >= self.s_hi:
-            # from here tau runs on with the clock, starting from this tick's look-up: the
-            # driver is past s_hi already, and landing on tau(s_hi) stalled x_ref for a tick
-            # (up to 1 m); the pace bound holds for this tick too
-            tau = self.ref.tau_of_y(y) if self._started else self._tau_hi0
-            if self._started and self.pace_min > 0.0:
-                self._translate_deficit(t_elapsed, tau)
+            # from here tau runs on with the clock from where it was: at least one tick of
+            # clock past the last tau (landing on tau(s_hi) itself stalled x_ref for a tick,
+            # up to 1 m), and not before tau(s_hi) (a fast driver's last tau lags it); the
+            # look-up of this tick is not used - near the lateral end it is ill-conditioned
+            tau = max(self._tau_hi0, self._tau_last + (t_elapsed - self._t_last)) if self._started \
+                else self._tau_hi0
             self._started = True
             self._t_hi, self._tau_hi = t_elapsed, tau
             return tau
