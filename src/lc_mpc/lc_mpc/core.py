@@ -186,17 +186,14 @@ class PlanClock:
             self.shift_m += self.ref.v_at(self._tau_last) * max(0.0, t_elapsed - self._t_last)
             tau = self._tau_last
         elif self._started and self.pace_min > 0.0:
-            self._translate_deficit(t_elapsed, tau)
+            # a driver slower than pace_min: tau follows the look-up, but x_ref does not fall
+            # behind pace_min of the plan's speed - the deficit is translated as in D30 (D35)
+            deficit = self.pace_min * (t_elapsed - self._t_last) - (tau - self._tau_last)
+            if deficit > 0.0:
+                self.shift_m += self.ref.v_at(tau) * deficit
         self._started = True
         self._tau_last, self._t_last = tau, t_elapsed
         return tau
-
-    def _translate_deficit(self, t_elapsed: float, tau: float) -> None:
-        """A driver slower than pace_min: tau follows the look-up, but x_ref does not fall
-        behind pace_min of the plan's speed - the deficit is translated as in D30 (D35)."""
-        deficit = self.pace_min * (t_elapsed - self._t_last) - (tau - self._tau_last)
-        if deficit > 0.0:
-            self.shift_m += self.ref.v_at(tau) * deficit
 
     def horizon(self, t_elapsed: float, y: float, n: int, dt: float) -> np.ndarray:
         """r_1 .. r_n (eq. 5.1.12's reference) for the driver at lateral position y now.

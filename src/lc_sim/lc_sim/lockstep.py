@@ -124,13 +124,8 @@ class LockStep:
         if self.node.skip_answers:      # a dropped frame: nobody answers this tick; hold the last force
             return
         book = self.node.answers
-        pending = book.pending(t_ns)
-
-        def answered() -> bool:
-            pending[:] = [t for t in pending if book.stamp[t] != t_ns]
-            return not pending
-        self.spin_until(deadline, answered)
-        self.force_n = book.close(pending)
+        self.spin_until(deadline, lambda: not book.pending(t_ns))
+        self.force_n = book.close(book.pending(t_ns))
 
     def run(self) -> None:
         """From t = 0 to the scenario's end (or a stop request), then the final state once more."""
