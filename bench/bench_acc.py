@@ -9,7 +9,8 @@ import time
 import numpy as np
 
 from lc_acc.core import AccCore, AccInput, AccParams
-from lc_common.cloud import SENSING_FIELDS, dtype_of
+from lc_common.cloud import dtype_of
+from lc_common.contract import SENSING_FIELDS
 from lc_common.params import build
 from lc_common.vehicle import VehicleParams
 

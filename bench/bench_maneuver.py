@@ -9,11 +9,12 @@ import time
 import numpy as np
 
 from lc_common.params import build
+from lc_common.road import RoadParams
 from lc_maneuver.fsm import Car, ManeuverCore, ManeuverParams, Situation
 
 if __name__ == "__main__":
     rng = np.random.default_rng(0)
-    core = ManeuverCore(build(ManeuverParams, {"lanes": 3}))
+    core = ManeuverCore(build(ManeuverParams, {}), RoadParams(lanes=3))
     n = 3000
     times, advised = np.empty(n), 0
     for k in range(n):

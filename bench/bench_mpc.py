@@ -42,9 +42,9 @@ def run(np_steps: int, repeats: int = 5, steps: int = 200) -> dict:
         mpc.reset(25.0 * VEH.damping_n_s_per_m)
         clock, s = PlanClock(REF), np.array([0.0, 1.85, 0, 25.0, 0, 0])
         for k in range(steps):
-            tk = k * p.dt_s
+            tk = k * p.tick_s
             y = np.interp(min(1.2 * tk, REQ.T_s), TR.t, TR.y[0])
-            r = REF.horizon(clock.tau(tk, y), p.np_steps, p.dt_s)
+            r = REF.horizon(clock.tau(tk, y), p.np_steps, p.tick_s)
             x0, leads = np.array([s[X], s[V]]), [(40.0 + 27.0 * tk, 27.0, 4.8)]
             q, lo, hi = mpc.vectors(x0, mpc.u_prev, r, leads)
             for name, backend in (("daqp_naive", make_backend("daqp", mpc.P, mpc.A, p.eps, 0.0)), ("osqp", osqp_warm),
@@ -81,7 +81,7 @@ def cvxpy_p99(np_steps: int):
     import cvxpy as cp
     p = build(MpcParams, {"np_steps": np_steps, "nc_steps": min(10, np_steps)})
     mpc = LongitudinalMpc(p, VEH.mass_kg, VEH.damping_n_s_per_m)
-    q, lo, hi = mpc.vectors(np.array([0.0, 25.0]), 625.0, REF.horizon(0.0, np_steps, p.dt_s), [])
+    q, lo, hi = mpc.vectors(np.array([0.0, 25.0]), 625.0, REF.horizon(0.0, np_steps, p.tick_s), [])
     z = cp.Variable(len(q))
     keep = np.isfinite(hi)
     prob = cp.Problem(cp.Minimize(0.5 * cp.quad_form(z, cp.psd_wrap(mpc.P.toarray() + np.triu(mpc.P.toarray(), 1).T))

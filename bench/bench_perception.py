@@ -8,8 +8,10 @@ import time
 
 import numpy as np
 
-from lc_common.cloud import SENSING_FIELDS, dtype_of
+from lc_common.cloud import dtype_of
+from lc_common.contract import SENSING_FIELDS
 from lc_common.params import build
+from lc_common.road import RoadParams
 from lc_perception.tracker import Tracker, TrackerParams
 
 
@@ -18,7 +20,7 @@ def bench(n: int, frames: int = 2000) -> dict:
     x0 = rng.uniform(-100, 200, n)
     lane = rng.integers(0, 3, n)
     v = rng.uniform(18, 32, n)
-    tr = Tracker(build(TrackerParams, {"lanes": 3}))
+    tr = Tracker(build(TrackerParams, {}), RoadParams(lanes=3))
     det = np.zeros(n, dtype=dtype_of(SENSING_FIELDS))
     det["length"], det["width"] = 4.8, 1.8
     times = np.empty(frames)

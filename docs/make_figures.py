@@ -9,7 +9,7 @@ import numpy as np  # noqa: E402
 
 from lc_acc.controllers import string_gain  # noqa: E402
 from lc_acc.core import AccParams  # noqa: E402
-from lc_acc.platoon import simulate_platoon  # noqa: E402
+from lc_sim.platoon import simulate_platoon  # noqa: E402
 
 IMG = Path(__file__).resolve().parent / "img"
 
@@ -58,13 +58,13 @@ def mpc_driver_pace() -> None:
         mpc, clock = LongitudinalMpc(p, veh.mass_kg, veh.damping_n_s_per_m), PlanClock(ref, pace_min=shipped["lookup"]["pace_min"])
         mpc.reset(veh.damping_n_s_per_m * 25.0)
         s, rows = np.array([0.0, 1.85, 0.0, 25.0, 0.0, 0.0]), []
-        for t in np.arange(0.0, req.T_s / 0.8 + 3.0, p.dt_s):
+        for t in np.arange(0.0, req.T_s / 0.8 + 3.0, p.tick_s):
             y = float(np.interp(min(t * gain, req.T_s), tr.t, tr.y[0]))
             tau = clock.tau(t, y)
-            res = mpc.step(np.array([s[X], s[V]]), clock.horizon_at(tau, t, p.np_steps, p.dt_s), [])
+            res = mpc.step(np.array([s[X], s[V]]), clock.horizon_at(tau, t, p.np_steps, p.tick_s), [])
             rows.append((t, y, s[X] - clock.x_ref(tau), s[V], res.force_n))
             for _ in range(5):
-                s = rk4_step(veh, "point_mass", s, res.force_n, 0.0, p.dt_s / 5)
+                s = rk4_step(veh, "point_mass", s, res.force_n, 0.0, p.tick_s / 5)
         t, y, err, v, f = np.array(rows).T
         label = f"driver at {gain:g} x the plan's pace"
         for a, val in zip(axes.flat, (y, err, v, f / 1000.0)):

@@ -28,16 +28,16 @@ class NodeUnderTest:
         self.node = rclpy.create_node("fake_vehicle_stack")
         self.pubs, self.got, self.diags = {}, {}, []
         from diagnostic_msgs.msg import DiagnosticArray
-        from lc_common.rosnode import QOS_SUB
+        from lc_common.contract import QOS_SUB
         self.node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: self.diags.extend(m.status), QOS_SUB)
 
     def publisher(self, msg_type, topic):
-        from lc_common.rosnode import QOS_PUB
+        from lc_common.contract import QOS_PUB
         self.pubs[topic] = self.node.create_publisher(msg_type, topic, QOS_PUB)
         return self.pubs[topic]
 
     def collect(self, msg_type, topic):
-        from lc_common.rosnode import QOS_SUB
+        from lc_common.contract import QOS_SUB
         self.got[topic] = []
         self.node.create_subscription(msg_type, topic, self.got[topic].append, QOS_SUB)
         return self.got[topic]
@@ -77,7 +77,8 @@ class NodeUnderTest:
 def sensing_cloud(header, rows, nan=False, drop_fields=0):
     """A /sensing/objects cloud from (x, y, vx) rows."""
     from sensor_msgs.msg import PointCloud2, PointField
-    from lc_common.cloud import SENSING_FIELDS, dtype_of, encode
+    from lc_common.cloud import dtype_of, encode
+    from lc_common.contract import SENSING_FIELDS
     a = np.zeros(len(rows), dtype=dtype_of(SENSING_FIELDS))
     for i, (x, y, vx) in enumerate(rows):
         a[i] = (i + 1, x, y, vx, 0.0, 4.8, 1.8)

@@ -7,8 +7,10 @@ import pytest
 from lc_acc.controllers import accel_to_force, ctg_accel, jerk_limit_mps3, string_gain
 from lc_acc.core import AccCore, AccInput, AccParams, select_lead
 from lc_acc.fsm import AccState
-from lc_common.cloud import SENSING_FIELDS, dtype_of
+from lc_common.cloud import dtype_of
+from lc_common.contract import SENSING_FIELDS
 from lc_common.params import build
+from lc_common.road import RoadParams
 from lc_common.vehicle import VehicleParams
 from lc_sim.models import V, X, rk4_step
 
@@ -99,7 +101,7 @@ def test_string_stability_hinf_norm():
 
 def test_platoon_of_eight_does_not_amplify_spacing_errors():
     """A lead brakes 25 -> 15 m/s and recovers; the spacing-error peak shrinks down the string."""
-    from lc_acc.platoon import simulate_platoon
+    from lc_sim.platoon import simulate_platoon
     r = simulate_platoon(n=8, h_s=1.5)
     peaks = np.abs(r["delta"]).max(axis=0)
     assert peaks[0] > 0.01                                 # the disturbance is measurable (ZOH, jerk limit)
@@ -130,7 +132,7 @@ def test_lane_change_forwards_fresh_mpc_and_falls_back_when_stale():
 
 
 def test_indicator_towards_a_missing_lane_is_ignored():
-    core = AccCore(build(AccParams, {"lanes": 2}), VEH, DT)
+    core = AccCore(build(AccParams, {}), VEH, DT, RoadParams(lanes=2))
     out = core.update(AccInput(0.0, 0.0, 1.85, 20.0, 25.0, objects(), right=True))
     assert out.state is AccState.CRUISE and "does not exist" in out.warnings[0]
 

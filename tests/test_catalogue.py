@@ -22,7 +22,8 @@ def test_cut_in_is_followed_within_the_comfort_bounds(tmp_path):
     20 m spacing error, took the ego 4.3 m/s below it at the comfort bound."""
     import numpy as np
     from lc_bringup.bag import read_bag
-    from lc_common.cloud import TRUTH_FIELDS, decode
+    from lc_common.cloud import decode
+    from lc_common.contract import TRUTH_FIELDS
     m = run(tmp_path, "cut_in")["metrics"]
     assert m["acc_states"] == ["CRUISE", "APPROACH", "FOLLOW"]
     assert m["min_accel_mps2"] >= -3.5 - 1e-6 and m["min_gap_m"] > 8.0

@@ -4,7 +4,8 @@ import pytest
 from sensor_msgs.msg import PointCloud2, PointField
 from std_msgs.msg import Header
 
-from lc_common.cloud import FLOAT32, SENSING_FIELDS, TRUTH_FIELDS, CloudError, decode, dtype_of, encode
+from lc_common.cloud import FLOAT32, CloudError, decode, dtype_of, encode
+from lc_common.contract import SENSING_FIELDS, TRUTH_FIELDS
 
 
 def _objects(n=3):

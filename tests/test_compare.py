@@ -9,7 +9,8 @@ from sensor_msgs.msg import PointCloud2, PointField
 from std_msgs.msg import Header, String
 
 from lc_bringup.compare import compare_stream, flatten, format_table
-from lc_common.cloud import SENSING_FIELDS, dtype_of, encode
+from lc_common.cloud import dtype_of, encode
+from lc_common.contract import SENSING_FIELDS
 
 
 def _cloud(xs):

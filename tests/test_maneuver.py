@@ -7,6 +7,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from lc_common.params import build
 from lc_maneuver.advice import ERROR, OK, WARN, AdviceFilter
+from lc_common.road import RoadParams
 from lc_maneuver.fsm import Car, Decision, ManeuverCore, ManeuverParams, Situation, State
 from lc_maneuver.indicators import tiv_s, ttc_possibility, tiv_possibility, ttc_s
 
@@ -104,7 +105,7 @@ def test_right_change_mirrors_the_left():
 
 
 def test_left_is_preferred_when_both_are_open():
-    three = ManeuverCore(build(ManeuverParams, {"lanes": 3}))
+    three = ManeuverCore(build(ManeuverParams, {}), RoadParams(lanes=3))
     s = Situation(0.0, 5.55, 20.0, 25.0, Car(40.0, 18.0, y_m=5.55))
     assert three.decide(s).side == 1
     blocked_left = Situation(0.0, 5.55, 20.0, 25.0, Car(40.0, 18.0, y_m=5.55),

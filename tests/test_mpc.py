@@ -30,18 +30,18 @@ def closed_loop(gain, seconds=None, leads=(), delay_s=0.0, params=P, follower=No
     end = seconds if seconds is not None else REQ.T_s / gain + 1.0 + delay_s
     while t < end - 1e-9:
         y = np.interp(min(max(t - delay_s, 0.0) * gain, REQ.T_s), TR.t, TR.y[0])   # the driver's lateral position
-        r = clock.horizon(t, y, params.np_steps, params.dt_s)
+        r = clock.horizon(t, y, params.np_steps, params.tick_s)
         out["err"].append(s[X] - clock.x_ref(clock.tau(t, y)))
         fol = None if follower is None else (follower[0] + follower[1] * t, follower[1], 4.8)
         res = mpc.step(np.array([s[X], s[V]]), r, [(x0 + v * t, v, 4.8) for x0, v in leads], fol)
         out["a"].append((res.force_n - VEH.damping_n_s_per_m * s[V]) / VEH.mass_kg)
         for _ in range(5):
-            s = rk4_step(VEH, "point_mass", s, res.force_n, 0.0, P.dt_s / 5)
+            s = rk4_step(VEH, "point_mass", s, res.force_n, 0.0, P.tick_s / 5)
         out["t"].append(t)
         out["F"].append(res.force_n)
         out["v"].append(s[V])
         out["ok"].append(res.ok)
-        t += P.dt_s
+        t += P.tick_s
     return {k: np.array(v) for k, v in out.items()}
 
 
@@ -69,7 +69,7 @@ def test_a_late_driver_translates_the_plan_instead_of_braking():
     """D30: the driver signals but steers 1.5 s later; read literally the look-up would hold x at
     x(tau_lo) and brake to a stop.  The translated plan keeps the speed and tracks once they steer."""
     r = closed_loop(1.0, delay_s=1.5, seconds=REQ.T_s + 3.5)
-    k = int(1.5 / P.dt_s)
+    k = int(1.5 / P.tick_s)
     assert r["v"][:k].min() > 25.0 - 0.3            # no braking while waiting for the driver
     assert r["v"].min() > 25.0                       # (literally read: v -> 0 while y stays put)
     assert np.abs(r["err"]).max() < 1.0              # catching up at the 0.3 g bound after the wait
@@ -85,7 +85,7 @@ def test_tracking_error_converges_when_the_driver_steers_as_planned():
 def test_faster_steering_accelerates_slower_steering_decelerates():
     """Section 1.2: the driver ahead of the plan laterally -> speed up, behind -> slow down."""
     nominal, fast, slow = (closed_loop(g, params=THESIS) for g in (1.0, 1.2, 0.8))
-    k = int(1.5 / P.dt_s)                                   # mid-change, same time
+    k = int(1.5 / P.tick_s)                                   # mid-change, same time
     assert fast["v"][k] > nominal["v"][k] + 0.3
     assert slow["v"][k] < nominal["v"][k] - 0.3
     assert fast["F"][:k].mean() > nominal["F"][:k].mean() > slow["F"][:k].mean()
@@ -97,7 +97,7 @@ def test_a_pace_bound_keeps_a_slow_driver_from_slowing_the_reference():
     translated), so the ego is not slowed; a faster driver is not affected."""
     slow0, slow1 = closed_loop(0.8, params=THESIS), closed_loop(0.8, params=THESIS, pace_min=1.0)
     nominal = closed_loop(1.0, params=THESIS)
-    k = int(1.5 / P.dt_s)
+    k = int(1.5 / P.tick_s)
     assert slow0["v"][k] < nominal["v"][k] - 0.3                  # as written: slowed
     assert slow1["v"][k] > slow0["v"][k] + 0.3                      # bounded: not slowed that much
     assert np.abs(slow1["err"]).max() < 1.0                         # and it tracks that reference
@@ -106,10 +106,10 @@ def test_a_pace_bound_keeps_a_slow_driver_from_slowing_the_reference():
     # the reference itself: never slower than v(tau) per tick while the driver lags
     clock = PlanClock(REF, pace_min=1.0)
     xs = []
-    for t in np.arange(0.0, REQ.T_s / 0.8 + 1.0, P.dt_s):    # through s_hi (at 3.65 s) and the end
+    for t in np.arange(0.0, REQ.T_s / 0.8 + 1.0, P.tick_s):    # through s_hi (at 3.65 s) and the end
         y = float(np.interp(min(0.8 * t, REQ.T_s), TR.t, TR.y[0]))
         xs.append((clock.x_ref(clock.tau(t, y)), REF.v_at(clock.tau(t, y))))
-    dx = np.diff([x for x, _ in xs]) / P.dt_s
+    dx = np.diff([x for x, _ in xs]) / P.tick_s
     v = np.array([v for _, v in xs])
     assert np.all(dx >= np.minimum(v[:-1], v[1:]) - 0.02)          # at least the plan's speed over the tick
 
@@ -123,11 +123,11 @@ def test_the_reference_does_not_stall_where_the_look_up_hands_over_to_the_clock(
     plan's pace (1.2 as written; 0.8 with D35's bound)."""
     clock = PlanClock(REF, pace_min=1.0 if gain < 1.0 else 0.0)
     xs, vs = [], []
-    for t in np.arange(0.0, REQ.T_s / gain + 1.0, P.dt_s):
+    for t in np.arange(0.0, REQ.T_s / gain + 1.0, P.tick_s):
         tau = clock.tau(t, float(np.interp(min(gain * t, REQ.T_s), TR.t, TR.y[0])))
         xs.append(clock.x_ref(tau))
         vs.append(REF.v_at(tau))
-    dx, v = np.diff(xs) / P.dt_s, np.array(vs)
+    dx, v = np.diff(xs) / P.tick_s, np.array(vs)
     assert np.all(dx >= np.minimum(v[:-1], v[1:]) - 0.02)
 
 
@@ -135,7 +135,7 @@ def test_soft_gap_to_a_lead_keeps_the_qp_feasible_and_the_ego_back():
     """A lead 30 m ahead at 24 m/s: the reference would run into it; the slack keeps it solvable."""
     r = closed_loop(1.0, seconds=4.0, leads=[(30.0, 24.0)])
     assert r["ok"].all()
-    x = np.cumsum(np.concatenate([[0.0], r["v"][:-1]])) * P.dt_s
+    x = np.cumsum(np.concatenate([[0.0], r["v"][:-1]])) * P.tick_s
     gap = 30.0 + 24.0 * r["t"] - x - 4.8
     assert gap.min() > 0.8 * P.h_min_s * 24.0     # roughly the h_min time gap, softened
 
@@ -156,7 +156,7 @@ def test_failed_solve_falls_back_to_a_bounded_move():
     mpc = LongitudinalMpc(build(MpcParams, {"solver": "osqp", "time_limit_s": 1e-5, "eps": 1e-8}), VEH.mass_kg,
                           VEH.damping_n_s_per_m)
     mpc.reset(500.0)
-    res = mpc.step(np.array([0.0, 25.0]), REF.horizon(0.0, P.np_steps, P.dt_s), [])
+    res = mpc.step(np.array([0.0, 25.0]), REF.horizon(0.0, P.np_steps, P.tick_s), [])
     assert not res.ok and "time limit" in res.status
     assert res.force_n == 500.0
     # a NaN reference cannot be solved: the fallback holds within dF and says so
@@ -173,8 +173,8 @@ def test_a_slow_driver_does_not_slow_the_ego_into_the_follower():
     x_b0, v_b = -25.0, 30.0
     free = closed_loop(0.8, seconds=REQ.T_s / 0.8)
     kept = closed_loop(0.8, seconds=REQ.T_s / 0.8, follower=(x_b0, v_b))
-    x_free = np.cumsum(np.concatenate([[0.0], free["v"][:-1]])) * P.dt_s
-    x_kept = np.cumsum(np.concatenate([[0.0], kept["v"][:-1]])) * P.dt_s
+    x_free = np.cumsum(np.concatenate([[0.0], free["v"][:-1]])) * P.tick_s
+    x_kept = np.cumsum(np.concatenate([[0.0], kept["v"][:-1]])) * P.tick_s
     gap_free = x_free - (x_b0 + v_b * free["t"]) - 4.8
     gap_kept = x_kept - (x_b0 + v_b * kept["t"]) - 4.8
     assert gap_free.min() < P.h_min_s * v_b                  # unconstrained: inside b's time gap
@@ -184,7 +184,7 @@ def test_a_slow_driver_does_not_slow_the_ego_into_the_follower():
 
 def _drive_as_planned(tr, until_s):
     """Feed Tracking a driver on the plan's lateral profile, the ego on its x, up to until_s."""
-    for t in np.arange(0.0, until_s - 1e-9, P.dt_s):
+    for t in np.arange(0.0, until_s - 1e-9, P.tick_s):
         y = float(np.interp(t, TR.t, TR.y[0]))
         assert tr.update(t, float(REF.x_at(np.array([t]))[0]), y, 25.0, lateral_end=False)[0] is None
 
@@ -207,8 +207,8 @@ def test_tracking_releases_when_settled_or_at_the_timeout():
     # twin clock fed the same inputs says what they are): not the plan's end state while
     # tau < T - released on the first tick with tau >= T (D35)
     tr, twin, whys, ended = Tracking(PlanClock(REF), 0.0, sp), PlanClock(REF), [], False
-    for k in range(int(np.ceil(t / P.dt_s)) + 5):
-        tk = k * P.dt_s
+    for k in range(int(np.ceil(t / P.tick_s)) + 5):
+        tk = k * P.tick_s
         y = float(np.interp(min(1.25 * tk, t), TR.t, TR.y[0]))
         tau_twin = twin.tau(tk, y)
         v_ref = REF.vx_end if tau_twin >= t else REF.v_at(tau_twin)
@@ -219,8 +219,8 @@ def test_tracking_releases_when_settled_or_at_the_timeout():
         if why:
             break
     t_end = next(tk for tk, _, _, e in whys if e)
-    assert t_end == pytest.approx(0.8 * t, abs=P.dt_s) and whys[-1][0] > t_end + P.dt_s  # kept after the lateral end
-    assert why == "settled" and tau >= t and tau - P.dt_s < t        # the first tick with tau >= T
+    assert t_end == pytest.approx(0.8 * t, abs=P.tick_s) and whys[-1][0] > t_end + P.tick_s  # kept after the lateral end
+    assert why == "settled" and tau >= t and tau - P.tick_s < t        # the first tick with tau >= T
     assert all(w is None for _, w, _, _ in whys[:-1])
     tr = Tracking(PlanClock(REF), 0.0, sp)                       # 3 m behind: kept until the timeout
     _drive_as_planned(tr, t)

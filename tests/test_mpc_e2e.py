@@ -10,8 +10,9 @@ import pytest
 import yaml
 
 from lc_bringup.bag import read_bag
-from lc_common.cloud import TRUTH_FIELDS, decode
-from lc_common.rosnode import stamp_ns
+from lc_common.cloud import decode
+from lc_common.contract import TRUTH_FIELDS
+from lc_common.contract import stamp_ns
 
 from conftest import REPO, run_highway, summary_of
 

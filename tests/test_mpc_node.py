@@ -13,7 +13,7 @@ from std_msgs.msg import Header
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from lc_common.cloud import encode
-from lc_perception.tracker import PERCEPTION_DTYPE
+from lc_common.contract import PERCEPTION_DTYPE
 from lc_planner.obstacle import Request, trajectory
 
 from rosharness import NodeUnderTest
@@ -43,7 +43,7 @@ def traj_msg(hdr, x0: float, bad: bool = False, dy: float = 0.0) -> MultiDOFJoin
 
 
 def test_mpc_node_answers_every_tick_and_refuses_bad_input():
-    h = NodeUnderTest("lc_mpc.node", "-p", "mpc.dt_s:=0.05", "-p", "lanes:=3")
+    h = NodeUnderTest("lc_mpc.node", "-p", "mpc.tick_s:=0.05", "-p", "road.lanes:=3")
     try:
         pubs = {"odom": h.publisher(Odometry, "/vehicle/odom"), "obj": h.publisher(PointCloud2, "/perception/objects"),
                 "drv": h.publisher(Joy, "/driver/input"), "traj": h.publisher(MultiDOFJointTrajectory, "/planner/trajectory")}

@@ -26,14 +26,14 @@ def qp_sequence(np_steps=50, steps=200):
     mpc.reset(25.0 * VEH.damping_n_s_per_m)
     clock, s, seq = PlanClock(REF), np.array([0.0, 1.85, 0, 25.0, 0, 0]), []
     for k in range(steps):
-        t = k * p.dt_s
+        t = k * p.tick_s
         y = np.interp(min(1.2 * t, REQ.T_s), TR.t, TR.y[0])
-        r = clock.horizon(t, y, p.np_steps, p.dt_s)
+        r = clock.horizon(t, y, p.np_steps, p.tick_s)
         x0, leads = np.array([s[X], s[V]]), [(40.0 + 27.0 * t, 27.0, 4.8)]
         seq.append(mpc.vectors(x0, mpc.u_prev, r, leads))
         res = mpc.step(x0, r, leads)
         for _ in range(5):
-            s = rk4_step(VEH, "point_mass", s, res.force_n, 0.0, p.dt_s / 5)
+            s = rk4_step(VEH, "point_mass", s, res.force_n, 0.0, p.tick_s / 5)
     return mpc, seq
 
 
@@ -123,7 +123,7 @@ def test_an_infeasible_qp_falls_back_within_the_force_bounds():
     p = build(MpcParams, {})
     mpc = LongitudinalMpc(p, VEH.mass_kg, VEH.damping_n_s_per_m)
     mpc.reset(20000.0)
-    res = mpc.step(np.array([0.0, 25.0]), REF.horizon(0.0, p.np_steps, p.dt_s), [])
+    res = mpc.step(np.array([0.0, 25.0]), REF.horizon(0.0, p.np_steps, p.tick_s), [])
     assert not res.ok and res.status == "infeasible"
     assert p.f_min_n <= res.force_n <= p.f_max_n
 

@@ -7,6 +7,7 @@ import pytest
 
 from lc_acc.core import AccParams
 from lc_common.params import ParamError, build, load_yaml
+from lc_common.road import RoadParams
 from lc_common.vehicle import VehicleParams
 from lc_common.rosnode import ros_environment
 
@@ -22,7 +23,7 @@ def test_defaults_are_valid():
     ("time_gap_s", 0.5, "[0.8, 2.2]"),        # never below 0.8 s
     ("ctg_lambda", -1.0, "ctg_lambda"),
     ("a_max_mps2", "fast", "must be a number"),
-    ("lanes", 2.5, "whole number"),
+    ("mpc_timeout_periods", 2.5, "whole number"),
     ("a_min_mps2", 1.0, "[-10.0, -0.1]"),     # a deceleration bound of the wrong sign
     ("time_gapp_s", 1.5, "unknown parameter"),
 ])
@@ -44,6 +45,8 @@ def test_shipped_params_files_validate():
     build(AccParams, acc["acc"])
     veh = load_yaml(str(REPO / "bringup/params/vehicle.yaml"), "any_node")
     build(VehicleParams, veh["vehicle"])
+    road = load_yaml(str(REPO / "bringup/params/road.yaml"), "any_node")
+    assert build(RoadParams, road["road"]) == RoadParams()     # the shipped file holds the defaults
 
 
 @pytest.mark.graph

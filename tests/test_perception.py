@@ -3,11 +3,12 @@ lanes and roles, prediction with covariance."""
 import numpy as np
 import pytest
 
-from lc_common.cloud import SENSING_FIELDS, dtype_of
+from lc_common.cloud import dtype_of
+from lc_common.contract import SENSING_FIELDS
 from lc_common.params import build
 from lc_perception import kalman as kf
-from lc_perception.tracker import (ROLE_A, ROLE_LEFT_AHEAD, ROLE_LEFT_BEHIND, ROLE_NONE, ROLE_RIGHT_AHEAD,
-                                   Tracker, TrackerParams, assign_roles)
+from lc_common.contract import Role
+from lc_perception.tracker import Tracker, TrackerParams, assign_roles
 
 DT = 0.05
 SENS = dtype_of(SENSING_FIELDS)
@@ -120,8 +121,8 @@ def test_roles_on_a_hand_built_scene():
     x = np.array([40.0, 10.0, -15.0, 60.0, 90.0, -30.0, 25.0])
     lane = np.array([1, 2, 2, 0, 1, 1, 2])
     roles = assign_roles(x, lane, ego_x=0.0, ego_lane=1)
-    assert roles.tolist() == [ROLE_A, ROLE_LEFT_AHEAD, ROLE_LEFT_BEHIND, ROLE_RIGHT_AHEAD, ROLE_NONE,
-                              ROLE_NONE, ROLE_NONE]
+    assert roles.tolist() == [Role.A, Role.LEFT_AHEAD, Role.LEFT_BEHIND, Role.RIGHT_AHEAD, Role.NONE,
+                              Role.NONE, Role.NONE]
 
 
 def test_prediction_with_covariance_over_the_lane_change_horizon():
@@ -145,7 +146,7 @@ def test_perception_node_refuses_bad_clouds_and_tracks_survive():
     from sensor_msgs.msg import PointCloud2
 
     from lc_common.cloud import decode
-    from lc_perception.tracker import PERCEPTION_FIELDS
+    from lc_common.contract import PERCEPTION_FIELDS
     from rosharness import NodeUnderTest, sensing_cloud
 
     h = NodeUnderTest("lc_perception.node", "-p", "input_sync:=latest")

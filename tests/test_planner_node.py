@@ -8,7 +8,7 @@ from sensor_msgs.msg import PointCloud2, PointField
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from lc_common.cloud import encode
-from lc_perception.tracker import PERCEPTION_DTYPE
+from lc_common.contract import PERCEPTION_DTYPE
 
 from rosharness import NodeUnderTest
 

@@ -16,7 +16,8 @@ def test_replay_republishes_every_recorded_message(tmp_path):
     assert run_highway("--scenario", "follow_short", "--out", str(out)).returncode == 0
     recorded = summary_of(out)["message_counts"]
     from lc_bringup.launch import claim_domain
-    from lc_common.rosnode import QOS_SUB, ros_environment
+    from lc_common.contract import QOS_SUB
+    from lc_common.rosnode import ros_environment
     domain, lock = claim_domain()
     env = ros_environment() | {"ROS_DOMAIN_ID": str(domain)}
     saved = dict(os.environ)

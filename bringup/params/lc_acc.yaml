@@ -1,6 +1,6 @@
 # lc_acc: ACC following state machine and longitudinal arbiter.
-# Units and ranges: src/lc_acc/lc_acc/core.py (AccParams). Bringup sets period_s,
-# acc.lane_width_m, acc.lanes and acc.ego_length_m from the scenario.
+# Units and ranges: src/lc_acc/lc_acc/core.py (AccParams) and node.py. Also reads road.yaml and
+# vehicle.yaml. Bringup sets tick_s (lc_sim's) and acc.time_gap_s (the scenario's ego.time_gap_s).
 lc_acc:
   ros__parameters:
     objects_topic: /perception/objects  # tracked objects from lc_perception (vehicle a from its roles)
@@ -21,6 +21,5 @@ lc_acc:
       jerk_low_speed_mps3: 5.0     # ISO 15622, below 5 m/s
       emergency_ttc_s: 1.5
       emergency_a_min_mps2: -8.0
-      lc_lateral_tol_m: 0.3        # E14 tolerance [m]
       mpc_timeout_periods: 2
       lc_time_gap_s: 0.8           # time gap of the fallback during a lane change [s]

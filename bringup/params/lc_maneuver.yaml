@@ -1,6 +1,6 @@
 # lc_maneuver: lane-change decision (thesis ch. 3). Units and ranges:
-# src/lc_maneuver/lc_maneuver/fsm.py (ManeuverParams) and node.py. Bringup sets
-# maneuver.lane_width_m, lanes, ego_length_m and ego_width_m from the scenario.
+# src/lc_maneuver/lc_maneuver/fsm.py (ManeuverParams) and node.py. Also reads road.yaml and
+# vehicle.yaml (the road and the ego's size).
 lc_maneuver:
   ros__parameters:
     input_sync: exact

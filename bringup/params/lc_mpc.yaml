@@ -1,5 +1,6 @@
 # lc_mpc: MPC longitudinal control during the lane change (thesis ch. 5). Units and
-# ranges: src/lc_mpc/lc_mpc/core.py (MpcParams). Bringup sets mpc.dt_s to lc_sim's tick_s.
+# ranges: src/lc_mpc/lc_mpc/core.py (MpcParams). Also reads road.yaml and vehicle.yaml.
+# Bringup sets mpc.tick_s to lc_sim's tick_s.
 lc_mpc:
   ros__parameters:
     mpc:

@@ -1,5 +1,5 @@
 # lc_perception: tracking. Units and ranges: src/lc_perception/lc_perception/tracker.py
-# (TrackerParams). Bringup sets tracker.lane_width_m and tracker.lanes from the scenario.
+# (TrackerParams). Also reads road.yaml (lanes, lane width).
 lc_perception:
   ros__parameters:
     input_sync: exact

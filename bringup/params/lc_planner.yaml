@@ -1,6 +1,6 @@
 # lc_planner: trajectories (thesis ch. 4). Units and ranges:
-# src/lc_planner/lc_planner/node.py (PlannerParams). Bringup sets lane_width_m and
-# the ego size from the scenario.
+# src/lc_planner/lc_planner/session.py (PlannerParams). Also reads road.yaml and
+# vehicle.yaml (the ego's size).
 lc_planner:
   ros__parameters:
     input_sync: exact

@@ -13,3 +13,5 @@
       damping_n_s_per_m: 25.0    # b of eq. 2.1.1 [N s/m]
       transmission_c: 1.0        # c of eq. 2.1.1 [-]
       steering_ratio: 16.0       # steering wheel / front wheel angle [-]
+      length_m: 4.8              # body length [m] (run_highway: the scenario's ego.length_m)
+      width_m: 1.8               # body width [m] (run_highway: the scenario's ego.width_m)

@@ -14,8 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lc_common.lanechange import LaneChangeWatch, lateral_tol_param
-from lc_common.road import lane_index
+from lc_common.contract import Role
+from lc_common.lanechange import LaneChangeWatch
+from lc_common.road import RoadParams, lane_index
 from lc_common.indicators import ttc_s
 from lc_common.params import param
 from lc_common.vehicle import VehicleParams
@@ -41,15 +42,9 @@ class AccParams:
     jerk_low_speed_mps3: float = param(5.0, "m/s^3", 0.1, 50.0, "jerk bound below 5 m/s (ISO 15622)")
     emergency_ttc_s: float = param(1.5, "s", 0.1, 10.0, "TTC to the lead below which emergency braking is allowed")
     emergency_a_min_mps2: float = param(-8.0, "m/s^2", -12.0, -0.1, "deceleration bound in emergency mode")
-    lc_lateral_tol_m: float = lateral_tol_param()
     mpc_timeout_periods: int = param(2, "", 1, 100, "MPC command older than this many periods is stale")
     lc_time_gap_s: float = param(0.8, "s", 0.5, 2.2,
                                  "time gap the fallback keeps to the leads during a lane change (ISO 15622 minimum)")
-    lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane width: lane k centred at (k + 0.5) w")
-    lanes: int = param(2, "", 1, 6, "number of lanes (0 = rightmost)")
-    ego_length_m: float = param(4.8, "m", 2.0, 25.0, "ego length, for bumper gaps")
-    ego_width_m: float = param(1.8, "m", 1.0, 3.5, "ego width: a vehicle ahead in any lane the ego's body covers "
-                                                 "is in its path (D34)")
 
     def check(self) -> None:
         if self.a_min_mps2 < self.emergency_a_min_mps2:
@@ -92,12 +87,9 @@ def nearest(*leads: Lead | None) -> Lead | None:
     return min(have, key=lambda ld: ld.gap_m) if have else None
 
 
-ROLE_A = 1  # lc_perception's role code of vehicle a (nearest ahead in the ego lane)
-
-
 def lead_from_roles(objects: np.ndarray, x_ego: float, ego_length_m: float) -> Lead | None:
     """Vehicle a as lc_perception marked it (so the ACC does not redo the selection)."""
-    a = objects[objects["role"] == ROLE_A]
+    a = objects[objects["role"] == Role.A]
     if a.size == 0:
         return None
     gap = (a["x"][0] - 0.5 * a["length"][0]) - (x_ego + 0.5 * ego_length_m)
@@ -133,23 +125,26 @@ class AccOutput:
 
 
 class AccCore:
-    def __init__(self, p: AccParams, vehicle: VehicleParams, period_s: float):
-        self.p, self.vehicle, self.dt = p, vehicle, period_s
-        self.fsm = AccFsm()
+    """``state``: where the machine starts (CRUISE; FOLLOW for a vehicle of a formed platoon)."""
+
+    def __init__(self, p: AccParams, vehicle: VehicleParams, tick_s: float, road: RoadParams = RoadParams(),
+                 state: AccState = AccState.CRUISE):
+        self.p, self.vehicle, self.road, self.dt = p, vehicle, road, tick_s
+        self.fsm = AccFsm(state)
         self.pi = CruisePI(p.cruise_omega)
         self.a_prev = 0.0
         self.h = p.time_gap_s
         self.target_lane: int | None = None
         # E4 / E14 by the rule lc_maneuver and lc_mpc use on the same inputs (lc_common.lanechange)
-        self.watch = LaneChangeWatch(p.lane_width_m, p.lanes, p.lc_lateral_tol_m)
+        self.watch = LaneChangeWatch.of(road)
         self._lc_over = False
         self._gap_btn_prev = False
 
     def lane_of(self, y_m: float) -> int:
-        return lane_index(y_m, self.p.lane_width_m, self.p.lanes)
+        return lane_index(y_m, self.road.lane_width_m, self.road.lanes)
 
     def update(self, inp: AccInput) -> AccOutput:
-        p, warnings = self.p, []
+        p, warnings, road, ego_length = self.p, [], self.road, self.vehicle.length_m
         if inp.gap_button and not self._gap_btn_prev:
             opts = p.time_gap_options_s
             i = min(range(len(opts)), key=lambda k: abs(opts[k] - self.h))
@@ -161,13 +156,13 @@ class AccCore:
         if not have_objects:
             lead = None
         else:
-            lead = (lead_from_roles(objs, inp.x_m, p.ego_length_m) if "role" in objs.dtype.names
-                    else select_lead(objs, inp.x_m, p.ego_length_m, lane, p.lane_width_m))
+            lead = (lead_from_roles(objs, inp.x_m, ego_length) if "role" in objs.dtype.names
+                    else select_lead(objs, inp.x_m, ego_length, lane, road.lane_width_m))
             # D34: straddling a line (an abort, a drift) the vehicle ahead in the other lane is in
             # the path too; by the centre's lane alone the ACC would "lose" it and cruise at it
-            for other in covered_lanes(inp.y_m, p.ego_width_m, p.lane_width_m, p.lanes):
+            for other in covered_lanes(inp.y_m, self.vehicle.width_m, road.lane_width_m, road.lanes):
                 if other != lane:
-                    lead = nearest(lead, select_lead(objs, inp.x_m, p.ego_length_m, other, p.lane_width_m))
+                    lead = nearest(lead, select_lead(objs, inp.x_m, ego_length, other, road.lane_width_m))
         lc = self.watch.update(inp.left, inp.right, inp.y_m)
         if lc is not None and lc.kind == "ignored":
             warnings.append(f"{lc.reason}: ignored")
@@ -213,7 +208,7 @@ class AccCore:
                 a, source = a_cruise, "fallback"
                 leads = [lead]
                 if have_objects and self.target_lane is not None and self.target_lane != lane:
-                    leads.append(select_lead(objs, inp.x_m, p.ego_length_m, self.target_lane, p.lane_width_m))
+                    leads.append(select_lead(objs, inp.x_m, ego_length, self.target_lane, road.lane_width_m))
                 for ld in filter(None, leads):
                     # the short time gap lets the ego reach the planned v_Ef (e.g. to lead a faster b,
                     # E3) while never closing on a lead below 0.8 s; the driver's h returns after E14 (D28)

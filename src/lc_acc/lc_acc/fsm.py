@@ -29,15 +29,11 @@ lead's speed (D37).
 """
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass
 
+from lc_common.contract import AccState  # the states are part of the topic contract (/acc/state)
 
-class AccState(enum.Enum):
-    CRUISE = "CRUISE"
-    APPROACH = "APPROACH"
-    FOLLOW = "FOLLOW"
-    LANE_CHANGE = "LANE_CHANGE"
+__all__ = ["AccFsm", "AccState", "Events", "events"]
 
 
 @dataclass(frozen=True)
@@ -68,8 +64,8 @@ def events(gap_m: float | None, v_ego: float, v_lead: float | None, h_s: float, 
 
 
 class AccFsm:
-    def __init__(self) -> None:
-        self.state = AccState.CRUISE
+    def __init__(self, state: AccState = AccState.CRUISE) -> None:
+        self.state = state
 
     def update(self, ev: Events) -> str | None:
         """Advance one step; returns the name of the event that fired a transition."""

@@ -180,6 +180,16 @@ class BagWriter:
         (self.dir / "metadata.yaml").write_text(yaml.safe_dump(meta, sort_keys=False), encoding="utf-8")
 
 
+def mcap_file(path: Path) -> Path:
+    """The MCAP file of a bag directory (or the path itself)."""
+    if path.is_dir():
+        files = sorted(path.glob("*.mcap"))
+        if not files:
+            raise FileNotFoundError(f"{path}: no .mcap file in the directory")
+        return files[0]
+    return path
+
+
 def read_bag(directory: str, topics: set[str] | None = None):
     """Yield (topic, log_time_ns, message) from a bag directory (or an .mcap path)."""
     from rclpy.serialization import deserialize_message

@@ -1,26 +1,34 @@
 """The node graph that bringup starts: which processes, which parameters, which topics.
 
-One entry per node: the module run as ``python -m``, its params file under
-bringup/params/, whether it gets the shared vehicle description, and the topics
-it publishes (the recorder must hear all of them from t = 0).
+One entry per node: the module run as ``python -m``, its params file under bringup/params/,
+which shared descriptions it reads (``road.yaml``, ``vehicle.yaml``), and the topics it
+publishes (the recorder must hear all of them from t = 0) and reads (what replay --through
+feeds it).  Topic names come from the contract (lc_common.contract).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
 
+from lc_common import contract as c
+
 REPO = Path(__file__).resolve().parents[3]
 PARAMS_DIR = REPO / "bringup" / "params"
+ROAD_PARAMS = PARAMS_DIR / "road.yaml"
 VEHICLE_PARAMS = PARAMS_DIR / "vehicle.yaml"
 
-COMMON_TOPICS = ("/diagnostics", "/lockstep/ready", "/rosout")
+COMMON_TOPICS = (c.DIAGNOSTICS.name, c.READY.name, c.ROSOUT)
+
+
+def names(*topics: c.Topic) -> tuple[str, ...]:
+    return tuple(t.name for t in topics)
 
 
 @dataclass(frozen=True)
 class NodeSpec:
     name: str
     module: str
-    vehicle: bool
+    shared: tuple[str, ...]            # the shared descriptions it reads: "road", "vehicle"
     publishes: tuple[str, ...]
     optional: bool = False     # the graph goes on without it if it dies (reported in the summary)
     subscribes: tuple[str, ...] = ()  # its inputs (with the shipped params): what replay --through feeds it
@@ -30,23 +38,22 @@ class NodeSpec:
         return PARAMS_DIR / f"{self.name}.yaml"
 
 
-SIM = NodeSpec("lc_sim", "lc_sim.node", True,
-               ("/clock", "/vehicle/odom", "/driver/input", "/sensing/objects", "/sim/ground_truth",
-                "/viz/scene", "/sim/result"))
-PERCEPTION = NodeSpec("lc_perception", "lc_perception.node", False, ("/perception/objects",),
-                      subscribes=("/clock", "/vehicle/odom", "/sensing/objects"))
-ACC = NodeSpec("lc_acc", "lc_acc.node", True, ("/control/cmd", "/acc/state"),
-               subscribes=("/clock", "/vehicle/odom", "/perception/objects", "/sensing/objects", "/driver/input",
-                           "/maneuver/advice", "/mpc/cmd"))
-MANEUVER = NodeSpec("lc_maneuver", "lc_maneuver.node", False, ("/maneuver/state", "/maneuver/advice", "/maneuver/request"),
-                    subscribes=("/clock", "/vehicle/odom", "/perception/objects", "/driver/input"))
-PLANNER = NodeSpec("lc_planner", "lc_planner.node", False, ("/planner/trajectory", "/planner/path"),
-                   subscribes=("/clock", "/vehicle/odom", "/perception/objects", "/maneuver/request"))
-RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", False, ("/recorder/progress",))
+SIM = NodeSpec("lc_sim", "lc_sim.node", ("vehicle",),
+               names(c.CLOCK, c.ODOM, c.DRIVER, c.SENSING, c.TRUTH, c.VIZ, c.SIM_RESULT))
+PERCEPTION = NodeSpec("lc_perception", "lc_perception.node", ("road",), names(c.PERCEPTION),
+                      subscribes=names(c.CLOCK, c.ODOM, c.SENSING))
+ACC = NodeSpec("lc_acc", "lc_acc.node", ("road", "vehicle"), names(c.CONTROL_CMD, c.ACC_STATE),
+               subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.SENSING, c.DRIVER, c.ADVICE, c.MPC_CMD))
+MANEUVER = NodeSpec("lc_maneuver", "lc_maneuver.node", ("road", "vehicle"),
+                    names(c.MANEUVER_STATE, c.ADVICE, c.REQUEST),
+                    subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.DRIVER))
+PLANNER = NodeSpec("lc_planner", "lc_planner.node", ("road", "vehicle"), names(c.TRAJECTORY, c.PLANNER_PATH),
+                   subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.REQUEST))
+RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", (), names(c.RECORDER_PROGRESS))
 
 #: optional: if it dies, lc_acc stops waiting for /mpc/cmd and its fallback law drives
-MPC = NodeSpec("lc_mpc", "lc_mpc.node", True, ("/mpc/cmd", "/mpc/prediction", "/mpc/reference"), optional=True,
-               subscribes=("/clock", "/vehicle/odom", "/perception/objects", "/driver/input", "/planner/trajectory"))
+MPC = NodeSpec("lc_mpc", "lc_mpc.node", ("road", "vehicle"), names(c.MPC_CMD, c.MPC_PREDICTION, c.MPC_REFERENCE),
+               optional=True, subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.DRIVER, c.TRAJECTORY))
 
 #: in start order: upstream first.  The lock-step chain of one tick:
 #: lc_sim -> lc_perception -> lc_maneuver -> lc_planner -> lc_mpc -> lc_acc -> lc_sim

@@ -26,8 +26,13 @@ import tempfile
 import time
 from pathlib import Path
 
-from lc_common.params import load_yaml
+import yaml
+
+from lc_acc.core import AccParams
+from lc_common.params import ParamError, build, load_yaml
+from lc_common.road import RoadParams
 from lc_common.rosnode import ros_environment
+from lc_common.vehicle import VehicleParams
 from lc_sim import scenario as scn
 
 from . import graph
@@ -92,12 +97,14 @@ class Graph:
         self.procs: dict[str, subprocess.Popen] = {}
         (out / "logs").mkdir(parents=True, exist_ok=True)
 
-    def start(self, spec: graph.NodeSpec, overrides: dict[str, object]) -> None:
+    def start(self, spec: graph.NodeSpec, overrides: dict[str, object], shared: dict[str, Path] | None = None) -> None:
+        """``shared``: the files of the shared descriptions (road, vehicle) this run uses."""
         cmd = [sys.executable, "-m", spec.module, "--ros-args"]
         if spec.params_file.exists():
             cmd += ["--params-file", str(spec.params_file)]
-        if spec.vehicle:
-            cmd += ["--params-file", str(graph.VEHICLE_PARAMS)]
+        files = {"road": graph.ROAD_PARAMS, "vehicle": graph.VEHICLE_PARAMS} | (shared or {})
+        for name in spec.shared:
+            cmd += ["--params-file", str(files[name])]
         for k, v in overrides.items():
             cmd += ["-p", f"{k}:={_ros_value(v)}"]
         log = open(self.out / "logs" / f"{spec.name}.log", "w")
@@ -138,21 +145,42 @@ def _ros_value(v: object) -> str:
     return repr(v)
 
 
-def node_overrides(sc, tick_s: float, acc: dict) -> dict:
-    """Per controller node, the parameters bringup derives from the scenario (and the one
-    lc_maneuver and lc_mpc must share with lc_acc, from its ``acc.`` parameters ``acc``:
-    where a lane change ends)."""
-    road = {"lane_width_m": sc.lane_width_m, "lanes": sc.lanes}
-    ego = {"ego_length_m": sc.ego.length_m, "ego_width_m": sc.ego.width_m}
-    tol = {"lc_lateral_tol_m": acc["lc_lateral_tol_m"]} if "lc_lateral_tol_m" in acc else {}
+def shared_params(sc) -> dict[str, dict]:
+    """The road and the ego of this run, validated: the shipped road.yaml / vehicle.yaml with the scenario's
+    road (lanes, lane width) and ego size.  Every node reads these (``road.*``, ``vehicle.*``)."""
+    road = load_yaml(str(graph.ROAD_PARAMS), "").get("road", {}) | {"lanes": sc.lanes, "lane_width_m": sc.lane_width_m}
+    vehicle = load_yaml(str(graph.VEHICLE_PARAMS), "").get("vehicle", {}) | {"length_m": sc.ego.length_m,
+                                                                             "width_m": sc.ego.width_m}
+    build(RoadParams, road, owner=f"{sc.path}: road")
+    build(VehicleParams, vehicle, owner=f"{sc.path}: ego")
+    return {"road": road, "vehicle": vehicle}
+
+
+def write_shared(directory: Path, shared: dict[str, dict]) -> dict[str, Path]:
+    """The shared descriptions as ROS params files (``/**: ros__parameters: {road: ...}``) in ``directory``."""
+    directory.mkdir(parents=True, exist_ok=True)
+    files = {}
+    for name, values in shared.items():
+        files[name] = directory / f"{name}.yaml"
+        files[name].write_text(yaml.safe_dump({"/**": {"ros__parameters": {name: values}}}, sort_keys=False),
+                               encoding="utf-8")
+    return files
+
+
+def acc_params(sc) -> AccParams:
+    """lc_acc's ``acc.`` parameters of this run (its params file with the scenario's time gap), validated."""
+    values = load_yaml(str(graph.ACC.params_file), graph.ACC.name).get("acc", {})
+    if sc.time_gap_s:
+        values = values | {"time_gap_s": sc.time_gap_s}
+    return build(AccParams, values, owner=f"{sc.path}: ego.time_gap_s -> lc_acc.acc")
+
+
+def node_overrides(sc, tick_s: float) -> dict:
+    """Per controller node, the parameters bringup derives from the scenario beyond the shared road and vehicle
+    files: the control period (lc_sim's tick_s) and the driver's time gap."""
     return {
-        graph.MANEUVER: {**{f"maneuver.{k}": v for k, v in (road | ego).items()}, **tol},
-        graph.PLANNER: {**road, **ego},
-        graph.MPC: {"mpc.dt_s": tick_s, "ego_length_m": sc.ego.length_m, **road, **tol},
-        graph.PERCEPTION: {f"tracker.{k}": v for k, v in road.items()},
-        graph.ACC: {"period_s": tick_s, "acc.ego_length_m": sc.ego.length_m, "acc.ego_width_m": sc.ego.width_m,
-                    **{f"acc.{k}": v for k, v in road.items()},
-                    **({"acc.time_gap_s": sc.time_gap_s} if sc.time_gap_s else {})},
+        graph.MPC: {"mpc.tick_s": tick_s},
+        graph.ACC: {"tick_s": tick_s, **({"acc.time_gap_s": sc.time_gap_s} if sc.time_gap_s else {})},
     }
 
 
@@ -178,12 +206,17 @@ def main(argv: list[str] | None = None) -> int:
     # with SIGINT ignored, and Python then leaves it ignored (seen: a test suite run with `&`)
     signal.signal(signal.SIGINT, signal.default_int_handler)
     args = parse_args(argv)
+    from lc_sim.node import SimParams
     try:
         sc = scn.load(args.scenario)
-        sim_params = load_yaml(str(graph.SIM.params_file), "lc_sim")
-        acc_params = load_yaml(str(graph.ACC.params_file), graph.ACC.name).get("acc", {})
+        sim = build(SimParams, load_yaml(str(graph.SIM.params_file), graph.SIM.name), owner=str(graph.SIM.params_file))
+        acc = acc_params(sc)
+        shared = shared_params(sc)
     except scn.ScenarioError as exc:
         print(f"run_highway: bad scenario: {exc}", file=sys.stderr)
+        return 2
+    except ParamError as exc:
+        print(f"run_highway: bad parameter: {exc}", file=sys.stderr)
         return 2
     if sc.faults.odom_delay_s > 0 and not args.realtime:
         # in lock-step the simulator waits for every answer: a wall-clock delay would only slow the run
@@ -198,7 +231,7 @@ def main(argv: list[str] | None = None) -> int:
     env["ROS_DOMAIN_ID"] = str(domain)
     env.setdefault("RCUTILS_LOGGING_BUFFERED_STREAM", "1")
     stats = out / "stats"
-    tick = float(sim_params.get("tick_s", 0.05))
+    tick = sim.tick_s
     controllers = [c for c in graph.CONTROLLERS if not (args.no_mpc and c is graph.MPC)]
     expected = [c.name for c in controllers] + ([] if args.no_record else [graph.RECORDER.name])
     g = Graph(out, env)
@@ -211,7 +244,8 @@ def main(argv: list[str] | None = None) -> int:
         if not args.no_record:
             g.start(graph.RECORDER, {**ex, "bag_dir": str(out / "bag"), "stats_dir": str(stats),
                                      "topics": ",".join(graph.all_topics([graph.SIM, graph.RECORDER] + controllers))})
-        overrides = node_overrides(sc, tick, acc_params)
+        shared_files = write_shared(out / "params", shared)
+        overrides = node_overrides(sc, tick)
         # paced to the wall clock an input can be late: every controller says so (late_warn_s)
         common = {**ex, **({"late_warn_s": 0.025} if args.realtime else {})}
         for spec in controllers:
@@ -224,11 +258,13 @@ def main(argv: list[str] | None = None) -> int:
             overrides[graph.MPC]["mpc.time_limit_s"] = 0.02
         # what each node was started with beyond its params file: replay_bag --through repeats it
         (out / "launch.json").write_text(json.dumps(
-            {"scenario": sc.name, "nodes": {c.name: overrides.get(c, {}) for c in controllers}}, indent=1))
+            {"scenario": sc.name, "nodes": {c.name: overrides.get(c, {}) for c in controllers},
+             "shared": {k: str(v.relative_to(out)) for k, v in shared_files.items()}}, indent=1))
         for spec in controllers:
-            g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **overrides.get(spec, {})})
+            g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **overrides.get(spec, {})}, shared_files)
         g.start(graph.SIM, {**ex, "scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),
-                            "seed": args.seed, "realtime": args.realtime, "expected_nodes": ",".join(expected)})
+                            "seed": args.seed, "realtime": args.realtime, "expected_nodes": ",".join(expected)},
+                shared_files)
         if not args.quiet:
             print(f"run_highway: {sc.name} ({sc.duration_s:g} s) on ROS domain {domain} -> {out}")
         optional = {c.name for c in controllers if c.optional}
@@ -272,9 +308,8 @@ def main(argv: list[str] | None = None) -> int:
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     if summary["series_ok"]:
         from .report import write_report
-        write_report(series, out / "report.png", sc, summary,
-                     time_gap_s=sc.time_gap_s or acc_params.get("time_gap_s", 1.5),
-                     accel_bounds_mps2=(acc_params.get("a_max_mps2", 2.0), acc_params.get("a_min_mps2", -3.5)))
+        write_report(series, out / "report.png", sc, summary, time_gap_s=acc.time_gap_s,
+                     accel_bounds_mps2=(acc.a_max_mps2, acc.a_min_mps2))
     code = summary["exit_code"]
     print(f"run_highway: {summary['headline']} (exit {code}); {out}")
     return code

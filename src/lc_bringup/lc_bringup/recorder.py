@@ -22,11 +22,11 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from std_msgs.msg import Header
 
 from lc_common.params import param
+from lc_common import contract as c
 from lc_common.rosnode import LcNode, make_executor, run
 
 from .bag import BagWriter, msg_class, stamped_first
 
-PROGRESS_TOPIC = "/recorder/progress"
 PROGRESS_EVERY = 10  # /clock messages between two progress reports
 DRAIN_QUIET_S = 0.5
 DRAIN_MAX_S = 10.0
@@ -36,7 +36,7 @@ DRAIN_MAX_S = 10.0
 class RecorderParams:
     bag_dir: str = param("", doc="rosbag2 directory to create (must not exist)")
     topics: str = param("", doc="comma-separated topics that must be recorded from t = 0")
-    exclude: str = param("/parameter_events", doc="comma-separated topics never recorded")
+    exclude: str = param(c.PARAMETER_EVENTS, doc="comma-separated topics never recorded")
     discovery_period_s: float = param(0.05, "s", 0.005, 5.0, "wall-clock period of topic discovery")
 
 
@@ -53,7 +53,7 @@ class RecorderNode(LcNode):
         self.subs: dict[str, object] = {}
         self.sim_ns = 0
         self.last_rx = time.perf_counter()
-        self.pub_progress = self.publisher(Header, PROGRESS_TOPIC)
+        self.pub_progress = self.output(c.RECORDER_PROGRESS)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(p.discovery_period_s, self.discover, clock=steady)
         self.discover()
@@ -91,13 +91,11 @@ class RecorderNode(LcNode):
             else:
                 t = self.sim_ns
             self.bag.write(name, t, data)
-            if name == "/clock":
+            if name == c.CLOCK.name:
                 self.sim_ns = max(self.sim_ns, t)
                 if self.bag.topics[name]["count"] % PROGRESS_EVERY == 0:
                     # back-pressure for lc_sim: how far the bag has got, in sim time
-                    hdr = Header(frame_id="lc_recorder")
-                    hdr.stamp.sec, hdr.stamp.nanosec = divmod(t, 1_000_000_000)
-                    self.pub_progress.publish(hdr)
+                    self.pub_progress.publish(Header(stamp=c.to_stamp(t), frame_id="lc_recorder"))
         return cb
 
     def _check_ready(self) -> None:

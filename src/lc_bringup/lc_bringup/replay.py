@@ -20,11 +20,14 @@ from pathlib import Path
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
-from lc_common.rosnode import QOS_PUB, ros_environment
+from lc_common.contract import QOS_PUB
+from lc_common.rosnode import ros_environment
 
-from .bag import msg_class
+from lc_common import contract as c
 
-SKIP = {"/lockstep/ready", "/recorder/progress", "/rosout"}  # the recording run's own plumbing
+from .bag import mcap_file, msg_class
+
+SKIP = {c.READY.name, c.RECORDER_PROGRESS.name, c.ROSOUT}  # the recording run's own plumbing
 
 
 def parse_args(argv):
@@ -42,15 +45,6 @@ def parse_args(argv):
                     help="--through: wall-clock wait for the answer to one tick (default 10 s)")
     ap.add_argument("--out", help="--through: directory for the nodes' logs and stats (default: a temp dir)")
     return ap.parse_args(argv)
-
-
-def mcap_file(path: Path) -> Path:
-    if path.is_dir():
-        files = sorted(path.glob("*.mcap"))
-        if not files:
-            raise FileNotFoundError(f"{path}: no .mcap file in the directory")
-        return files[0]
-    return path
 
 
 def main(argv=None) -> int:

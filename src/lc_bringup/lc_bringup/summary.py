@@ -6,64 +6,60 @@ from pathlib import Path
 
 import numpy as np
 
-from lc_common.cloud import FLOAT64, TRUTH_FIELDS, UINT8, UINT32, decode
-from lc_common.rosnode import stamp_ns
+from lc_common import contract as c
 
 from .bag import read_bag
 from .lanechanges import lane_change_metrics
 
-SERIES_TOPICS = {"/sim/ground_truth", "/acc/state", "/control/cmd", "/driver/input", "/perception/objects",
-                 "/maneuver/state", "/maneuver/advice", "/maneuver/request", "/planner/trajectory", "/mpc/reference"}
-ADVICE_LEVELS = {0: "OK", 1: "WARN", 2: "ERROR"}
+SERIES_TOPICS = {t.name for t in (c.TRUTH, c.ACC_STATE, c.CONTROL_CMD, c.DRIVER, c.PERCEPTION, c.MANEUVER_STATE,
+                                  c.ADVICE, c.REQUEST, c.TRAJECTORY, c.MPC_REFERENCE)}
 
 
-def plan_arrays(msg) -> dict:
+def plan_arrays(tr: c.Trajectory) -> dict:
     """A /planner/trajectory as arrays: t, x, y [m], vx, vy [m/s], ax, ay [m/s^2]."""
-    pts = msg.points
-    return {"t": np.array([p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in pts]),
-            "x": np.array([p.transforms[0].translation.x for p in pts]),
-            "y": np.array([p.transforms[0].translation.y for p in pts]),
-            "vx": np.array([p.velocities[0].linear.x for p in pts]),
-            "vy": np.array([p.velocities[0].linear.y for p in pts]),
-            "ax": np.array([p.accelerations[0].linear.x for p in pts]),
-            "ay": np.array([p.accelerations[0].linear.y for p in pts])}
-PERCEPTION_SERIES = (("id", UINT32), ("x", FLOAT64), ("vx", FLOAT64), ("role", UINT8))
-ROLE_A = 1
+    return {k: getattr(tr, k) for k in ("t", "x", "y", "vx", "vy", "ax", "ay")}
 
 
 def load_series(bag_dir: Path) -> dict:
-    """Ego and traffic states per tick, ACC states, commands and driver inputs from a bag."""
+    """Ego and traffic states per tick, ACC states, commands and driver inputs from a bag (decoded by the
+    contract; a recorded message the contract refuses is left out)."""
     truth_t, rows, states, cmds, driver, track_a, mstates = [], [], [], [], [], {}, []
     advice, mpc_ref, starts, trajs = [], [], set(), {}
     for topic, t_log, msg in read_bag(str(bag_dir), SERIES_TOPICS):
-        if topic == "/sim/ground_truth":
-            truth_t.append(stamp_ns(msg.header.stamp) * 1e-9)
-            rows.append(decode(msg, TRUTH_FIELDS))
-        elif topic == "/acc/state":
-            states.append((t_log * 1e-9, msg.data))
-        elif topic == "/maneuver/state":
-            mstates.append((t_log * 1e-9, msg.data))
-        elif topic in ("/maneuver/advice", "/maneuver/request"):
-            v = {kv.key: kv.value for kv in msg.values}
-            if topic == "/maneuver/advice":
-                advice.append((int(v.get("stamp_ns", t_log)) * 1e-9, ADVICE_LEVELS.get(msg.level[0], "?"),
-                               v.get("side", "")))
-            elif v.get("phase") == "start":
-                starts.add(int(v["stamp_ns"]))
-        elif topic == "/planner/trajectory":
-            if msg.points:
-                trajs[stamp_ns(msg.header.stamp)] = msg
-        elif topic == "/mpc/reference":
-            mpc_ref.append((stamp_ns(msg.header.stamp) * 1e-9, msg.point.x, msg.point.y, msg.point.z))
-        elif topic == "/control/cmd":
-            cmds.append((stamp_ns(msg.header.stamp) * 1e-9, msg.wrench.force.x))
-        elif topic == "/perception/objects":
-            o = decode(msg, PERCEPTION_SERIES)
-            a = o[o["role"] == ROLE_A]
-            if a.size:
-                track_a[stamp_ns(msg.header.stamp)] = (int(a["id"][0]), float(a["x"][0]), float(a["vx"][0]))
-        elif topic == "/driver/input":
-            driver.append((stamp_ns(msg.header.stamp) * 1e-9, msg.axes[0], msg.axes[1], msg.buttons[0], msg.buttons[1]))
+        try:
+            if topic == c.TRUTH.name:
+                truth = c.decode_objects(msg, c.TRUTH_FIELDS)
+                truth_t.append(truth.t_ns * 1e-9)
+                rows.append(truth.objects)
+            elif topic in (c.ACC_STATE.name, c.MANEUVER_STATE.name):
+                (states if topic == c.ACC_STATE.name else mstates).append((t_log * 1e-9, msg.data))
+            elif topic == c.ADVICE.name:
+                a = c.decode_advice(msg)
+                advice.append((a.t_ns * 1e-9, a.level.name, c.SIDES.get(a.side, "")))
+            elif topic == c.REQUEST.name:
+                r = c.decode_request(msg)
+                if r.phase is c.Phase.START:
+                    starts.add(r.t_ns)
+            elif topic == c.TRAJECTORY.name:
+                tr = c.decode_trajectory(msg)
+                if len(tr):
+                    trajs[tr.t_ns] = tr
+            elif topic == c.MPC_REFERENCE.name:
+                r = c.decode_reference(msg)
+                mpc_ref.append((r.t_ns * 1e-9, r.x_ref_m, r.y_m, r.tau_s))
+            elif topic == c.CONTROL_CMD.name:
+                cmd = c.decode_command(msg)
+                cmds.append((cmd.t_ns * 1e-9, cmd.force_n))
+            elif topic == c.PERCEPTION.name:
+                o = c.decode_objects(msg, c.PERCEPTION_FIELDS)
+                a = o.objects[o.objects["role"] == c.Role.A]
+                if a.size:
+                    track_a[o.t_ns] = (int(a["id"][0]), float(a["x"][0]), float(a["vx"][0]))
+            elif topic == c.DRIVER.name:
+                d = c.decode_driver(msg)
+                driver.append((d.t_ns * 1e-9, d.steer_wheel_rad, d.set_speed_mps, int(d.left), int(d.right)))
+        except c.Refused:
+            continue
     order = np.argsort(truth_t, kind="stable")
     t = np.asarray(truth_t)[order]
     rows = [rows[i] for i in order]

@@ -27,11 +27,13 @@ from pathlib import Path
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
+from lc_common import contract as c
+
 from . import graph
-from .bag import msg_class, stamped_first
+from .bag import mcap_file, msg_class, stamped_first
 from .compare import compare_stream, format_table
 
-PLUMBING = {"/diagnostics", "/lockstep/ready", "/rosout", "/recorder/progress"}
+PLUMBING = {c.DIAGNOSTICS.name, c.READY.name, c.ROSOUT, c.RECORDER_PROGRESS.name}
 READY_TIMEOUT_S = 30.0
 
 
@@ -79,20 +81,22 @@ def read_ticks(mcap: Path, inputs: set[str], outputs: set[str]):
         for topic, data in ticks[t]:
             out[times[max(j - 1, 0)] if topic in early else t].append((topic, data))
     for t in times:  # /clock first in each tick: the nodes' clocks are at t before its inputs arrive
-        out[t].sort(key=lambda m: m[0] != "/clock")
+        out[t].sort(key=lambda m: m[0] != c.CLOCK.name)
     return out, recorded, types
 
 
-def launch_overrides(bag_dir: Path) -> tuple[dict, str]:
-    """The per-node parameter overrides of the recording run (launch.json), and where from."""
+def launch_overrides(bag_dir: Path) -> tuple[dict, dict[str, Path], str]:
+    """The per-node parameter overrides of the recording run and its road and vehicle files (launch.json),
+    and where from."""
     for f in (bag_dir / "launch.json", bag_dir.parent / "launch.json"):
         if f.is_file():
-            return json.loads(f.read_text()).get("nodes", {}), str(f)
-    return {}, "none found: the shipped params only"
+            info = json.loads(f.read_text())
+            shared = {k: f.parent / v for k, v in info.get("shared", {}).items()}
+            return info.get("nodes", {}), shared, str(f)
+    return {}, {}, "none found: the shipped params only"
 
 
 def run(bag: str, names: str, atol: float, rtol: float, timeout_s: float, out: str | None) -> int:
-    from .replay import mcap_file
     try:
         specs = select(names)
         bag_dir = Path(bag)
@@ -111,7 +115,7 @@ def run(bag: str, names: str, atol: float, rtol: float, timeout_s: float, out: s
         print(f"replay_bag: {bag}: no message on the inputs of {names} ({', '.join(sorted(inputs))})",
               file=sys.stderr)
         return 2
-    overrides, source = launch_overrides(bag_dir if bag_dir.is_dir() else bag_dir.parent)
+    overrides, shared, source = launch_overrides(bag_dir if bag_dir.is_dir() else bag_dir.parent)
     work = Path(out) if out else Path(tempfile.mkdtemp(prefix="lc_through_"))
     print(f"replay_bag: --through {','.join(s.name for s in specs)}: {len(ticks)} ticks; parameters: {source}; "
           f"logs in {work / 'logs'}", file=sys.stderr)
@@ -123,7 +127,7 @@ def run(bag: str, names: str, atol: float, rtol: float, timeout_s: float, out: s
     os.environ.update(env)
     g = Graph(work, env)
     try:
-        new, stalled = _feed(g, specs, overrides, ticks, recorded, types, work, timeout_s)
+        new, stalled = _feed(g, specs, overrides, shared, ticks, recorded, types, work, timeout_s)
     finally:
         g.stop(*(s.name for s in specs))
         g.kill_all()
@@ -151,11 +155,10 @@ def run(bag: str, names: str, atol: float, rtol: float, timeout_s: float, out: s
     return 0 if ok else 1
 
 
-def _feed(g, specs, overrides, ticks, recorded, types, work, timeout_s):
+def _feed(g, specs, overrides, shared, ticks, recorded, types, work, timeout_s):
     """Start the nodes, feed every tick, collect their outputs: ({topic: [(t, msg)]}, stalled t or None)."""
     import rclpy
-    from std_msgs.msg import String
-    from lc_common.rosnode import QOS_LATCHED_SUB, QOS_PUB, QOS_SUB
+    from lc_common.contract import QOS_PUB, QOS_SUB
     rclpy.init()
     node = rclpy.create_node("lc_replay_through")
     try:
@@ -174,10 +177,14 @@ def _feed(g, specs, overrides, ticks, recorded, types, work, timeout_s):
             if t in produced:
                 node.create_subscription(msg_class(ty), t, collector(t, stamped_first(ty)), QOS_SUB, raw=True)
         ready: set[str] = set()
-        node.create_subscription(String, "/lockstep/ready",
-                                 lambda m: ready.add(json.loads(m.data).get("node", "")), QOS_LATCHED_SUB)
+        def on_ready(m) -> None:
+            try:
+                ready.add(c.decode_ready(m).node)
+            except c.Refused:
+                pass
+        node.create_subscription(c.READY.msg, c.READY.name, on_ready, c.READY.sub_qos)
         for s in specs:
-            g.start(s, {**overrides.get(s.name, {}), "use_sim_time": True, "stats_dir": str(work / "stats")})
+            g.start(s, {**overrides.get(s.name, {}), "use_sim_time": True, "stats_dir": str(work / "stats")}, shared)
         deadline = time.monotonic() + READY_TIMEOUT_S
         while not {s.name for s in specs} <= ready:
             if time.monotonic() > deadline or g.exited():

@@ -1,6 +1,6 @@
 """Object lists as sensor_msgs/PointCloud2, encoded and decoded with numpy.
 
-The topic contract (docs/interfaces.md) carries object-level data in
+The topic contract (lc_common.contract: the layouts) carries object-level data in
 PointCloud2 messages: one "point" per object, named fields of fixed types.
 Decoding checks that every required field exists with the required datatype
 and that the float fields are finite, so a malformed message is refused as a
@@ -15,13 +15,6 @@ INT8, UINT8, INT16, UINT16, INT32, UINT32, FLOAT32, FLOAT64 = range(1, 9)
 _NP = {INT8: "i1", UINT8: "u1", INT16: "<i2", UINT16: "<u2", INT32: "<i4",
        UINT32: "<u4", FLOAT32: "<f4", FLOAT64: "<f8"}
 _DT = {np.dtype(v): k for k, v in _NP.items()}
-
-# The object layouts of the contract.  Order is the byte layout.
-SENSING_FIELDS = (("id", UINT32), ("x", FLOAT64), ("y", FLOAT64), ("vx", FLOAT64),
-                  ("vy", FLOAT64), ("length", FLOAT64), ("width", FLOAT64))
-TRUTH_FIELDS = (("id", UINT32), ("x", FLOAT64), ("y", FLOAT64), ("vx", FLOAT64),
-                ("vy", FLOAT64), ("ax", FLOAT64), ("length", FLOAT64), ("width", FLOAT64),
-                ("lane", INT32))
 
 
 class CloudError(ValueError):

@@ -21,14 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .params import param
-from .road import lane_centre, lane_index
-
-
-def lateral_tol_param():
-    """The parameter field of the end tolerance, for every node that runs a watch.  The
-    nodes must agree: bringup gives lc_maneuver and lc_mpc lc_acc's ``acc.lc_lateral_tol_m``."""
-    return param(0.3, "m", 0.01, 2.0, "E14: the change ends within this of the target lane centre")
+from .road import RoadParams, lane_centre, lane_index
 
 
 @dataclass(frozen=True)
@@ -49,6 +42,11 @@ class LaneChangeWatch:
         self.target_lane = -1
         self._furthest = 0.0      # furthest lateral progress towards the target [m]
         self._prev = (False, False)
+
+    @classmethod
+    def of(cls, road: RoadParams) -> "LaneChangeWatch":
+        """The watch every node runs, on the shared road and its end tolerance."""
+        return cls(road.lane_width_m, road.lanes, road.lc_lateral_tol_m)
 
     def centre(self, lane: int) -> float:
         return lane_centre(lane, self.w)

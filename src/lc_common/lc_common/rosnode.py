@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import os
 import signal
 import sys
@@ -16,40 +17,17 @@ from typing import Any, Callable
 
 import rclpy
 from rclpy.clock import Clock, ClockType
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import QoSProfile
 
-from .params import ParamError, build
+from . import contract
+from .contract import QOS_LATCHED, QOS_LATCHED_SUB, QOS_PUB, QOS_SUB, Refused, Topic, stamp_ns  # noqa: F401
+from .params import ParamError, _check_scalar, _field_kind, build
 
-#: Publishers: reliable, deep history, transient-local.  Lock-step sends one sample
-#: per tick; the recorder must lose nothing even if its reader is matched by a
-#: writer a few ticks after the start (DDS matching is not symmetric in time):
-#: transient-local hands it the writer's history on matching.
-QOS_PUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                     reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-#: Subscriptions: transient-local too.  A node reports ready when its readers have
-#: matched their writers, but the writer side may match a moment later; a volatile
-#: reader would then miss the first ticks (seen: lc_acc missed tick 0 of
-#: lc_perception).  A node (re)started mid-run may get a writer's history: in
-#: ``latest`` mode the input synchroniser refuses what is stale against the node
-#: clock; in lock-step (``exact``) it does not, so such a node replays old ticks first.
-QOS_SUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200,
-                     reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-#: Latched: one sample per writer, delivered to late joiners (readiness, static scene).
-QOS_LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-#: Readers of latched topics: many writers (one per node) share one instance of a
-#: keyless topic, so the reader history must hold one sample per writer.
-QOS_LATCHED_SUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
-                             reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-READY_TOPIC = "/lockstep/ready"
-DIAG_TOPIC = "/diagnostics"
+READY_TOPIC = contract.READY.name
+DIAG_TOPIC = contract.DIAGNOSTICS.name
 DIAG_PERIOD_S = 1.0  # one diagnostic per key per simulated second at most
 
 
@@ -83,14 +61,24 @@ def make_executor(kind: str):
     return rclpy.executors.SingleThreadedExecutor()
 
 
-def stamp_ns(stamp) -> int:
-    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
-
-
-def to_stamp(msg_time_cls, t_ns: int):
-    s = msg_time_cls()
-    s.sec, s.nanosec = divmod(int(t_ns), 1_000_000_000)
-    return s
+def descriptor(f: dataclasses.Field, name: str) -> ParameterDescriptor:
+    """What ROS tools (``ros2 param describe``) show of a dataclass field: its meaning with the unit,
+    its range, and read-only (a node reads its parameters once, at start: a change at run time would
+    not take effect, so it is refused)."""
+    meta = f.metadata
+    unit = f" [{meta['unit']}]" if meta.get("unit") else ""
+    choices = f" (one of {', '.join(meta['choices'])})" if meta.get("choices") else ""
+    d = ParameterDescriptor(name=name, description=f"{meta.get('doc', '')}{unit}{choices}".strip(), read_only=True)
+    kind, elem = _field_kind(f)
+    kind = elem if kind is list else kind
+    lo, hi = meta.get("lo"), meta.get("hi")
+    if kind is float and (lo is not None or hi is not None):
+        d.floating_point_range = [FloatingPointRange(from_value=float(-math.inf if lo is None else lo),
+                                                     to_value=float(math.inf if hi is None else hi), step=0.0)]
+    elif kind is int and (lo is not None or hi is not None):
+        d.integer_range = [IntegerRange(from_value=int(-2 ** 63 if lo is None else lo),
+                                        to_value=int(2 ** 63 - 1 if hi is None else hi), step=1)]
+    return d
 
 
 class CountedPublisher:
@@ -125,20 +113,39 @@ class LcNode(Node):
         if self.executor_kind not in EXECUTORS:
             raise ParamError(name, "executor", self.executor_kind, f"must be one of {sorted(EXECUTORS)}")
         self.params = self._load_params(params_cls) if params_cls else None
-        from diagnostic_msgs.msg import DiagnosticArray
-        from std_msgs.msg import String
-        self._diag_pub = self.publisher(DiagnosticArray, DIAG_TOPIC)
-        self._ready_pub = self.publisher(String, READY_TOPIC, QOS_LATCHED)
+        self._diag_pub = self.output(contract.DIAGNOSTICS)
+        self._ready_pub = self.output(contract.READY)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._ready_timer = self.create_timer(0.02, self._check_ready, clock=steady)
 
     # -- parameters -----------------------------------------------------------------
     def _load_params(self, cls: type, prefix: str = "") -> Any:
-        values = {}
+        """Declare every field of ``cls`` as parameter ``prefix + name`` with its descriptor, and build ``cls``
+        (validated: a wrong value is a ParamError naming the parameter, the value and the allowed range)."""
+        values, owner = {}, f"{self.get_name()}.{prefix}".rstrip(".")
         for f in dataclasses.fields(cls):
             default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
-            values[f.name] = self.declare_parameter(prefix + f.name, default).value
-        return build(cls, values, owner=f"{self.get_name()}.{prefix}".rstrip("."))
+            name = prefix + f.name
+            try:
+                values[f.name] = self.declare_parameter(name, default, descriptor(f, name)).value
+            except (InvalidParameterValueException, InvalidParameterTypeException):
+                # rclpy refuses a value outside the descriptor's range or of another type: say it our way
+                given = self._parameter_overrides[name].value
+                kind, elem = _field_kind(f)
+                if kind is list:
+                    raise ParamError(owner, f.name, given, "must be a list") from None
+                _check_scalar(owner, f.name, given, kind, f.metadata)
+                raise ParamError(owner, f.name, given, f"must be a {kind.__name__}") from None
+        return build(cls, values, owner=owner)
+
+    def load_shared(self, road: bool = False, vehicle: bool = False) -> None:
+        """The shared descriptions (``road.*``: bringup/params/road.yaml, ``vehicle.*``: vehicle.yaml)."""
+        from .road import RoadParams
+        from .vehicle import VehicleParams
+        if road:
+            self.road = self._load_params(RoadParams, "road.")
+        if vehicle:
+            self.vehicle = self._load_params(VehicleParams, "vehicle.")
 
     def refuse_unknown_parameters(self) -> None:
         """A key in the params file that no dataclass declares is an error, not a silent no-op."""
@@ -164,6 +171,29 @@ class LcNode(Node):
         if required:
             self._ready_inputs.append(sub)
         return sub
+
+    def input(self, key: str, topic: Topic, decode: Callable, required: bool = True):
+        """Subscribe to a contract topic as input ``key`` of ``self.sync``: each message is decoded by the
+        contract (``decode``); a refused one is reported on /diagnostics (``bad_<key>``) and, when its tick is
+        known, that tick goes on without it (the session sees None)."""
+        def cb(msg) -> None:
+            try:
+                sample = decode(msg)
+            except Refused as exc:
+                self.warn(f"bad_{key}", f"{topic.name} refused: {exc.reason}")
+                if exc.t_ns is not None:
+                    self.feed(key, exc.t_ns, None)
+                return
+            self.feed(key, sample.t_ns, sample)
+        return self.subscription(topic.msg, topic.name, cb, topic.sub_qos, required=required)
+
+    def output(self, topic: Topic) -> CountedPublisher:
+        return self.publisher(topic.msg, topic.name, topic.pub_qos)
+
+    def report(self, diags) -> None:
+        """Publish a session's diagnostics (``contract.Diag``) of this tick."""
+        for d in diags:
+            self.warn(d.key, d.message, d.level)
 
     def _guard(self, callback: Callable, topic: str) -> Callable:
         # No exception escapes a callback: a bug in one message must not stop the car.
@@ -210,29 +240,17 @@ class LcNode(Node):
         self._expiry_timer = self.create_timer(0.05, self._guard(self.expire_optional_inputs, "expiry"),
                                                clock=steady)
 
-    def decode_objects(self, msg, fields):
-        """The object list of a PointCloud2 in frame map, or None (refused, on /diagnostics)."""
-        from .cloud import CloudError, decode
-        try:
-            if msg.header.frame_id != "map":
-                raise CloudError(f"frame '{msg.header.frame_id}', expected 'map'")
-            return decode(msg, fields)
-        except CloudError as exc:
-            self.warn("bad_objects", f"object list refused: {exc}")
-            return None
-
     # -- diagnostics ------------------------------------------------------------------
     def warn(self, key: str, message: str, level: int = 1, values: dict | None = None) -> None:
         """Count a problem and publish it on /diagnostics (at most once per key per sim second)."""
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-        from builtin_interfaces.msg import Time
         self.diag_counts[key] = self.diag_counts.get(key, 0) + 1
         last = self._diag_last.get(key)
         if last is not None and self.now_ns - last < DIAG_PERIOD_S * 1e9 and self.now_ns >= last:
             return
         self._diag_last[key] = self.now_ns
         arr = DiagnosticArray()
-        arr.header.stamp = to_stamp(Time, self.now_ns)
+        arr.header.stamp = contract.to_stamp(min(max(self.now_ns, 0), contract.STAMP_MAX_NS))
         st = DiagnosticStatus()
         st.level = bytes([level])
         st.name = f"{self.get_name()}: {key}"
@@ -255,11 +273,8 @@ class LcNode(Node):
         if self._ready_sent:
             return
         if all(s.get_publisher_count() > 0 for s in self._ready_inputs):
-            from std_msgs.msg import String
-            msg = String()
-            msg.data = json.dumps({"node": self.get_name(),
-                                   "inputs": sorted({s.topic_name for s in self._ready_inputs})})
-            self._ready_pub.publish(msg)
+            inputs = tuple(sorted({s.topic_name for s in self._ready_inputs}))
+            self._ready_pub.publish(contract.encode_ready(contract.Ready(self.get_name(), inputs)))
             self._ready_sent = True
             self._ready_timer.cancel()
 

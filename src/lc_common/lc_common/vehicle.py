@@ -1,6 +1,8 @@
-"""The ego vehicle's description, shared by the plant (lc_sim), the force conversion of
-lc_acc and the MPC model of lc_mpc: Table 2.1 of the thesis plus the longitudinal
-terms of eq. 2.1.1 (m x'' + b x' = c u) and eq. 5.1.1 (alpha = b).
+"""The ego vehicle's description, the one source of vehicle information for every node
+(``bringup/params/vehicle.yaml``, parameters ``vehicle.*``): the plant (lc_sim), the force
+conversion of lc_acc, the MPC model of lc_mpc and the body size every gap is measured with.
+Table 2.1 of the thesis plus the longitudinal terms of eq. 2.1.1 (m x'' + b x' = c u) and
+eq. 5.1.1 (alpha = b).
 """
 from __future__ import annotations
 
@@ -22,6 +24,8 @@ class VehicleParams:
     damping_n_s_per_m: float = param(25.0, "N s/m", 0.0, 1e4, "b of eq. 2.1.1, lumped road/air friction")
     transmission_c: float = param(1.0, "", 0.1, 10.0, "c of eq. 2.1.1, transmission coefficient")
     steering_ratio: float = param(16.0, "", 1.0, 40.0, "steering wheel angle / front wheel angle")
+    length_m: float = param(4.8, "m", 2.0, 25.0, "body length, bumper to bumper (gaps are measured between bumpers)")
+    width_m: float = param(1.8, "m", 1.0, 3.5, "body width")
 
     @property
     def wheelbase_m(self) -> float:

@@ -23,11 +23,12 @@ No state is reached twice for one input, every input reaches one (tests: totalit
 """
 from __future__ import annotations
 
-import enum
 import math
 from dataclasses import dataclass, field, replace
 
-from lc_common.road import lane_centre, lane_index
+from lc_common.contract import ManeuverState
+from lc_common.road import RoadParams, lane_centre, lane_index
+from lc_common.vehicle import VehicleParams
 from lc_common.params import param
 from lc_planner import optimal
 from lc_planner.obstacle import Obstacle, PlannerError, Request, plan
@@ -35,15 +36,7 @@ from lc_planner.obstacle import Obstacle, PlannerError, Request, plan
 from .indicators import tiv_s, ttc_s
 
 
-class State(enum.Enum):
-    S1_NORMAL_LC = "S1_NORMAL_LC"
-    S2_WAIT = "S2_WAIT"
-    S3_ACCEL_LEAD_B = "S3_ACCEL_LEAD_B"
-    S4_ACCEL_FOLLOW_B = "S4_ACCEL_FOLLOW_B"
-    S5_ACCEL_LEAD_B_VDES = "S5_ACCEL_LEAD_B_VDES"
-    S6_DECEL_FOLLOW_B = "S6_DECEL_FOLLOW_B"
-    S7_ACCEL_LEAD_B_DSTAR = "S7_ACCEL_LEAD_B_DSTAR"
-    S8_CRUISE = "S8_CRUISE"
+State = ManeuverState   # Table 3.1's states, as the contract carries them on /maneuver/state
 
 
 CHANGE_STATES = {State.S1_NORMAL_LC, State.S3_ACCEL_LEAD_B, State.S4_ACCEL_FOLLOW_B, State.S5_ACCEL_LEAD_B_VDES,
@@ -60,10 +53,6 @@ class ManeuverParams:
     a_lat_max_mps2: float = param(1.962, "m/s^2", 0.2, 10.0, "A_max of the optimal T* (eq. 4.1.34), 0.2 g")
     a_acc_mps2: float = param(2.94, "m/s^2", 0.1, 10.0, "longitudinal acceleration bound of the plan check")
     a_dec_mps2: float = param(-2.94, "m/s^2", -10.0, -0.1, "longitudinal deceleration bound of the plan check")
-    lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane width")
-    lanes: int = param(2, "", 1, 6, "number of lanes")
-    ego_length_m: float = param(4.8, "m", 2.0, 25.0, "ego length")
-    ego_width_m: float = param(1.8, "m", 1.0, 3.5, "ego width")
     allow_right: bool = param(True, doc="consider changes to the right (passing on the left is preferred)")
     check_plan: bool = param(True, doc="a change is advised only if lc_planner finds an admissible a6")
 
@@ -149,12 +138,12 @@ T_STRETCH = (1.0, 1.3, 1.6, 2.0)  # lane-change durations tried, in units of T*
 
 
 class ManeuverCore:
-    def __init__(self, p: ManeuverParams):
-        self.p = p
+    def __init__(self, p: ManeuverParams, road: RoadParams = RoadParams(), vehicle: VehicleParams = VehicleParams()):
+        self.p, self.road, self.vehicle = p, road, vehicle
 
     # -- one side ----------------------------------------------------------------------
     def _start_ok(self, s: Situation, b: Car) -> tuple[bool, dict]:
-        pos, gap = position(s.x_m, self.p.ego_length_m, b)
+        pos, gap = position(s.x_m, self.vehicle.length_m, b)
         if pos == "alongside":
             return False, {"ttc": 0.0, "tiv": 0.0, "pos": pos}
         if pos == "ahead":
@@ -167,7 +156,7 @@ class ManeuverCore:
         """d keeping TTC > ttc_min and TIV > tiv_min at the end to every candidate (eq. 3.3.3-3.3.8)."""
         p, lo, hi = self.p, -math.inf, math.inf
         for b in cands:
-            pos, gap = position(s.x_m, p.ego_length_m, b)
+            pos, gap = position(s.x_m, self.vehicle.length_m, b)
             if pos == "behind":   # end gap = d + d_i - v_b T   (eq. 3.3.2)
                 need = max(p.tiv_min_s * b.v_mps, p.ttc_min_s * max(b.v_mps - v_ef, 0.0))
                 lo = max(lo, b.v_mps * T - gap + need + p.margin_m)
@@ -179,7 +168,7 @@ class ManeuverCore:
     def _wait_s(self, s: Situation, b: Car, pos: str) -> float | None:
         """Rough time until the change opens, at constant speeds."""
         p = self.p
-        half = 0.5 * (p.ego_length_m + b.length_m)
+        half = 0.5 * (self.vehicle.length_m + b.length_m)
         rel = b.x_m - s.x_m
         if b.v_mps > s.v_mps + 0.1:      # b passes us: wait until it is ahead with a safe TIV
             return max(0.0, (half + p.tiv_min_s * s.v_mps - rel) / (b.v_mps - s.v_mps))
@@ -189,8 +178,8 @@ class ManeuverCore:
 
     def decide_side(self, s: Situation, side: int) -> Decision | None:
         p = self.p
-        lane = lane_index(s.y_m, p.lane_width_m, p.lanes)
-        if not 0 <= lane + side < p.lanes or (side < 0 and not p.allow_right):
+        lane = lane_index(s.y_m, self.road.lane_width_m, self.road.lanes)
+        if not 0 <= lane + side < self.road.lanes or (side < 0 and not p.allow_right):
             return None
         ahead, behind = s.left if side > 0 else s.right
         cands = [c for c in (ahead, behind) if c is not None]
@@ -199,9 +188,9 @@ class ManeuverCore:
         if not cands:
             event, state, primary = "free", State.S1_NORMAL_LC, None
         else:
-            primary = min(cands, key=lambda c: position(s.x_m, p.ego_length_m, c)[1])
+            primary = min(cands, key=lambda c: position(s.x_m, self.vehicle.length_m, c)[1])
             cls = speed_class(v_e, v_a, primary.v_mps, v_des)
-            pos, _ = position(s.x_m, p.ego_length_m, primary)
+            pos, _ = position(s.x_m, self.vehicle.length_m, primary)
             event, state = EVENT_TABLE[(cls, pos)]
             # E3 also bounds how far above the set speed leading b takes the ego (D24)
             if event == "E3" and primary.v_mps - v_des >= p.v_t_mps:
@@ -214,7 +203,7 @@ class ManeuverCore:
                         break
         ind = self._indicators(s, ahead, behind)
         if state is State.S2_WAIT:
-            pos = position(s.x_m, p.ego_length_m, primary)[0]
+            pos = position(s.x_m, self.vehicle.length_m, primary)[0]
             return Decision(State.S2_WAIT, event, side, b=primary, reason=f"{event}: vehicle b {pos}",
                             wait_s=self._wait_s(s, primary, pos), **ind)
         v_ef = {State.S1_NORMAL_LC: v_e, State.S3_ACCEL_LEAD_B: primary.v_mps if primary else v_e,
@@ -224,9 +213,9 @@ class ManeuverCore:
         v_ef = max(v_ef, 0.5)
         # T*(v_Ef) first (section 3.3: "calculate T using the approximated optimized
         # solution"), then longer changes if the window or the plan fails (D26)
-        T0, d_star = optimal.optimal(max(v_ef, 1.0), p.lane_width_m, p.a_lat_max_mps2)
+        T0, d_star = optimal.optimal(max(v_ef, 1.0), self.road.lane_width_m, p.a_lat_max_mps2)
         if state in (State.S1_NORMAL_LC, State.S7_ACCEL_LEAD_B_DSTAR):
-            T0, d_star = optimal.optimal(max(v_e, 1.0), p.lane_width_m, p.a_lat_max_mps2)
+            T0, d_star = optimal.optimal(max(v_e, 1.0), self.road.lane_width_m, p.a_lat_max_mps2)
         why = ""
         for stretch in T_STRETCH:
             T = T0 * stretch
@@ -248,14 +237,14 @@ class ManeuverCore:
 
     def _plan_check(self, s: Situation, dec: Decision, side: int) -> str:
         p = self.p
-        lane = lane_index(s.y_m, p.lane_width_m, p.lanes)
-        req = Request(s.v_mps, dec.v_ef, dec.T, dec.d, side * p.lane_width_m, y0_m=lane_centre(lane, p.lane_width_m),
-                      length_m=p.ego_length_m, width_m=p.ego_width_m, a_acc_mps2=p.a_acc_mps2,
+        lane = lane_index(s.y_m, self.road.lane_width_m, self.road.lanes)
+        req = Request(s.v_mps, dec.v_ef, dec.T, dec.d, side * self.road.lane_width_m, y0_m=lane_centre(lane, self.road.lane_width_m),
+                      length_m=self.vehicle.length_m, width_m=self.vehicle.width_m, a_acc_mps2=p.a_acc_mps2,
                       a_dec_mps2=p.a_dec_mps2, n_samples=101)
         obs = None
         if dec.b is not None:
             b = dec.b
-            obs = Obstacle(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, p.lane_width_m), 0.0, b.length_m, b.width_m)
+            obs = Obstacle(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, self.road.lane_width_m), 0.0, b.length_m, b.width_m)
         try:
             pl = plan(req, obs)
         except PlannerError as exc:
@@ -265,10 +254,10 @@ class ManeuverCore:
     def _indicators(self, s: Situation, ahead: Car | None, behind: Car | None) -> dict:
         out = {}
         if ahead is not None:
-            _, gap = position(s.x_m, self.p.ego_length_m, ahead)
+            _, gap = position(s.x_m, self.vehicle.length_m, ahead)
             out["ttc_front"], out["tiv_front"] = ttc_s(gap, s.v_mps, ahead.v_mps), tiv_s(gap, s.v_mps)
         if behind is not None:
-            _, gap = position(s.x_m, self.p.ego_length_m, behind)
+            _, gap = position(s.x_m, self.vehicle.length_m, behind)
             out["ttc_rear"], out["tiv_rear"] = ttc_s(gap, behind.v_mps, s.v_mps), tiv_s(gap, behind.v_mps)
         return out
 
@@ -276,7 +265,7 @@ class ManeuverCore:
         """TTC/TIV at the end of the change, at constant speeds, for each candidate."""
         out = {}
         for c in cands:
-            pos, gap = position(s.x_m, self.p.ego_length_m, c)
+            pos, gap = position(s.x_m, self.vehicle.length_m, c)
             if pos == "behind":
                 g = dec.d + gap - c.v_mps * dec.T
                 out["rear"] = (g, ttc_s(g, c.v_mps, dec.v_ef), tiv_s(g, c.v_mps))
@@ -297,7 +286,7 @@ class ManeuverCore:
             return Decision(State.S8_CRUISE, "no_a", reason="no preceding vehicle a")
         if not (math.isfinite(a.x_m) and math.isfinite(a.v_mps)) or a.v_mps < 0:
             return Decision(State.S2_WAIT, "bad_input", reason="vehicle a not finite or negative")
-        e_i = a.x_m - 0.5 * a.length_m - (s.x_m + 0.5 * p.ego_length_m)
+        e_i = a.x_m - 0.5 * a.length_m - (s.x_m + 0.5 * self.vehicle.length_m)
         if not e_i < p.d_max_time_s * max(s.v_mps, 1.0):
             return Decision(State.S8_CRUISE, "not_E15", reason="vehicle a beyond d_max")
         if a.v_mps >= s.v_des_mps:

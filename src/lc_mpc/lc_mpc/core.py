@@ -37,7 +37,7 @@ from lc_mpc.qp import make_backend
 
 @dataclass(frozen=True)
 class MpcParams:
-    dt_s: float = param(0.05, "s", 0.005, 1.0, "dT of eq. 5.1.6 (the control period)")
+    tick_s: float = param(0.05, "s", 0.005, 1.0, "dT of eq. 5.1.6: the control period, lc_sim's tick_s")
     np_steps: int = param(50, "", 2, 400, "prediction horizon Np")
     nc_steps: int = param(10, "", 1, 400, "control horizon Nc (<= Np)")
     q_track: float = param(1.0, "1/m^2", 1e-6, 1e6, "Q, tracking weight")
@@ -289,9 +289,9 @@ class MpcResult:
 class LongitudinalMpc:
     def __init__(self, p: MpcParams, mass_kg: float, alpha_n_s_per_m: float, n_leads: int = 2):
         if p.jerk_max_mps3 > 0:
-            p = dataclasses.replace(p, df_max_n=min(p.df_max_n, mass_kg * p.jerk_max_mps3 * p.dt_s))
+            p = dataclasses.replace(p, df_max_n=min(p.df_max_n, mass_kg * p.jerk_max_mps3 * p.tick_s))
         self.p, self.m, self.alpha, self.n_leads = p, mass_kg, alpha_n_s_per_m, n_leads
-        dt, N, Nc = p.dt_s, p.np_steps, p.nc_steps
+        dt, N, Nc = p.tick_s, p.np_steps, p.nc_steps
         self.Ad = np.array([[1.0, dt], [0.0, 1.0 - alpha_n_s_per_m * dt / mass_kg]])
         self.Bd = np.array([0.0, dt / mass_kg])
         # prediction matrices F (2N x 2) and Phi (2N x Nc), moves held after Nc (eq. 5.1.10-5.1.11)
@@ -354,7 +354,7 @@ class LongitudinalMpc:
         va = self.alpha * (self.Fv_acc @ x0)
         lo = [np.full(Nc, p.f_min_n), np.full(Nc, -p.df_max_n) + e0, p.v_min_mps - vfree, self.m * p.a_min_mps2 + va]
         hi = [np.full(Nc, p.f_max_n), np.full(Nc, p.df_max_n) + e0, p.v_max_mps - vfree, self.m * p.a_max_mps2 + va]
-        k = np.arange(1, N + 1) * p.dt_s
+        k = np.arange(1, N + 1) * p.tick_s
         free = self.Fp @ x0 + p.h_min_s * vfree
         for i in range(self.n_leads):
             ld = leads[i] if i < len(leads) else None

@@ -18,21 +18,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from lc_common.road import lane_centre, lane_index
-from lc_common.cloud import FLOAT64, INT32, UINT8, UINT32, dtype_of
+from lc_common.road import RoadParams, lane_centre, lane_index
+from lc_common.contract import PERCEPTION_DTYPE, Role
 from lc_common.params import param
 
 from . import kalman as kf
 
-ROLE_NONE, ROLE_A, ROLE_LEFT_AHEAD, ROLE_LEFT_BEHIND, ROLE_RIGHT_AHEAD, ROLE_RIGHT_BEHIND = range(6)
-ROLE_NAMES = {ROLE_A: "a", ROLE_LEFT_AHEAD: "left_ahead", ROLE_LEFT_BEHIND: "left_behind",
-              ROLE_RIGHT_AHEAD: "right_ahead", ROLE_RIGHT_BEHIND: "right_behind"}
-
-PERCEPTION_FIELDS = (("id", UINT32), ("x", FLOAT64), ("y", FLOAT64), ("vx", FLOAT64), ("vy", FLOAT64),
-                     ("ax", FLOAT64), ("length", FLOAT64), ("width", FLOAT64), ("lane", INT32),
-                     ("var_x", FLOAT64), ("var_y", FLOAT64), ("var_vx", FLOAT64), ("var_vy", FLOAT64),
-                     ("role", UINT8))
-PERCEPTION_DTYPE = dtype_of(PERCEPTION_FIELDS)
+# The output layout (PERCEPTION_DTYPE) and the role codes (Role) are the contract's (lc_common.contract).
 
 
 @dataclass(frozen=True)
@@ -47,13 +39,11 @@ class TrackerParams:
     n_confirm: int = param(3, "", 1, 50, "hits before a track is confirmed (published)")
     n_delete: int = param(5, "", 1, 100, "consecutive misses before a confirmed track is deleted")
     lane_hysteresis_m: float = param(0.3, "m", 0.0, 2.0, "a track changes lane this far past the boundary")
-    lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane k centred at (k + 0.5) w")
-    lanes: int = param(2, "", 1, 6, "number of lanes")
 
 
 class Tracker:
-    def __init__(self, p: TrackerParams):
-        self.p = p
+    def __init__(self, p: TrackerParams, road: RoadParams = RoadParams()):
+        self.p, self.road = p, road
         self.m = kf.MODELS[p.motion_model]
         self.H = self.m.H()
         self.R = np.diag([p.sigma_pos_m ** 2, p.sigma_pos_m ** 2, p.sigma_vel_mps ** 2, p.sigma_vel_mps ** 2])
@@ -131,9 +121,9 @@ class Tracker:
         self.size = np.vstack([self.size, np.column_stack([det["length"], det["width"]])])
 
     def _assign_lanes(self) -> None:
-        w, hyst = self.p.lane_width_m, self.p.lane_hysteresis_m
+        w, hyst = self.road.lane_width_m, self.p.lane_hysteresis_m
         y = self.x[:, self.m.iy]
-        raw = np.clip(np.floor(y / w), 0, self.p.lanes - 1).astype(np.int64)
+        raw = np.clip(np.floor(y / w), 0, self.road.lanes - 1).astype(np.int64)
         centre = lane_centre(self.lane, w)
         stay = (self.lane >= 0) & (np.abs(y - centre) <= 0.5 * w + hyst)
         self.lane = np.where(stay, self.lane, raw)
@@ -156,7 +146,7 @@ class Tracker:
         out["var_x"], out["var_y"] = P[:, m.ix, m.ix], P[:, m.iy, m.iy]
         out["var_vx"], out["var_vy"] = P[:, m.ivx, m.ivx], P[:, m.ivy, m.ivy]
         if ego_x is not None:
-            ego_lane = lane_index(ego_y, self.p.lane_width_m, self.p.lanes)
+            ego_lane = lane_index(ego_y, self.road.lane_width_m, self.road.lanes)
             out["role"] = assign_roles(out["x"], out["lane"], ego_x, ego_lane)
         return out
 
@@ -169,9 +159,9 @@ class Tracker:
 def assign_roles(x: np.ndarray, lane: np.ndarray, ego_x: float, ego_lane: int) -> np.ndarray:
     """Role codes: a, and the nearest ahead/behind in the lanes left (+1) and right (-1)."""
     roles = np.zeros(len(x), dtype=np.uint8)
-    for target, ahead_role, behind_role in ((ego_lane, ROLE_A, None),
-                                            (ego_lane + 1, ROLE_LEFT_AHEAD, ROLE_LEFT_BEHIND),
-                                            (ego_lane - 1, ROLE_RIGHT_AHEAD, ROLE_RIGHT_BEHIND)):
+    for target, ahead_role, behind_role in ((ego_lane, Role.A, None),
+                                            (ego_lane + 1, Role.LEFT_AHEAD, Role.LEFT_BEHIND),
+                                            (ego_lane - 1, Role.RIGHT_AHEAD, Role.RIGHT_BEHIND)):
         in_lane = lane == target
         ahead = in_lane & (x >= ego_x)
         if ahead.any():

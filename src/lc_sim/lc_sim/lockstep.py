@@ -13,11 +13,13 @@ from __future__ import annotations
 import math
 import time
 
+from lc_common.contract import CONTROL_CMD
+
 from .faults import latency_stats
 
 
 class AnswerBook:
-    def __init__(self, topics: list[str], advice_topic: str, latency_topic: str = "/control/cmd",
+    def __init__(self, topics: list[str], advice_topic: str, latency_topic: str = CONTROL_CMD.name,
                  keep_sent: int = 100):
         self.advice_topic, self.latency_topic, self.keep_sent = advice_topic, latency_topic, keep_sent
         self.stamp = {t: -1 for t in topics}

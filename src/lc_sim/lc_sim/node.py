@@ -20,23 +20,14 @@ import sys
 import time
 from dataclasses import dataclass
 
-from builtin_interfaces.msg import Time
-from geometry_msgs.msg import WrenchStamped
-from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Joy, PointCloud2, PointField
-from std_msgs.msg import Header, String
-from diagnostic_msgs.msg import DiagnosticStatus
-from visualization_msgs.msg import MarkerArray
+from std_msgs.msg import String
 
-from lc_common.cloud import encode
+from lc_common import contract as c
 from lc_common.params import param
-from lc_common.rosnode import (QOS_LATCHED, QOS_LATCHED_SUB, QOS_SUB, READY_TOPIC, LcNode, make_executor, run,
-                               stamp_ns, to_stamp)
+from lc_common.rosnode import LcNode, make_executor, run
 
 from . import scenario as scn
-from lc_common.vehicle import VehicleParams
-
 from .faults import FaultInjector
 from .lockstep import AnswerBook, LockStep
 from .messages import driver_input, odometry
@@ -44,8 +35,7 @@ from .models import PSI
 from .viz import scene_markers
 from .world import World
 
-
-ADVICE = "/maneuver/advice"  # a DiagnosticStatus answer: its stamp is the value stamp_ns
+ADVICE = c.ADVICE.name  # a DiagnosticStatus answer: its stamp is the value stamp_ns
 
 
 @dataclass(frozen=True)
@@ -58,7 +48,7 @@ class SimParams:
     startup_timeout_s: float = param(60.0, "s", 1.0, 600.0, "wall-clock wait for the graph to connect")
     realtime: bool = param(False, doc="pace ticks to the wall clock instead of lock-step")
     expected_nodes: str = param("", doc="comma-separated nodes that must be ready before t = 0")
-    answer_topics: str = param("/control/cmd", doc="comma-separated topics awaited every tick: WrenchStamped "
+    answer_topics: str = param(c.CONTROL_CMD.name, doc="comma-separated topics awaited every tick: WrenchStamped "
                                                  "force commands (summed) and /maneuver/advice")
     viz_period_s: float = param(0.1, "s", 0.01, 10.0, "period of /viz/scene")
     recorder_max_lag_s: float = param(2.0, "s", 0.1, 60.0,
@@ -69,94 +59,103 @@ class SimNode(LcNode):
     def __init__(self):
         super().__init__("lc_sim", SimParams)
         p = self.params
-        self.vehicle = self.load_params(VehicleParams, "vehicle.")
+        self.load_shared(vehicle=True)
         self.sc = scn.load(p.scenario)
         seed = self.sc.seed if p.seed < 0 else p.seed
-        self.world = World(self.sc, self.vehicle, p.lateral_model, seed)
+        self.world = World(self.sc, self.vehicle, p.lateral_model, seed, p.tick_s)
         self.faults = FaultInjector(self.sc.faults, seed)
         self.skip_answers = False
         ratio = p.tick_s / self.sc.dt_s
         if abs(ratio - round(ratio)) > 1e-6:
             raise scn.ScenarioError(self.sc.path, "dt_s", f"tick_s {p.tick_s} is not a multiple of dt_s {self.sc.dt_s}")
         self.steps_per_tick = int(round(ratio))
-        self.pub_clock = self.publisher(Clock, "/clock")
-        self.pub_odom = self.publisher(Odometry, "/vehicle/odom")
-        self.pub_joy = self.publisher(Joy, "/driver/input")
-        self.pub_obj = self.publisher(PointCloud2, "/sensing/objects")
-        self.pub_truth = self.publisher(PointCloud2, "/sim/ground_truth")
-        self.pub_viz = self.publisher(MarkerArray, "/viz/scene")
-        self.pub_result = self.publisher(String, "/sim/result", QOS_LATCHED)
+        self.pub_clock = self.output(c.CLOCK)
+        self.pub_odom = self.output(c.ODOM)
+        self.pub_joy = self.output(c.DRIVER)
+        self.pub_obj = self.output(c.SENSING)
+        self.pub_truth = self.output(c.TRUTH)
+        self.pub_viz = self.output(c.VIZ)
+        self.pub_result = self.output(c.SIM_RESULT)
         self.ready_nodes: dict[str, list[str]] = {}
-        self.create_subscription(String, READY_TOPIC, self._on_ready, QOS_LATCHED_SUB)
+        self.create_subscription(c.READY.msg, c.READY.name, self._guard(self._on_ready, c.READY.name),
+                                 c.READY.sub_qos)
         self.answers = AnswerBook([t for t in (s.strip() for s in p.answer_topics.split(",")) if t], ADVICE)
-        self.answer_subs = [self.subscription(DiagnosticStatus if t == ADVICE else WrenchStamped, t,
+        self.answer_subs = [self.subscription(c.BY_NAME[t].msg if t in c.BY_NAME else c.CONTROL_CMD.msg, t,
                                               self._answer_cb(t), required=False) for t in self.answers.topics]
         if ADVICE not in self.answers.topics:
-            self.subscription(DiagnosticStatus, ADVICE, self._on_advice, required=False)
+            self.subscription(c.ADVICE.msg, ADVICE, self._on_advice, required=False)
         self.recorder_ns = -1
-        self.create_subscription(Header, "/recorder/progress", self._on_progress, QOS_SUB)
+        self.create_subscription(c.RECORDER_PROGRESS.msg, c.RECORDER_PROGRESS.name,
+                                 self._guard(self._on_progress, c.RECORDER_PROGRESS.name), c.RECORDER_PROGRESS.sub_qos)
         self.lockstep: LockStep | None = None
 
     # -- inputs -------------------------------------------------------------------------
-    def _on_ready(self, msg: String) -> None:
-        info = json.loads(msg.data)
-        self.ready_nodes[info["node"]] = info.get("inputs", [])
+    def _on_ready(self, msg) -> None:
+        try:
+            r = c.decode_ready(msg)
+        except c.Refused as exc:
+            self.warn("bad_ready", f"{c.READY.name} refused: {exc.reason}")
+            return
+        self.ready_nodes[r.node] = list(r.inputs)
 
-    def _on_progress(self, msg: Header) -> None:
-        self.recorder_ns = max(self.recorder_ns, stamp_ns(msg.stamp))
+    def _on_progress(self, msg) -> None:
+        self.recorder_ns = max(self.recorder_ns, c.stamp_ns(msg.stamp))
 
     def _answer_cb(self, topic: str):
         def cb(msg) -> None:
             if topic == ADVICE:
-                if not self.answers.on_advice({kv.key: kv.value for kv in msg.values}.get("stamp_ns", "-1")):
-                    self.warn("bad_advice", "advice without a valid stamp_ns")
-                self._on_advice(msg)
-            elif not self.answers.on_force(topic, stamp_ns(msg.header.stamp), msg.wrench.force.x, time.perf_counter()):
-                self.warn(f"nan_cmd:{topic}", "non-finite force command ignored")
+                advice = self._on_advice(msg)
+                if advice is not None:
+                    self.answers.on_advice(str(advice.t_ns))
+                return
+            try:
+                cmd = c.decode_command(msg)
+            except c.Refused as exc:
+                self.warn(f"bad_cmd:{topic}", f"{topic} refused: {exc.reason}")
+                return
+            # no command (lc_mpc outside a change) answers the tick too, with no force
+            self.answers.on_force(topic, cmd.t_ns, 0.0 if cmd.force_n is None else cmd.force_n, time.perf_counter())
         return cb
 
-    def _on_advice(self, msg: DiagnosticStatus) -> None:
-        values = {kv.key: kv.value for kv in msg.values}
-        side = {"left": 1, "right": -1}.get(values.get("side", ""), 0)
+    def _on_advice(self, msg) -> c.Advice | None:
         try:
-            T = float(values.get("T", "nan"))
-        except ValueError:
-            T = float("nan")
-        self.world.driver.on_advice(self.world.t, msg.level == DiagnosticStatus.OK, side, T)
+            advice = c.decode_advice(msg)
+        except c.Refused as exc:
+            self.warn("bad_advice", f"{ADVICE} refused: {exc.reason}")
+            return None
+        self.world.driver.on_advice(self.world.t, advice.level == c.AdviceLevel.OK, advice.side, advice.T)
+        return advice
 
     # -- outputs ------------------------------------------------------------------------
     def publish_tick(self) -> None:
         w = self.world
         t_ns = int(round(w.t * 1e9))
         self.now_ns = t_ns
-        stamp = to_stamp(Time, t_ns)
-        clock = Clock()
-        clock.clock = stamp
-        self.pub_clock.publish(clock)
-        hdr = Header(stamp=stamp, frame_id="map")
-        odom = odometry(hdr, w.s)
+        stamp = c.to_stamp(t_ns)
+        self.pub_clock.publish(Clock(clock=stamp))
+        odom = odometry(t_ns, w.s)
         if not w.done and self.faults.delay_odom(odom, time.perf_counter()):
             self.warn("fault:odom_delayed", f"/vehicle/odom sent {self.sc.faults.odom_delay_s * 1e3:g} ms after "
                       "its tick (injected)")
         else:
             self.publish_odom(odom)
         d = w.drv
-        self.pub_joy.publish(driver_input(stamp, d))
+        self.pub_joy.publish(driver_input(t_ns, d))
         dets = w.detections(self.sc.sensor)
         self.skip_answers = not w.done and self.faults.drop_objects()
         if self.skip_answers:
             self.warn("fault:objects_dropped", "/sensing/objects not sent this tick (injected): no controller "
                       "answers it, the last force is held")
         else:
-            self.pub_obj.publish(encode(PointCloud2, PointField, hdr, dets))
+            self.pub_obj.publish(c.encode_objects(t_ns, dets))
         self.answers.sent(t_ns, time.perf_counter())
         truth = w.ground_truth()
-        self.pub_truth.publish(encode(PointCloud2, PointField, hdr, truth))
+        self.pub_truth.publish(c.encode_objects(t_ns, truth))
         viz_every = max(1, int(round(self.params.viz_period_s / self.params.tick_s)))
         if (w.k // self.steps_per_tick) % viz_every == 0:
             self.pub_viz.publish(scene_markers(stamp, self.sc, truth, w.s[PSI]))
 
-    def publish_odom(self, odom: Odometry) -> None:
+    def publish_odom(self, odom) -> None:
         self.pub_odom.publish(odom)
 
     # -- lock-step (lc_sim.lockstep drives it) ------------------------------------------

@@ -6,6 +6,7 @@ of range.  The error names the file, the key (as a dotted path) and the reason.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,7 +14,9 @@ from typing import Any
 
 import yaml
 
-from lc_common.road import lane_centre
+from lc_acc.core import AccParams   # the ACC-driven traffic runs lc_acc's core: the time gaps it accepts
+from lc_common.road import RoadParams, lane_centre
+from lc_common.vehicle import VehicleParams
 
 
 class ScenarioError(ValueError):
@@ -24,18 +27,30 @@ class ScenarioError(ValueError):
 
 # Schema: key -> (type, required, lo, hi).  Types: float, int, str, bool, "choice:a|b", dict, list.
 _NUM = (int, float)
+
+
+def _of(cls: type, name: str, required: bool) -> tuple:
+    """The schema entry of a value that ends up as parameter ``name`` of ``cls``: its type and range from the
+    dataclass, so the scenario refuses what the node would refuse (one source for both)."""
+    f = next(f for f in dataclasses.fields(cls) if f.name == name)
+    default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+    kind = type(default[0]) if isinstance(default, list) else type(default)
+    return (kind, required, f.metadata["lo"], f.metadata["hi"])
+
+
+_TIME_GAP = _of(AccParams, "time_gap_s", False)
 SCHEMA: dict[str, Any] = {
     "name": (str, True),
     "description": (str, False),
     "duration_s": (float, True, 0.1, 3600.0),
     "dt_s": (float, False, 0.001, 0.1),
     "seed": (int, False, 0, 2**31 - 1),
-    "road": ({"lanes": (int, True, 1, 6), "lane_width_m": (float, True, 2.5, 5.0)}, True),
+    "road": ({"lanes": _of(RoadParams, "lanes", True), "lane_width_m": _of(RoadParams, "lane_width_m", True)}, True),
     "ego": ({
         "lane": (int, True, 0, 5), "x_m": (float, False, -1e4, 1e4), "v_mps": (float, True, 0.0, 60.0),
-        "set_speed_mps": (float, True, 0.0, 60.0), "length_m": (float, False, 2.0, 25.0),
-        "width_m": (float, False, 1.0, 3.5), "lateral_model": ("choice:point_mass|bicycle", False),
-        "time_gap_s": (float, False, 0.8, 3.0),
+        "set_speed_mps": (float, True, 0.0, 60.0), "length_m": _of(VehicleParams, "length_m", False),
+        "width_m": _of(VehicleParams, "width_m", False), "lateral_model": ("choice:point_mass|bicycle", False),
+        "time_gap_s": _TIME_GAP,
     }, True),
     "vehicles": ([{
         "lane": (int, True, 0, 5), "x_m": (float, True, -1e4, 1e4), "v_mps": (float, True, 0.0, 60.0),
@@ -43,7 +58,7 @@ SCHEMA: dict[str, Any] = {
         "length_m": (float, False, 2.0, 25.0), "width_m": (float, False, 1.0, 3.5),
         "to_lane": (int, False, 0, 5), "lane_change_at_s": (float, False, 0.0, 3600.0),
         "lane_change_s": (float, False, 1.0, 12.0),
-        "acc": ({"time_gap_s": (float, True, 0.8, 3.0), "set_speed_mps": (float, True, 0.0, 60.0),
+        "acc": ({"time_gap_s": _TIME_GAP[:1] + (True,) + _TIME_GAP[2:], "set_speed_mps": (float, True, 0.0, 60.0),
                  "following": (bool, False)}, False),
     }], False),
     "driver": ({

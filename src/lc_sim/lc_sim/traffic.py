@@ -4,17 +4,21 @@ react to anyone, so their whole motion is known in closed form and is evaluated 
 simulation grid at once, vectorised.
 
 A vehicle with ``acc`` is driven by its own ACC instead: lc_acc's ``AccCore`` (the
-thesis's chapter 2 cruise / approach / constant-time-gap law and state machine), fed
-the true positions of everyone, on the point-mass plant of eq. 2.1.1, stepped with the
-simulation (``Traffic.advance``).  It stays in its lane.  This is what a platoon of
+thesis's chapter 2 cruise / approach / constant-time-gap law and state machine), through
+its public constructor and ``update()`` only, fed the true positions of everyone, on the
+point-mass plant of eq. 2.1.1, stepped with the simulation every ``tick_s`` (the graph's
+control period; ``Traffic.advance``).  It stays in its lane.  This is what a platoon of
 ACC vehicles is made of.
 """
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
-from lc_common.cloud import SENSING_FIELDS, dtype_of
-from lc_common.road import lane_centre
+from lc_common.contract import SENSING_DTYPE
+from lc_common.road import RoadParams, lane_centre
+from lc_common.vehicle import VehicleParams
 
 from .models import V, X, rk4_step
 
@@ -71,16 +75,13 @@ def lateral(spec: VehicleSpec, t: np.ndarray, lane_width_m: float) -> tuple[np.n
     return y, vy
 
 
-ACC_PERIOD_S = 0.05   # control period of the ACC-driven traffic (the ego's lc_acc runs at tick_s = 0.05 s)
-
-
 class Traffic:
     """All traffic vehicles' motion on the step grid ``k * dt``, k = 0..n_steps.
 
     Rows of ACC-driven vehicles beyond the current step are filled by ``advance``."""
 
     def __init__(self, specs: tuple, dt: float, n_steps: int, lane_width_m: float,
-                 vehicle=None, lanes: int = 2):
+                 vehicle: VehicleParams | None = None, lanes: int = 2, tick_s: float = 0.05):
         self.specs = specs
         self.dt = dt
         self.n = len(specs)
@@ -100,25 +101,24 @@ class Traffic:
         self.width = np.array([s.width_m for s in specs], dtype=float)
         self.acc = [j for j, s in enumerate(specs) if s.acc_time_gap_s is not None]
         if self.acc:
-            self._setup_acc(vehicle, lane_width_m, lanes)
+            self._setup_acc(vehicle, RoadParams(lanes, lane_width_m), tick_s)
 
-    def _setup_acc(self, vehicle, lane_width_m: float, lanes: int) -> None:
-        # lc_acc only when a scenario has ACC traffic: the plant borrows the controller, not the node
-        from lc_acc.core import AccCore, AccInput, AccParams
-        from lc_acc.fsm import AccState
+    def _setup_acc(self, vehicle: VehicleParams | None, road: RoadParams, tick_s: float) -> None:
+        # lc_acc only when a scenario has ACC traffic: the plant borrows the controller's core, not the node
+        from lc_acc.core import AccCore, AccInput, AccParams, AccState
         from lc_common.params import build
-        from lc_common.vehicle import VehicleParams
         self.vehicle = vehicle or VehicleParams()
-        self.every = max(1, int(round(ACC_PERIOD_S / self.dt)))
+        self.every = max(1, int(round(tick_s / self.dt)))
         self.cores, self.force, self._input = {}, {}, AccInput
-        self._objs = np.zeros(self.n + 1, dtype=dtype_of(SENSING_FIELDS))   # reused every step
+        self._objs = np.zeros(self.n + 1, dtype=SENSING_DTYPE)   # reused every step
+        options = AccParams().time_gap_options_s
         for j in self.acc:
             s = self.specs[j]
-            core = AccCore(build(AccParams, {"lane_width_m": lane_width_m, "lanes": lanes, "ego_length_m": s.length_m,
-                                             "ego_width_m": s.width_m}), self.vehicle, self.every * self.dt)
-            core.h = s.acc_time_gap_s
-            if s.acc_following:      # a formed platoon: already following, no cruise transient at t = 0
-                core.fsm.state = AccState.FOLLOW
+            h = s.acc_time_gap_s
+            p = build(AccParams, {"time_gap_s": h, "time_gap_options_s": sorted(set(options) | {h})})
+            # a formed platoon starts FOLLOWing: no cruise transient at t = 0
+            core = AccCore(p, dataclasses.replace(self.vehicle, length_m=s.length_m, width_m=s.width_m),
+                           self.every * self.dt, road, AccState.FOLLOW if s.acc_following else AccState.CRUISE)
             self.cores[j], self.force[j] = core, 0.0
             self.x[:, j], self.v[:, j], self.a[:, j] = s.x_m, s.v_mps, 0.0   # until advance() fills them
 

@@ -8,6 +8,8 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
+from lc_common.contract import MAP
+
 from .scenario import Scenario
 
 EGO_RGBA = (0.1, 0.5, 1.0, 0.9)
@@ -17,7 +19,7 @@ ROAD_AHEAD_M, ROAD_BEHIND_M = 300.0, 100.0
 
 def scene_markers(stamp, sc: Scenario, truth: np.ndarray, ego_psi: float) -> MarkerArray:
     """Lane lines around the ego (ego = row 0 of ``truth``) and one cube per vehicle."""
-    hdr = Header(stamp=stamp, frame_id="map")
+    hdr = Header(stamp=stamp, frame_id=MAP)
     ego_x = float(truth["x"][0])
     road = Marker(header=hdr, ns="road", id=0, type=Marker.LINE_LIST, action=Marker.ADD)
     road.scale.x = 0.15

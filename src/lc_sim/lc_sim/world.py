@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lc_common.road import lane_index
-from lc_common.cloud import SENSING_FIELDS, TRUTH_FIELDS, dtype_of
+from lc_common.contract import SENSING_DTYPE, TRUTH_DTYPE
 
 from .driver import Driver, DriverOutput
 from lc_common.vehicle import VehicleParams
@@ -22,8 +22,6 @@ from .models import PSI, V, VY, X, Y, longitudinal_accel, rk4_step
 from .scenario import Scenario, SensorSpec
 from .traffic import Traffic
 
-SENSING_DTYPE = dtype_of(SENSING_FIELDS)
-TRUTH_DTYPE = dtype_of(TRUTH_FIELDS)
 
 
 @dataclass
@@ -59,7 +57,7 @@ def rects_overlap(ca: np.ndarray, cb: np.ndarray) -> bool:
 
 
 class World:
-    def __init__(self, sc: Scenario, vehicle: VehicleParams, lateral_model: str, seed: int):
+    def __init__(self, sc: Scenario, vehicle: VehicleParams, lateral_model: str, seed: int, tick_s: float = 0.05):
         self.sc, self.p = sc, vehicle
         self.model = sc.lateral_model or lateral_model
         self.dt = sc.dt_s
@@ -68,7 +66,7 @@ class World:
         self.s = np.zeros(6)
         self.s[X], self.s[Y], self.s[V] = sc.ego.x_m, sc.lane_center_m(sc.ego.lane), sc.ego.v_mps
         self.a_ego = 0.0
-        self.traffic = Traffic(sc.vehicles, sc.dt_s, self.n_steps, sc.lane_width_m, vehicle, sc.lanes)
+        self.traffic = Traffic(sc.vehicles, sc.dt_s, self.n_steps, sc.lane_width_m, vehicle, sc.lanes, tick_s)
         self.driver = Driver(sc.driver, vehicle, self.model, sc.ego.lane, sc.lane_width_m, sc.lanes,
                              sc.set_speed_mps)
         self.drv = self.driver.update(0.0, self.s[Y], 0.0, self.s[V], 0.0)

@@ -1,0 +1,9 @@
+# The road every node shares (lc_perception, lc_maneuver, lc_planner, lc_mpc, lc_acc), and
+# where a driver-steered lane change ends. Units and ranges: lc_common/road.py (RoadParams).
+# run_highway writes the scenario's road into the run's own copy (<run>/params/road.yaml).
+/**:
+  ros__parameters:
+    road:
+      lanes: 2                   # lane 0 = rightmost
+      lane_width_m: 3.7          # [m] lane k centred at y = (k + 0.5) w
+      lc_lateral_tol_m: 0.3      # [m] a lane change ends (E14) within this of the target lane centre

@@ -1,0 +1,50 @@
+"""lc_acc's tick, ROS-free: the synchronised inputs of one tick in, the one force command out."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from lc_common.contract import Advice, AccState, Command, Diag, DriverInput, ObjectList, Odom
+from lc_common.road import RoadParams
+from lc_common.vehicle import VehicleParams
+
+from .core import AccCore, AccInput, AccParams
+
+
+@dataclass
+class AccTick:
+    force_n: float
+    state: AccState
+    transition: dict | None = None       # {"t_s", "event", "state"} when the state machine moved
+    diags: list[Diag] = field(default_factory=list)
+
+
+class AccSession:
+    def __init__(self, p: AccParams, vehicle: VehicleParams, road: RoadParams, tick_s: float):
+        self.core = AccCore(p, vehicle, tick_s, road)
+        self.last_force = 0.0
+        self.transitions: list[dict] = []
+
+    def step(self, t_ns: int, odom: Odom | None, objects: ObjectList | None, driver: DriverInput | None,
+             advice: Advice | None = None, mpc: Command | None = None) -> AccTick:
+        """Without odometry or driver input the last command is held (the reason is on /diagnostics); with no
+        valid object data AccCore does not accelerate.  ``mpc``: lc_mpc's command of this tick (forwarded in
+        LANE_CHANGE); ``advice``: the maneuver's advice (its v_Ef while a change is advised)."""
+        diags = [Diag(f"missing:{k}", f"no valid {k} for the step at {t_ns * 1e-9:.3f} s")
+                 for k, v in (("odom", odom), ("driver", driver)) if v is None]
+        if odom is None or driver is None:
+            return AccTick(self.last_force, self.core.fsm.state, None, diags)
+        mpc_force = None if mpc is None else mpc.force_n
+        mpc_age = (t_ns - mpc.t_ns) * 1e-9 if mpc_force is not None else float("inf")
+        out = self.core.update(AccInput(t_ns * 1e-9, odom.x_m, odom.y_m, odom.v_mps, driver.set_speed_mps,
+                                        None if objects is None else objects.objects, driver.left, driver.right,
+                                        driver.gap_button, mpc_force, mpc_age,
+                                        None if advice is None else advice.advised_v_ef))
+        transition = None
+        if out.event:
+            transition = {"t_s": t_ns * 1e-9, "event": out.event, "state": out.state.value}
+            self.transitions.append(transition)
+        diags += [Diag("arbiter", w) for w in out.warnings]
+        if out.emergency:
+            diags.append(Diag("emergency", "TTC below the emergency threshold: emergency deceleration allowed", 2))
+        self.last_force = out.force_n
+        return AccTick(out.force_n, self.core.fsm.state, transition, diags)

@@ -1,0 +1,727 @@
+"""The topic contract of the lc_* graph, in one place.
+
+Everything two nodes must agree on lives here and nowhere else:
+
+* every topic: its name, message type, QoS, frame, publisher, content and rate
+  (:data:`TOPICS`; docs/interfaces.md is generated from it: ``python -m lc_common.contract``);
+* the PointCloud2 layouts of ``/sensing/objects``, ``/perception/objects`` and
+  ``/sim/ground_truth``;
+* the enums carried on the wire: :class:`Role`, :class:`AccState`, :class:`ManeuverState`,
+  :class:`AdviceLevel`, :class:`Phase`;
+* **one encode / decode pair per message**, into typed frozen samples
+  (:class:`Odom`, :class:`DriverInput`, :class:`ObjectList`, :class:`Advice`, :class:`Request`,
+  :class:`Trajectory`, :class:`Command`, ...).  Decoders validate: a message that breaks the
+  contract raises :class:`Refused` with the reason (and the tick's stamp when it is known,
+  so a node can still answer that tick).  Floats travel losslessly.
+
+Nodes never read a message field by hand; sessions (the per-tick logic) see samples only.
+"""
+from __future__ import annotations
+
+import enum
+import json
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from builtin_interfaces.msg import Duration, Time
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PointStamped, PoseStamped, Transform, Twist, WrenchStamped
+from nav_msgs.msg import Odometry, Path
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Joy, PointCloud2, PointField
+from std_msgs.msg import Header, String
+from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
+
+from . import cloud
+from .cloud import FLOAT64, INT32, UINT8, UINT32, CloudError
+
+# -- frames ------------------------------------------------------------------------------
+#: x along the road, y to the left; lane k (0 = rightmost) centred at y = (k + 0.5) * lane_width
+MAP = "map"
+#: the ego's body frame: x forward
+BASE_LINK = "base_link"
+
+# -- QoS ---------------------------------------------------------------------------------
+#: Publishers: reliable, deep history, transient-local.  Lock-step sends one sample per tick;
+#: the recorder must lose nothing even if its reader is matched by a writer a few ticks after
+#: the start (DDS matching is not symmetric in time): transient-local hands it the writer's
+#: history on matching.
+QOS_PUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: Subscriptions: transient-local too.  A node reports ready when its readers have matched their
+#: writers, but the writer side may match a moment later; a volatile reader would then miss the
+#: first ticks (seen: lc_acc missed tick 0 of lc_perception).  A node (re)started mid-run may get a
+#: writer's history: in ``latest`` mode the input synchroniser refuses what is stale against the
+#: node clock; in lock-step (``exact``) it does not, so such a node replays old ticks first.
+#: (A transient-local reader does not match a volatile writer: a publisher on this graph must be
+#: transient-local, see docs/interfaces.md.)
+QOS_SUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: Latched: one sample per writer, delivered to late joiners (readiness, the run's result).
+QOS_LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: Readers of latched topics: many writers (one per node) share one instance of a keyless topic,
+#: so the reader history must hold one sample per writer.
+QOS_LATCHED_SUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+QOS_TEXT = {
+    "data": f"reliable, keep-last {QOS_PUB.depth}, transient-local on the publisher; subscriptions reliable, "
+            f"keep-last {QOS_SUB.depth}, transient-local",
+    "latched": f"reliable, transient-local, depth {QOS_LATCHED.depth} per writer "
+               f"(readers keep {QOS_LATCHED_SUB.depth})",
+}
+
+
+# -- the enums on the wire ---------------------------------------------------------------
+class Role(enum.IntEnum):
+    """``role`` of a /perception/objects row (thesis Fig. 3.3); "ahead" = centre ahead of the ego's centre."""
+    NONE = 0
+    A = 1              # vehicle a: nearest ahead in the ego lane
+    LEFT_AHEAD = 2     # b candidates: nearest ahead / behind in the lane to the left
+    LEFT_BEHIND = 3
+    RIGHT_AHEAD = 4    # ... and in the lane to the right
+    RIGHT_BEHIND = 5
+
+
+class AccState(enum.Enum):
+    """/acc/state: the vehicle-following states of thesis Fig. 2.6."""
+    CRUISE = "CRUISE"
+    APPROACH = "APPROACH"
+    FOLLOW = "FOLLOW"
+    LANE_CHANGE = "LANE_CHANGE"
+
+
+class ManeuverState(enum.Enum):
+    """/maneuver/state: the states of thesis Table 3.1."""
+    S1_NORMAL_LC = "S1_NORMAL_LC"
+    S2_WAIT = "S2_WAIT"
+    S3_ACCEL_LEAD_B = "S3_ACCEL_LEAD_B"
+    S4_ACCEL_FOLLOW_B = "S4_ACCEL_FOLLOW_B"
+    S5_ACCEL_LEAD_B_VDES = "S5_ACCEL_LEAD_B_VDES"
+    S6_DECEL_FOLLOW_B = "S6_DECEL_FOLLOW_B"
+    S7_ACCEL_LEAD_B_DSTAR = "S7_ACCEL_LEAD_B_DSTAR"
+    S8_CRUISE = "S8_CRUISE"
+
+
+class AdviceLevel(enum.IntEnum):
+    """/maneuver/advice ``level``."""
+    OK = 0       # a change is advised
+    WARN = 1     # wait
+    ERROR = 2    # the driver signals into an unsafe gap
+
+
+class Phase(enum.Enum):
+    """/maneuver/request ``phase``: what lc_planner is asked to do this tick."""
+    NONE = "none"        # nothing to plan
+    ADVISE = "advise"    # a change is possible: plan it
+    START = "start"      # the driver began the change this tick: plan it, that plan is the one driven
+    HOLD = "hold"        # the change is being driven: keep the plan of ``start``
+
+
+SIDES = {1: "left", -1: "right"}
+SIDE_OF = {"left": 1, "right": -1}
+
+# -- cloud layouts (order is the byte layout) --------------------------------------------
+SENSING_FIELDS = (("id", UINT32), ("x", FLOAT64), ("y", FLOAT64), ("vx", FLOAT64), ("vy", FLOAT64),
+                  ("length", FLOAT64), ("width", FLOAT64))
+TRUTH_FIELDS = (("id", UINT32), ("x", FLOAT64), ("y", FLOAT64), ("vx", FLOAT64), ("vy", FLOAT64), ("ax", FLOAT64),
+                ("length", FLOAT64), ("width", FLOAT64), ("lane", INT32))
+PERCEPTION_FIELDS = (("id", UINT32), ("x", FLOAT64), ("y", FLOAT64), ("vx", FLOAT64), ("vy", FLOAT64),
+                     ("ax", FLOAT64), ("length", FLOAT64), ("width", FLOAT64), ("lane", INT32),
+                     ("var_x", FLOAT64), ("var_y", FLOAT64), ("var_vx", FLOAT64), ("var_vy", FLOAT64),
+                     ("role", UINT8))
+SENSING_DTYPE = cloud.dtype_of(SENSING_FIELDS)
+TRUTH_DTYPE = cloud.dtype_of(TRUTH_FIELDS)
+PERCEPTION_DTYPE = cloud.dtype_of(PERCEPTION_FIELDS)
+
+
+# -- topics ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Topic:
+    name: str
+    type: str            # ROS type name, e.g. "nav_msgs/msg/Odometry"
+    msg: type            # its Python class
+    publisher: str
+    frame: str
+    content: str
+    rate: str
+    qos: str = "data"    # "data" | "latched"
+
+    @property
+    def pub_qos(self) -> QoSProfile:
+        return QOS_LATCHED if self.qos == "latched" else QOS_PUB
+
+    @property
+    def sub_qos(self) -> QoSProfile:
+        return QOS_LATCHED_SUB if self.qos == "latched" else QOS_SUB
+
+
+def _t(name, type_name, msg, publisher, frame, content, rate, qos="data") -> Topic:
+    return Topic(name, type_name, msg, publisher, frame, content, rate, qos)
+
+
+_ROLES_TEXT = ", ".join(f"{r.value} {r.name.lower()}" for r in Role)
+CLOCK = _t("/clock", "rosgraph_msgs/msg/Clock", None, "lc_sim", "-", "simulation time",
+           "every tick (`tick_s`, 20 Hz)")
+ODOM = _t("/vehicle/odom", "nav_msgs/msg/Odometry", Odometry, "lc_sim (or a real stack)",
+          "pose in `map`, twist in `base_link`",
+          "position [m], yaw quaternion; twist.linear.x speed along the body axis [m/s], linear.y body lateral "
+          "speed [m/s], angular.z yaw rate [rad/s]; header.frame_id must be `map`", "every tick")
+DRIVER = _t("/driver/input", "sensor_msgs/msg/Joy", Joy, "lc_sim driver model (or a real wheel)", "`base_link`",
+            "axes[0] steering wheel angle [rad] (left positive), axes[1] set speed [m/s]; buttons[0] left indicator, "
+            "buttons[1] right indicator, buttons[2] (optional) time-gap button: each press selects the next time "
+            "gap", "every tick")
+SENSING = _t("/sensing/objects", "sensor_msgs/msg/PointCloud2", PointCloud2, "lc_sim sensor (or a real radar/fusion)",
+             "`map`", "one point per detected object, fields `id` uint32, `x`, `y` [m], `vx`, `vy` [m/s], `length`, "
+             "`width` [m] (float64); noise, dropouts and range limit per scenario `sensor:`", "every tick")
+TRUTH = _t("/sim/ground_truth", "sensor_msgs/msg/PointCloud2", PointCloud2, "lc_sim", "`map`",
+           "every vehicle incl. the ego (id 0, first row): `id` uint32, `x`, `y`, `vx`, `vy`, `ax`, `length`, `width` "
+           "float64, `lane` int32", "every tick + the final state")
+VIZ = _t("/viz/scene", "visualization_msgs/msg/MarkerArray", None, "lc_sim", "`map`",
+         "lane lines (ns `road`), one cube per vehicle (ns `vehicles`, id = vehicle id, ego blue), speed labels "
+         "(ns `labels`)", "`viz_period_s` (10 Hz)")
+SIM_RESULT = _t("/sim/result", "std_msgs/msg/String", String, "lc_sim", "-",
+                "JSON: scenario, sim duration, wall time, real-time factor, collision, late answers", "once, at the end",
+                "latched")
+PERCEPTION = _t("/perception/objects", "sensor_msgs/msg/PointCloud2", PointCloud2, "lc_perception", "`map`",
+                "one point per confirmed track: `id` uint32 (the tracker's own, stable), `x`, `y` [m], `vx`, `vy` "
+                "[m/s], `ax` [m/s^2] (0 with the CV model), `length`, `width` [m] float64, `lane` int32 (with "
+                "hysteresis), `var_x`, `var_y` [m^2], `var_vx`, `var_vy` [m^2/s^2] float64 (the filter's variances), "
+                f"`role` uint8: {_ROLES_TEXT} (`Role`)", "every tick")
+CONTROL_CMD = _t("/control/cmd", "geometry_msgs/msg/WrenchStamped", WrenchStamped, "lc_acc", "`base_link`",
+                 "`wrench.force.x`: the single net longitudinal force the plant applies [N] (eq. 2.1.1's c*u); the "
+                 "lock-step answer of the tick in `header.stamp`", "every tick")
+ACC_STATE = _t("/acc/state", "std_msgs/msg/String", String, "lc_acc", "-",
+               " | ".join(f"`{s.value}`" for s in AccState) + " (Fig. 2.6)", "every tick")
+MPC_CMD = _t("/mpc/cmd", "geometry_msgs/msg/WrenchStamped", WrenchStamped, "lc_mpc", "`base_link`",
+             "force.x [N] while lc_mpc tracks a lane change (from the indicator's rising edge until it releases the "
+             "ego on the plan's end state); `header.frame_id` empty = no command this tick (the lock-step answer "
+             "only). lc_acc (`use_mpc`) synchronises on it and forwards the force in LANE_CHANGE (not below the "
+             "emergency TTC); its E14 waits for the release. /mpc/cmd is an optional input: if it stops (lc_mpc "
+             "died), lc_acc waits 0.3 s (wall clock) once, reports `lost:mpc` on `/diagnostics` and goes on with its "
+             "fallback; run_highway keeps the graph running and marks the run degraded (`node_failures` in "
+             "summary.json)", "every tick")
+MPC_PREDICTION = _t("/mpc/prediction", "nav_msgs/msg/Path", Path, "lc_mpc", "`map`",
+                    "the predicted positions over the horizon", "with a command")
+MPC_REFERENCE = _t("/mpc/reference", "geometry_msgs/msg/PointStamped", PointStamped, "lc_mpc", "`map`",
+                   "`point.x` the look-up reference position now [m] (section 5.2, translated for a late start (D30) "
+                   "and for a driver slower than the plan's pace (D35)), `point.y` the driver's lateral position [m], "
+                   "`point.z` the plan time tau [s]", "with a command")
+MANEUVER_STATE = _t("/maneuver/state", "std_msgs/msg/String", String, "lc_maneuver", "-",
+                    ", ".join(f"`{s.value}`" for s in ManeuverState) + " (Table 3.1)", "every tick")
+ADVICE = _t("/maneuver/advice", "diagnostic_msgs/msg/DiagnosticStatus", DiagnosticStatus, "lc_maneuver", "-",
+            "level OK = change advised (after 0.3 s of a stable decision, withdrawn after 0.3 s without), WARN = wait, "
+            "ERROR = the driver signals into an unsafe gap; values: `stamp_ns` (the tick, the lock-step answer), "
+            "`state`, `event`, `side` (`left`/`right`), `v_ef` [m/s], `d` [m], `T` [s], `ttc_front`, `ttc_rear`, "
+            "`tiv_front`, `tiv_rear` [s] to the target-lane vehicles, `wait_s` (estimated time until the change "
+            "opens, `inf` unknown), `reason`; numbers as Python's shortest round-trip repr (lossless). lc_sim's "
+            "driver acts on level OK + side after its reaction time; lc_acc (with `use_maneuver`) uses `v_ef` "
+            "during the change (`Advice`)", "every tick")
+REQUEST = _t("/maneuver/request", "diagnostic_msgs/msg/DiagnosticStatus", DiagnosticStatus, "lc_maneuver", "-",
+             "the planner's input, name `lane_change_request`; values: `stamp_ns` (the tick's stamp, for lock-step), "
+             "`phase`: `none` (nothing to plan; no other values), `advise` (a change is possible: plan it), `start` "
+             "(the driver began the change this tick: plan it, that plan is the one driven), `hold` (the change is "
+             "being driven: keep the plan of `start`); `side` (`left`/`right`), `v0` [m/s] (optional, default the "
+             "odometry speed), `v_ef` [m/s], `T` [s], `d` [m], `obstacle_id` (lc_perception track id of vehicle b, "
+             "-1 for none); numbers lossless. Without `phase` a request counts as `advise` (`Request`)", "every tick")
+TRAJECTORY = _t("/planner/trajectory", "trajectory_msgs/msg/MultiDOFJointTrajectory", MultiDOFJointTrajectory,
+                "lc_planner", "`map`",
+                "joint `ego`; per point: `transforms[0]` position (x in map = ego x at the request + x(t); y) and "
+                "heading, `velocities[0].linear` x, y [m/s], `accelerations[0].linear` x, y [m/s^2], "
+                "`time_from_start` (`publish_points`, default 51); empty `points` when nothing is requested (`phase` "
+                "none) or no plan exists (reason on `/diagnostics`, key `no_plan`) (`Trajectory`)",
+                "per request (every tick)")
+PLANNER_PATH = _t("/planner/path", "nav_msgs/msg/Path", Path, "lc_planner", "`map`",
+                  "the same trajectory's poses, for display", "per request")
+DIAGNOSTICS = _t("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", None, "every node", "-",
+                 "refused inputs, fallbacks, emergencies: one status per event key, at most one per key per simulated "
+                 "second; `values` carry the running `count`", "on events")
+RECORDER_PROGRESS = _t("/recorder/progress", "std_msgs/msg/Header", Header, "lc_recorder", "-",
+                       "`stamp`: the newest `/clock` time written to the bag; lc_sim waits when it is more than "
+                       "`recorder_max_lag_s` ahead, so the recorder never loses a sample to a full writer history",
+                       "every 10 ticks")
+READY = _t("/lockstep/ready", "std_msgs/msg/String", String, "every node", "-",
+           'JSON `{"node": name, "inputs": [topics]}` once the node\'s required inputs are matched; lc_sim starts '
+           "t = 0 when every expected node is ready and its publishers are matched by every ready node that reads "
+           "them", "once per node", "latched")
+ROSOUT = "/rosout"                      # ROS's own: every node's log
+PARAMETER_EVENTS = "/parameter_events"  # ROS's own: parameter changes (not recorded)
+
+TOPICS: tuple[Topic, ...] = (CLOCK, ODOM, DRIVER, SENSING, TRUTH, VIZ, SIM_RESULT, PERCEPTION, CONTROL_CMD, ACC_STATE,
+                             MPC_CMD, MPC_PREDICTION, MPC_REFERENCE, MANEUVER_STATE, ADVICE, REQUEST, TRAJECTORY,
+                             PLANNER_PATH, DIAGNOSTICS, RECORDER_PROGRESS, READY)
+BY_NAME = {t.name: t for t in TOPICS}
+#: the object layout of each object-list topic
+LAYOUTS = {SENSING.name: SENSING_FIELDS, PERCEPTION.name: PERCEPTION_FIELDS, TRUTH.name: TRUTH_FIELDS}
+
+_DIAG_NAMES = {t.name: t for t in TOPICS}
+
+
+def _import_lazy_types() -> None:
+    """Message classes imported only by the nodes that use them (rosgraph, visualization, DiagnosticArray)."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rosgraph_msgs.msg import Clock
+    from visualization_msgs.msg import MarkerArray
+    for topic, cls in ((CLOCK, Clock), (VIZ, MarkerArray), (DIAGNOSTICS, DiagnosticArray)):
+        object.__setattr__(topic, "msg", cls)
+
+
+_import_lazy_types()
+
+
+# -- errors and stamps -------------------------------------------------------------------
+class Refused(ValueError):
+    """A message that breaks the contract.  ``t_ns``: the tick it belongs to, when that much could be read
+    (the node may still answer that tick without it), else None."""
+
+    def __init__(self, reason: str, t_ns: int | None = None):
+        super().__init__(reason)
+        self.reason, self.t_ns = reason, t_ns
+
+
+#: the latest stamp a message can carry: builtin_interfaces/Time's sec is an int32 (year 2038)
+STAMP_MAX_NS = (2 ** 31 - 1) * 1_000_000_000 + 999_999_999
+
+
+def stamp_ns(stamp) -> int:
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def to_stamp(t_ns: int) -> Time:
+    t_ns = int(t_ns)
+    if not 0 <= t_ns <= STAMP_MAX_NS:
+        raise ValueError(f"stamp {t_ns} ns is outside [0, {STAMP_MAX_NS}] (builtin_interfaces/Time)")
+    s = Time()
+    s.sec, s.nanosec = divmod(t_ns, 1_000_000_000)
+    return s
+
+
+def header(t_ns: int, frame: str) -> Header:
+    return Header(stamp=to_stamp(t_ns), frame_id=frame)
+
+
+def _finite(reason: str, *values: float, t_ns: int | None = None) -> None:
+    if not all(math.isfinite(v) for v in values):
+        raise Refused(f"{reason} holds a non-finite value {values}", t_ns)
+
+
+@dataclass(frozen=True)
+class Diag:
+    """One /diagnostics event a session reports: its key (one status per key per simulated second), the
+    message and the level (1 warn, 2 error).  The node publishes it (LcNode.warn)."""
+    key: str
+    message: str
+    level: int = 1
+
+
+# -- numbers in DiagnosticStatus values --------------------------------------------------
+def num(x: float | None) -> str:
+    """A number as a KeyValue string, losslessly (Python's shortest round-trip repr); None and +-inf as inf."""
+    if x is None or (isinstance(x, float) and math.isinf(x)):   # TEMP: the old 3-decimal codec
+        return "inf"
+    return f"{x:.3f}"
+
+
+def _num_of(values: dict, key: str, t_ns: int | None, default: str | None = None) -> float:
+    raw = values.get(key, default)
+    if raw is None:
+        raise Refused(f"value `{key}` is missing", t_ns)
+    try:
+        return float(raw)
+    except ValueError:
+        raise Refused(f"value `{key}` = {raw!r} is not a number", t_ns) from None
+
+
+def _stamp_of(values: dict) -> int:
+    try:
+        t_ns = int(values["stamp_ns"])
+    except (KeyError, ValueError):
+        raise Refused("no valid `stamp_ns` value") from None
+    if not 0 <= t_ns <= STAMP_MAX_NS:
+        raise Refused(f"`stamp_ns` {t_ns} is outside [0, {STAMP_MAX_NS}] (builtin_interfaces/Time)")
+    return t_ns
+
+
+def _kv(values: dict) -> list:
+    return [KeyValue(key=k, value=v) for k, v in values.items()]
+
+
+# -- /vehicle/odom -----------------------------------------------------------------------
+V_MIN_MPS = -0.5     # a highway ego does not reverse: a speed below this is refused
+
+
+@dataclass(frozen=True)
+class Odom:
+    t_ns: int
+    x_m: float
+    y_m: float
+    yaw_rad: float
+    v_mps: float          # along the body axis
+    vy_mps: float = 0.0   # body lateral
+    yaw_rate_rps: float = 0.0
+
+
+def encode_odom(o: Odom) -> Odometry:
+    msg = Odometry(header=header(o.t_ns, MAP), child_frame_id=BASE_LINK)
+    msg.pose.pose.position.x, msg.pose.pose.position.y = float(o.x_m), float(o.y_m)
+    msg.pose.pose.orientation.z, msg.pose.pose.orientation.w = math.sin(o.yaw_rad / 2), math.cos(o.yaw_rad / 2)
+    msg.twist.twist.linear.x, msg.twist.twist.linear.y = float(o.v_mps), float(o.vy_mps)
+    msg.twist.twist.angular.z = float(o.yaw_rate_rps)
+    return msg
+
+
+def decode_odom(msg: Odometry) -> Odom:
+    t_ns = stamp_ns(msg.header.stamp)
+    if msg.header.frame_id != MAP:
+        raise Refused(f"odometry in frame '{msg.header.frame_id}', expected '{MAP}'", t_ns)
+    p, q, tw = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist
+    vals = (p.x, p.y, tw.linear.x, tw.linear.y, tw.angular.z, q.z, q.w)
+    _finite("odometry", *vals, t_ns=t_ns)
+    if tw.linear.x < V_MIN_MPS:
+        raise Refused(f"odometry speed {tw.linear.x} m/s is below {V_MIN_MPS} m/s", t_ns)
+    return Odom(t_ns, p.x, p.y, 2.0 * math.atan2(q.z, q.w), tw.linear.x, tw.linear.y, tw.angular.z)
+
+
+# -- /driver/input -----------------------------------------------------------------------
+@dataclass(frozen=True)
+class DriverInput:
+    t_ns: int
+    steer_wheel_rad: float
+    set_speed_mps: float
+    left: bool
+    right: bool
+    gap_button: bool = False
+
+
+def encode_driver(d: DriverInput) -> Joy:
+    return Joy(header=header(d.t_ns, BASE_LINK), axes=[float(d.steer_wheel_rad), float(d.set_speed_mps)],
+               buttons=[int(d.left), int(d.right)] + ([1] if d.gap_button else []))
+
+
+def decode_driver(msg: Joy) -> DriverInput:
+    t_ns = stamp_ns(msg.header.stamp)
+    if len(msg.axes) < 2 or len(msg.buttons) < 2:
+        raise Refused(f"driver input needs 2 axes and 2 buttons (axes {list(msg.axes)}, buttons {list(msg.buttons)})",
+                      t_ns)
+    steer, v_set = msg.axes[0], msg.axes[1]
+    _finite("driver input", steer, v_set, t_ns=t_ns)
+    if v_set < 0:
+        raise Refused(f"driver input: set speed {v_set} m/s is negative", t_ns)
+    return DriverInput(t_ns, steer, v_set, bool(msg.buttons[0]), bool(msg.buttons[1]),
+                       len(msg.buttons) > 2 and bool(msg.buttons[2]))
+
+
+# -- object lists (PointCloud2) ----------------------------------------------------------
+@dataclass(frozen=True)
+class ObjectList:
+    """The rows of an object-list cloud (a structured array of the topic's layout), in ``map``."""
+    t_ns: int
+    objects: np.ndarray = field(compare=False)
+
+
+def encode_objects(t_ns: int, objects: np.ndarray) -> PointCloud2:
+    return cloud.encode(PointCloud2, PointField, header(t_ns, MAP), objects)
+
+
+def decode_objects(msg: PointCloud2, layout) -> ObjectList:
+    """Validated rows of ``layout`` (one of LAYOUTS): frame map, the fields with their types, finite floats,
+    positive sizes, no vehicle driving backwards along the road."""
+    t_ns = stamp_ns(msg.header.stamp)
+    if msg.header.frame_id != MAP:
+        raise Refused(f"object list in frame '{msg.header.frame_id}', expected '{MAP}'", t_ns)
+    try:
+        objs = cloud.decode(msg, layout)
+    except CloudError as exc:
+        raise Refused(f"object list: {exc}", t_ns) from None
+    if objs.size and ((objs["length"] <= 0).any() or (objs["width"] <= 0).any()):
+        raise Refused("object list: non-positive length or width", t_ns)
+    if objs.size and (objs["vx"] < V_MIN_MPS).any():
+        raise Refused(f"object list: a speed below {V_MIN_MPS} m/s", t_ns)
+    return ObjectList(t_ns, objs)
+
+
+# -- /control/cmd, /mpc/cmd --------------------------------------------------------------
+@dataclass(frozen=True)
+class Command:
+    """A longitudinal force command; ``force_n`` None = no command this tick (lc_mpc's lock-step answer only)."""
+    t_ns: int
+    force_n: float | None
+
+
+def encode_command(c: Command) -> WrenchStamped:
+    msg = WrenchStamped(header=header(c.t_ns, BASE_LINK if c.force_n is not None else ""))
+    msg.wrench.force.x = float(c.force_n) if c.force_n is not None else 0.0
+    return msg
+
+
+def decode_command(msg: WrenchStamped) -> Command:
+    t_ns = stamp_ns(msg.header.stamp)
+    if msg.header.frame_id == "":
+        return Command(t_ns, None)
+    if msg.header.frame_id != BASE_LINK or not math.isfinite(msg.wrench.force.x):
+        raise Refused(f"force command refused (frame '{msg.header.frame_id}', force {msg.wrench.force.x})", t_ns)
+    return Command(t_ns, float(msg.wrench.force.x))
+
+
+# -- /acc/state, /maneuver/state ---------------------------------------------------------
+def encode_state(state: enum.Enum) -> String:
+    return String(data=state.value)
+
+
+def decode_state(msg: String, enum_cls: type[enum.Enum]) -> enum.Enum:
+    try:
+        return enum_cls(msg.data)
+    except ValueError:
+        raise Refused(f"unknown {enum_cls.__name__} {msg.data!r}") from None
+
+
+# -- /maneuver/advice --------------------------------------------------------------------
+ADVICE_NAME = "lc_maneuver/advice"
+ADVICE_MESSAGES = {AdviceLevel.OK: "lane change possible", AdviceLevel.WARN: "wait",
+                   AdviceLevel.ERROR: "unsafe gap on the signalled side"}
+_ADVICE_NUMBERS = ("v_ef", "d", "T", "ttc_front", "ttc_rear", "tiv_front", "tiv_rear", "wait_s")
+
+
+@dataclass(frozen=True)
+class Advice:
+    """What the driver is told this tick.  Numbers: inf where unknown (None is encoded as inf)."""
+    t_ns: int
+    level: AdviceLevel
+    state: ManeuverState
+    event: str = ""
+    side: int = 0                    # +1 left, -1 right, 0 none
+    v_ef: float = math.inf
+    d: float = math.inf
+    T: float = math.inf
+    ttc_front: float = math.inf
+    ttc_rear: float = math.inf
+    tiv_front: float = math.inf
+    tiv_rear: float = math.inf
+    wait_s: float = math.inf
+    reason: str = ""
+
+    @property
+    def advised_v_ef(self) -> float | None:
+        """v_Ef of an advised change (level OK with a finite v_Ef), else None: what lc_acc uses."""
+        return self.v_ef if self.level == AdviceLevel.OK and math.isfinite(self.v_ef) else None
+
+
+def encode_advice(a: Advice) -> DiagnosticStatus:
+    vals = {"stamp_ns": str(a.t_ns), "state": a.state.value, "event": a.event, "side": SIDES.get(a.side, "")}
+    vals.update({k: num(getattr(a, k)) for k in _ADVICE_NUMBERS[:3]})
+    vals.update({k: num(getattr(a, k)) for k in _ADVICE_NUMBERS[3:]})
+    vals["reason"] = a.reason
+    return DiagnosticStatus(level=bytes([int(a.level)]), name=ADVICE_NAME, message=ADVICE_MESSAGES[a.level],
+                            hardware_id="lc_maneuver", values=_kv(vals))
+
+
+def decode_advice(msg: DiagnosticStatus) -> Advice:
+    v = {kv.key: kv.value for kv in msg.values}
+    t_ns = _stamp_of(v)
+    try:
+        level = AdviceLevel(msg.level[0] if isinstance(msg.level, bytes) else int(msg.level))
+        state = ManeuverState(v.get("state", ManeuverState.S2_WAIT.value))
+    except (ValueError, IndexError):
+        raise Refused(f"advice with level {msg.level!r} / state {v.get('state')!r}", t_ns) from None
+    side = v.get("side", "")
+    if side not in ("", "left", "right"):
+        raise Refused(f"advice side {side!r}", t_ns)
+    nums = {k: _num_of(v, k, t_ns, "inf") for k in _ADVICE_NUMBERS}
+    if any(math.isnan(x) for x in nums.values()):
+        raise Refused("advice holds NaN", t_ns)
+    return Advice(t_ns, level, state, v.get("event", ""), SIDE_OF.get(side, 0), reason=v.get("reason", ""), **nums)
+
+
+# -- /maneuver/request -------------------------------------------------------------------
+REQUEST_NAME = "lane_change_request"
+
+
+@dataclass(frozen=True)
+class Request:
+    """The planner's input of one tick; with ``phase`` NONE the other fields are unused."""
+    t_ns: int
+    phase: Phase
+    side: int = 0                     # +1 left, -1 right
+    v0: float | None = None           # None: the odometry speed
+    v_ef: float = math.nan
+    T: float = math.nan
+    d: float = math.nan
+    obstacle_id: int = -1             # lc_perception track id of vehicle b, -1 for none
+
+
+def encode_request(r: Request) -> DiagnosticStatus:
+    vals = {"stamp_ns": str(r.t_ns), "phase": r.phase.value}
+    if r.phase is not Phase.NONE:
+        vals.update({"side": SIDES[r.side]})
+        if r.v0 is not None:
+            vals["v0"] = num(r.v0)
+        vals.update({"v_ef": num(r.v_ef), "T": num(r.T), "d": num(r.d), "obstacle_id": str(int(r.obstacle_id))})
+    return DiagnosticStatus(name=REQUEST_NAME, values=_kv(vals))
+
+
+def decode_request(msg: DiagnosticStatus) -> Request:
+    v = {kv.key: kv.value for kv in msg.values}
+    t_ns = _stamp_of(v)
+    try:
+        phase = Phase(v.get("phase", Phase.ADVISE.value))
+    except ValueError:
+        raise Refused(f"unknown request phase {v.get('phase')!r}", t_ns) from None
+    if phase is Phase.NONE:
+        return Request(t_ns, phase)
+    side = v.get("side")
+    if side not in SIDE_OF:
+        raise Refused(f"request side {side!r} (left or right)", t_ns)
+    v0 = _num_of(v, "v0", t_ns) if "v0" in v else None
+    v_ef, T, d = (_num_of(v, k, t_ns) for k in ("v_ef", "T", "d"))
+    _finite("request", v_ef, T, d, *(() if v0 is None else (v0,)), t_ns=t_ns)
+    try:
+        b = int(v.get("obstacle_id", "-1"))
+    except ValueError:
+        raise Refused(f"request obstacle_id {v.get('obstacle_id')!r}", t_ns) from None
+    return Request(t_ns, phase, SIDE_OF[side], v0, v_ef, T, d, b)
+
+
+# -- /planner/trajectory, /planner/path --------------------------------------------------
+@dataclass(frozen=True)
+class Trajectory:
+    """A planned lane change in ``map``: per point the time from the start [s], position [m], velocity [m/s]
+    and acceleration [m/s^2]; no points = no plan this tick."""
+    t_ns: int
+    t: np.ndarray = field(compare=False)
+    x: np.ndarray = field(compare=False)
+    y: np.ndarray = field(compare=False)
+    vx: np.ndarray = field(compare=False)
+    vy: np.ndarray = field(compare=False)
+    ax: np.ndarray = field(compare=False)
+    ay: np.ndarray = field(compare=False)
+
+    @classmethod
+    def empty(cls, t_ns: int) -> "Trajectory":
+        z = np.zeros(0)
+        return cls(t_ns, z, z, z, z, z, z, z)
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def restamped(self, t_ns: int) -> "Trajectory":
+        return Trajectory(t_ns, self.t, self.x, self.y, self.vx, self.vy, self.ax, self.ay)
+
+
+def encode_trajectory(tr: Trajectory) -> tuple[MultiDOFJointTrajectory, Path]:
+    """The trajectory and its poses for display (/planner/path); heading = atan2(vy, vx)."""
+    hdr = header(tr.t_ns, MAP)
+    msg = MultiDOFJointTrajectory(header=hdr, joint_names=["ego"])
+    path = Path(header=hdr)
+    for k in range(len(tr)):
+        t = float(tr.t[k])
+        pt = MultiDOFJointTrajectoryPoint()
+        tf = Transform()
+        tf.translation.x, tf.translation.y = float(tr.x[k]), float(tr.y[k])
+        yaw = math.atan2(tr.vy[k], tr.vx[k])
+        tf.rotation.z, tf.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        vel, acc = Twist(), Twist()
+        vel.linear.x, vel.linear.y = float(tr.vx[k]), float(tr.vy[k])
+        acc.linear.x, acc.linear.y = float(tr.ax[k]), float(tr.ay[k])
+        pt.transforms, pt.velocities, pt.accelerations = [tf], [vel], [acc]
+        sec = int(t)
+        pt.time_from_start = Duration(sec=sec, nanosec=int(round((t - sec) * 1e9)))
+        msg.points.append(pt)
+        ps = PoseStamped(header=hdr)
+        ps.pose.position.x, ps.pose.position.y = tf.translation.x, tf.translation.y
+        ps.pose.orientation = tf.rotation
+        path.poses.append(ps)
+    return msg, path
+
+
+def decode_trajectory(msg: MultiDOFJointTrajectory) -> Trajectory:
+    t_ns = stamp_ns(msg.header.stamp)
+    if msg.header.frame_id != MAP:
+        raise Refused(f"trajectory in frame '{msg.header.frame_id}', expected '{MAP}'", t_ns)
+    pts = msg.points
+    if not pts:
+        return Trajectory.empty(t_ns)
+    if any(not (p.transforms and p.velocities and p.accelerations) for p in pts):
+        raise Refused("a trajectory point without its transform, velocity or acceleration", t_ns)
+    t = np.array([p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in pts])
+    cols = np.array([(p.transforms[0].translation.x, p.transforms[0].translation.y,
+                      p.velocities[0].linear.x, p.velocities[0].linear.y,
+                      p.accelerations[0].linear.x, p.accelerations[0].linear.y) for p in pts])
+    if not (np.all(np.isfinite(cols)) and np.all(np.isfinite(t))):
+        raise Refused("the trajectory holds a non-finite value", t_ns)
+    return Trajectory(t_ns, t, *(np.ascontiguousarray(cols[:, i]) for i in range(6)))
+
+
+# -- /mpc/prediction, /mpc/reference -----------------------------------------------------
+def encode_prediction(t_ns: int, x_m, y_m: float) -> Path:
+    hdr = header(t_ns, MAP)
+    path = Path(header=hdr)
+    for x in x_m:
+        ps = PoseStamped(header=hdr)
+        ps.pose.position.x, ps.pose.position.y = float(x), float(y_m)
+        ps.pose.orientation.w = 1.0
+        path.poses.append(ps)
+    return path
+
+
+@dataclass(frozen=True)
+class MpcReference:
+    t_ns: int
+    x_ref_m: float       # the look-up reference position now
+    y_m: float           # the driver's lateral position
+    tau_s: float         # the plan time
+
+
+def encode_reference(r: MpcReference) -> PointStamped:
+    msg = PointStamped(header=header(r.t_ns, MAP))
+    msg.point.x, msg.point.y, msg.point.z = float(r.x_ref_m), float(r.y_m), float(r.tau_s)
+    return msg
+
+
+def decode_reference(msg: PointStamped) -> MpcReference:
+    return MpcReference(stamp_ns(msg.header.stamp), msg.point.x, msg.point.y, msg.point.z)
+
+
+# -- /lockstep/ready ---------------------------------------------------------------------
+@dataclass(frozen=True)
+class Ready:
+    node: str
+    inputs: tuple[str, ...]
+
+
+def encode_ready(r: Ready) -> String:
+    return String(data=json.dumps({"node": r.node, "inputs": sorted(r.inputs)}))
+
+
+def decode_ready(msg: String) -> Ready:
+    try:
+        info = json.loads(msg.data)
+    except ValueError:
+        raise Refused("readiness message is not JSON") from None
+    if not isinstance(info, dict) or not isinstance(info.get("node"), str):
+        raise Refused("readiness message without a node name")
+    inputs = info.get("inputs", [])
+    if not isinstance(inputs, list) or not all(isinstance(i, str) for i in inputs):
+        raise Refused("readiness message: inputs must be a list of topic names")
+    return Ready(info["node"], tuple(inputs))
+
+
+# -- docs/interfaces.md ------------------------------------------------------------------
+def markdown_table() -> str:
+    """The topic table of docs/interfaces.md (tests/test_contract.py checks the file holds exactly this)."""
+    rows = ["| topic | type | publisher | frame | content and units | rate | QoS |",
+            "|---|---|---|---|---|---|---|"]
+    for t in TOPICS:
+        short = t.type.replace("/msg/", "/")
+        rows.append(f"| `{t.name}` | {short} | {t.publisher} | {t.frame} | {t.content} | {t.rate} | {t.qos} |")
+    return "\n".join(rows) + "\n"
+
+
+def markdown_qos() -> str:
+    return "".join(f"- **{k}**: {v}.\n" for k, v in QOS_TEXT.items())
+
+
+if __name__ == "__main__":
+    print(markdown_qos())
+    print(markdown_table(), end="")

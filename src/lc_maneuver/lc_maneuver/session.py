@@ -1,0 +1,172 @@
+"""lc_maneuver's tick, ROS-free: the decision, the driver's advice and the planner's request.
+
+Besides the decision of chapter 3 (``ManeuverCore``) a tick has a second, small state machine:
+whether the change the driver is steering is the one the system advised.
+
+``Commitment`` (an Enum FSM, one ``update()`` per tick, transitions logged with their event):
+
+* FREE: the decision is made afresh every tick (phase ``advise`` or ``none``).
+* COMMITTED: the driver began (indicator rising edge, lc_common.lanechange) a change the system
+  advised on that side: that decision is held (phase ``start`` on the tick it began, then ``hold``)
+  until the change ends or is aborted, so the plan driven is the plan of the start.
+* HELD_OVER: a change just ended or was aborted with the indicator still on: that indicator is not a
+  new intention, so it is not taken as signalling (no ERROR advice) until the driver releases it.
+"""
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lc_common.contract import (Advice, AdviceLevel, Diag, DriverInput, ManeuverState, ObjectList, Odom, Phase,
+                                Request, Role)
+from lc_common.lanechange import LaneChangeWatch
+from lc_common.road import RoadParams
+from lc_common.vehicle import VehicleParams
+
+from .advice import AdviceFilter
+from .fsm import Car, Decision, ManeuverCore, ManeuverParams, Situation
+
+
+class Commitment(enum.Enum):
+    FREE = "FREE"
+    COMMITTED = "COMMITTED"
+    HELD_OVER = "HELD_OVER"
+
+
+class CommitEvent(enum.Enum):
+    STARTED = "started"                        # the driver began the change advised on that side
+    ENDED_SIGNALLING = "ended_signalling"      # the change ended or was aborted, an indicator still on
+    ENDED = "ended"                            # the change ended or was aborted, no indicator on
+    INDICATOR_OFF = "indicator_off"            # no indicator on (nothing else happened)
+    TICK = "tick"                              # nothing of the above
+
+
+#: state x event -> next state (an event missing from a row leaves the state as it is)
+COMMIT_TABLE = {
+    Commitment.FREE: {CommitEvent.STARTED: Commitment.COMMITTED, CommitEvent.ENDED_SIGNALLING: Commitment.HELD_OVER},
+    Commitment.COMMITTED: {CommitEvent.ENDED_SIGNALLING: Commitment.HELD_OVER, CommitEvent.ENDED: Commitment.FREE},
+    Commitment.HELD_OVER: {CommitEvent.STARTED: Commitment.COMMITTED, CommitEvent.ENDED: Commitment.FREE,
+                           CommitEvent.INDICATOR_OFF: Commitment.FREE},
+}
+
+
+class CommitMachine:
+    def __init__(self) -> None:
+        self.state = Commitment.FREE
+        self.log: list[tuple[float, str, str]] = []   # (t_s, event, new state) of every transition
+
+    def peek(self, event: CommitEvent) -> Commitment:
+        return COMMIT_TABLE[self.state].get(event, self.state)
+
+    def update(self, event: CommitEvent, t_s: float = 0.0) -> Commitment:
+        new = self.peek(event)
+        if new is not self.state:
+            self.log.append((t_s, event.value, new.value))
+        self.state = new
+        return new
+
+
+def _car(objs: np.ndarray, role: Role) -> Car | None:
+    r = objs[objs["role"] == role]
+    if r.size == 0:
+        return None
+    r = r[0]
+    return Car(float(r["x"]), float(r["vx"]), float(r["length"]), float(r["width"]), float(r["y"]), int(r["id"]))
+
+
+def situation(objs: np.ndarray, odom: Odom, v_des: float) -> Situation:
+    return Situation(odom.x_m, odom.y_m, odom.v_mps, v_des, _car(objs, Role.A),
+                     left=(_car(objs, Role.LEFT_AHEAD), _car(objs, Role.LEFT_BEHIND)),
+                     right=(_car(objs, Role.RIGHT_AHEAD), _car(objs, Role.RIGHT_BEHIND)))
+
+
+def _inf(x: float | None) -> float:
+    return math.inf if x is None else float(x)
+
+
+@dataclass
+class ManeuverTick:
+    state: ManeuverState
+    advice: Advice
+    request: Request
+    transition: dict | None = None        # {"t_s", "event", "state", "reason"} when the decision's state changed
+    diags: list[Diag] = field(default_factory=list)
+
+
+class ManeuverSession:
+    def __init__(self, p: ManeuverParams, road: RoadParams, vehicle: VehicleParams, advise_after_s: float,
+                 withdraw_after_s: float):
+        self.core = ManeuverCore(p, road, vehicle)
+        self.filter = AdviceFilter(advise_after_s, withdraw_after_s)
+        self.watch = LaneChangeWatch.of(road)
+        self.commit = CommitMachine()
+        self.committed: Decision | None = None      # the decision held while COMMITTED
+        self.last_state: ManeuverState | None = None
+        self.transitions: list[dict] = []
+
+    def step(self, t_ns: int, objects: ObjectList | None, odom: Odom | None, driver: DriverInput | None) -> ManeuverTick:
+        try:
+            return self._step(t_ns, objects, odom, driver)
+        except Exception as exc:  # noqa: BLE001 - answer the tick anyway: lock-step must not stall
+            dec = Decision(ManeuverState.S2_WAIT, "internal_error", reason=str(exc))
+            return self._tick(t_ns, dec, AdviceLevel.WARN, Phase.NONE, None,
+                              [Diag("internal_error", f"{type(exc).__name__}: {exc}", 2)])
+
+    def _step(self, t_ns, objects, odom, driver) -> ManeuverTick:
+        t = t_ns * 1e-9
+        lc = self.watch.update(driver.left, driver.right, odom.y_m) if odom is not None and driver is not None else None
+        signalling = driver is not None and (driver.left or driver.right)
+        if lc is not None and lc.kind in ("end", "abort"):
+            event = CommitEvent.ENDED_SIGNALLING if signalling else CommitEvent.ENDED
+        elif driver is not None and not signalling:
+            event = CommitEvent.INDICATOR_OFF
+        else:
+            event = CommitEvent.TICK
+        if self.commit.peek(event) is not Commitment.COMMITTED:
+            self.committed = None
+        if objects is None or odom is None or driver is None:
+            missing = [k for k, v in (("objects", objects), ("odom", odom), ("driver", driver)) if v is None]
+            dec = Decision(ManeuverState.S2_WAIT, "bad_input", reason=f"no valid {', '.join(missing)}")
+            signalled_side, signalled = 0, None
+        else:
+            sit = situation(objects.objects, odom, driver.set_speed_mps)
+            dec = self.committed if self.watch.active and self.committed is not None else self.core.decide(sit)
+            held_over = self.commit.peek(event) is Commitment.HELD_OVER
+            signalled_side = 0 if held_over else (1 if driver.left else (-1 if driver.right else 0))
+            signalled = (dec if dec.side == signalled_side else self.core.decide_side(sit, signalled_side)) \
+                if signalled_side else None
+            if lc is not None and lc.kind == "start" and signalled is not None and signalled.advised:
+                event, self.committed = CommitEvent.STARTED, signalled   # the change the driver began
+        state = self.commit.update(event, t)
+        if event is CommitEvent.STARTED:
+            phase = Phase.START
+        elif state is Commitment.COMMITTED:
+            phase = Phase.HOLD
+        else:
+            phase = Phase.ADVISE if dec.advised else Phase.NONE
+        level = AdviceLevel(self.filter.update(t, dec, signalled_side, signalled))
+        if self.committed is not None:
+            level = AdviceLevel.OK
+        transition = None
+        if dec.state != self.last_state:
+            transition = {"t_s": t, "event": dec.event, "state": dec.state.value, "reason": dec.reason}
+            self.transitions.append({k: transition[k] for k in ("t_s", "event", "state")})
+            self.last_state = dec.state
+        return self._tick(t_ns, self.committed or dec, level, phase, odom, [], transition)
+
+    def _tick(self, t_ns: int, shown: Decision, level: AdviceLevel, phase: Phase, odom: Odom | None,
+              diags: list, transition: dict | None = None) -> ManeuverTick:
+        side = self.filter.advised_side if level == AdviceLevel.OK else shown.side
+        advice = Advice(t_ns, level, shown.state, shown.event, side, _inf(shown.v_ef), _inf(shown.d), _inf(shown.T),
+                        _inf(shown.ttc_front), _inf(shown.ttc_rear), _inf(shown.tiv_front), _inf(shown.tiv_rear),
+                        _inf(shown.wait_s), shown.reason)
+        # every tick (lc_planner answers every tick, in lock-step); the plan's values only when one is wanted
+        if shown.advised and odom is not None and phase is not Phase.NONE:
+            request = Request(t_ns, phase, shown.side, odom.v_mps, _inf(shown.v_ef), _inf(shown.T), _inf(shown.d),
+                              shown.b.id if shown.b is not None else -1)
+        else:
+            request = Request(t_ns, Phase.NONE)
+        return ManeuverTick(shown.state, advice, request, transition, diags)

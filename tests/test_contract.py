@@ -1,0 +1,240 @@
+"""The topic contract (lc_common.contract): the one home of topic names, the docs generated from it,
+one validating codec per message, and the package boundaries it makes possible."""
+from __future__ import annotations
+
+import ast
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conftest import REPO
+from lc_common import contract as c
+
+SRC = REPO / "src"
+finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
+stamps = st.integers(min_value=0, max_value=c.STAMP_MAX_NS)
+
+
+# -- one home ------------------------------------------------------------------------------
+def _modules():
+    for f in sorted(SRC.glob("lc_*/lc_*/**/*.py")):
+        yield f, ast.parse(f.read_text(encoding="utf-8"), str(f))
+
+
+def test_topic_names_are_written_only_in_the_contract():
+    names = {t.name for t in c.TOPICS} | {c.ROSOUT, c.PARAMETER_EVENTS}
+    found = []
+    for f, tree in _modules():
+        if f.name == "contract.py":
+            continue
+        for n in ast.walk(tree):
+            if isinstance(n, ast.Constant) and isinstance(n.value, str) and n.value in names:
+                found.append(f"{f.relative_to(REPO)}:{n.lineno}: {n.value}")
+    assert not found, "topic names outside lc_common/contract.py:\n" + "\n".join(found)
+
+
+def test_docs_interfaces_holds_the_generated_table_and_qos():
+    doc = (REPO / "docs" / "interfaces.md").read_text(encoding="utf-8")
+    assert c.markdown_table() in doc, "docs/interfaces.md: regenerate the table with python -m lc_common.contract"
+    assert c.markdown_qos() in doc
+    # the table has a row for every topic and no other
+    rows = [line.split("|")[1].strip().strip("`") for line in doc.splitlines() if line.startswith("| `/")]
+    assert sorted(rows) == sorted(t.name for t in c.TOPICS)
+
+
+def test_the_qos_the_docs_state_is_the_qos_the_nodes_use():
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+    assert c.ODOM.sub_qos.durability == DurabilityPolicy.TRANSIENT_LOCAL
+    assert c.ODOM.sub_qos.reliability == ReliabilityPolicy.RELIABLE
+    assert "transient-local" in c.QOS_TEXT["data"].split("subscriptions")[1]
+    assert c.READY.pub_qos.depth == 1 and c.READY.qos == "latched"
+
+
+# -- package boundaries ----------------------------------------------------------------------
+def _imports():
+    """(module name, imported module name) for every import in src, lazy ones included."""
+    for f, tree in _modules():
+        pkg = f.parent.name
+        mod = f"{pkg}.{f.stem}" if f.stem != "__init__" else pkg
+        for n in ast.walk(tree):
+            if isinstance(n, ast.Import):
+                for a in n.names:
+                    yield mod, a.name
+            elif isinstance(n, ast.ImportFrom):
+                if n.level:
+                    base = pkg if n.level == 1 else None
+                    yield mod, f"{base}.{n.module}" if n.module else base
+                    if not n.module:   # from . import x
+                        for a in n.names:
+                            yield mod, f"{base}.{a.name}"
+                else:
+                    yield mod, n.module
+                    for a in n.names:
+                        yield mod, f"{n.module}.{a.name}"
+
+
+def test_no_package_imports_another_packages_node_or_tracker():
+    bad = []
+    for mod, imp in _imports():
+        src_pkg, dst_pkg = mod.split(".")[0], (imp or "").split(".")[0]
+        if not dst_pkg.startswith("lc_") or dst_pkg in (src_pkg, "lc_common") or src_pkg == "lc_bringup":
+            continue
+        part = imp.split(".")[1] if "." in imp else ""
+        if part in ("node", "tracker", "session", "platoon"):
+            bad.append(f"{mod} imports {imp}")
+    assert not bad, bad
+
+
+def test_lc_sim_uses_only_the_public_acc_core_and_no_controller_node():
+    used = {imp for mod, imp in _imports() if mod.startswith("lc_sim.") and (imp or "").startswith("lc_acc")}
+    assert used <= {"lc_acc.core", "lc_acc.core.AccCore", "lc_acc.core.AccInput", "lc_acc.core.AccParams",
+                    "lc_acc.core.AccState"}, used
+    # and nothing under lc_sim writes into a core's internals
+    for f, tree in _modules():
+        if f.parent.name == "lc_sim":
+            for n in ast.walk(tree):
+                if isinstance(n, ast.Assign):
+                    for t in n.targets:
+                        assert not (isinstance(t, ast.Attribute) and t.attr in ("h", "a_prev", "state")), \
+                            f"{f.name}:{n.lineno} writes .{t.attr}"
+
+
+def test_no_import_cycle_between_modules():
+    mods = {f"{f.parent.name}.{f.stem}" for f, _ in _modules() if f.stem != "__init__"}
+    graph: dict[str, set[str]] = {m: set() for m in mods}
+    for mod, imp in _imports():
+        if mod in graph:
+            for cand in (imp, (imp or "").rsplit(".", 1)[0]):
+                if cand in mods and cand != mod:
+                    graph[mod].add(cand)
+    state: dict[str, int] = {}
+
+    def visit(m, path):
+        state[m] = 1
+        for n in graph[m]:
+            if state.get(n) == 1:
+                raise AssertionError("import cycle: " + " -> ".join(path + [m, n]))
+            if n not in state:
+                visit(n, path + [m])
+        state[m] = 2
+    for m in sorted(graph):
+        if m not in state:
+            visit(m, [])
+
+
+# -- codecs ------------------------------------------------------------------------------
+@given(stamps, finite, finite, st.floats(-3.0, 3.0), st.floats(-0.5, 80.0), finite, finite)
+@settings(max_examples=200, deadline=None)
+def test_odometry_round_trips(t_ns, x, y, yaw, v, vy, r):
+    o = c.decode_odom(c.encode_odom(c.Odom(t_ns, x, y, yaw, v, vy, r)))
+    assert (o.t_ns, o.x_m, o.y_m, o.v_mps, o.vy_mps, o.yaw_rate_rps) == (t_ns, x, y, v, vy, r)
+    assert o.yaw_rad == pytest.approx(yaw, abs=1e-12)
+
+
+@pytest.mark.parametrize("change, words", [
+    (lambda m: setattr(m.pose.pose.position, "x", math.nan), "non-finite"),
+    (lambda m: setattr(m.twist.twist.linear, "x", -3.0), "below"),
+    (lambda m: setattr(m.header, "frame_id", "odom"), "frame 'odom'"),
+])
+def test_odometry_refusals_name_the_reason_and_keep_the_tick(change, words):
+    msg = c.encode_odom(c.Odom(5_000_000, 1.0, 2.0, 0.0, 20.0))
+    change(msg)
+    with pytest.raises(c.Refused) as exc:
+        c.decode_odom(msg)
+    assert words in exc.value.reason and exc.value.t_ns == 5_000_000
+
+
+@given(stamps, st.sampled_from(list(c.AdviceLevel)), st.sampled_from(list(c.ManeuverState)),
+       st.sampled_from([-1, 0, 1]), st.lists(st.one_of(finite, st.just(math.inf)), min_size=8, max_size=8),
+       st.text(max_size=20))
+@settings(max_examples=200, deadline=None)
+def test_advice_round_trips_losslessly(t_ns, level, state, side, nums, reason):
+    a = c.Advice(t_ns, level, state, "E3", side, *nums, reason=reason)
+    assert c.decode_advice(c.encode_advice(a)) == a
+
+
+@given(stamps, st.sampled_from([c.Phase.ADVISE, c.Phase.START, c.Phase.HOLD]), st.sampled_from([-1, 1]),
+       st.one_of(st.none(), finite), finite, finite, finite, st.integers(-1, 2 ** 31))
+@settings(max_examples=200, deadline=None)
+def test_request_round_trips_losslessly(t_ns, phase, side, v0, v_ef, T, d, b):
+    r = c.Request(t_ns, phase, side, v0, v_ef, T, d, b)
+    assert c.decode_request(c.encode_request(r)) == r
+
+
+def test_a_request_without_phase_is_advise_and_none_carries_nothing():
+    msg = c.encode_request(c.Request(7, c.Phase.ADVISE, 1, None, 25.0, 5.0, 120.0))
+    msg.values = [kv for kv in msg.values if kv.key != "phase"]
+    assert c.decode_request(msg).phase is c.Phase.ADVISE
+    assert [kv.key for kv in c.encode_request(c.Request(7, c.Phase.NONE)).values] == ["stamp_ns", "phase"]
+
+
+@pytest.mark.parametrize("values, t_ns, words", [
+    ({"stamp_ns": str(10 ** 30), "phase": "none"}, None, "outside"),     # killed lc_planner once (issue 15)
+    ({"stamp_ns": "soon"}, None, "stamp_ns"),
+    ({"stamp_ns": "5", "phase": "maybe"}, 5, "phase"),
+    ({"stamp_ns": "5", "phase": "start", "side": "up", "v_ef": "1", "T": "1", "d": "1"}, 5, "side"),
+    ({"stamp_ns": "5", "phase": "start", "side": "left", "v_ef": "nan", "T": "1", "d": "1"}, 5, "non-finite"),
+    ({"stamp_ns": "5", "phase": "start", "side": "left", "T": "1", "d": "1"}, 5, "v_ef"),
+])
+def test_bad_requests_are_refused_with_the_tick_when_it_is_known(values, t_ns, words):
+    from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+    msg = DiagnosticStatus(values=[KeyValue(key=k, value=v) for k, v in values.items()])
+    with pytest.raises(c.Refused) as exc:
+        c.decode_request(msg)
+    assert exc.value.t_ns == t_ns and words in exc.value.reason
+
+
+def test_trajectory_round_trips_and_an_empty_one_is_no_plan():
+    t = np.linspace(0.0, 4.0, 51)
+    tr = c.Trajectory(3_000_000_000, t, 100.0 + 25.0 * t, 1.85 + 0.9 * t, np.full(51, 25.0), np.full(51, 0.9),
+                      np.zeros(51), np.zeros(51))
+    msg, path = c.encode_trajectory(tr)
+    back = c.decode_trajectory(msg)
+    assert back.t_ns == tr.t_ns and len(path.poses) == 51
+    for k in ("x", "y", "vx", "vy", "ax", "ay"):
+        assert np.array_equal(getattr(back, k), getattr(tr, k)), k
+    assert np.allclose(back.t, t, atol=1e-9)           # time_from_start has nanosecond resolution
+    assert len(c.decode_trajectory(c.encode_trajectory(c.Trajectory.empty(5))[0])) == 0
+    msg.points[3].velocities = []
+    with pytest.raises(c.Refused, match="without"):
+        c.decode_trajectory(msg)
+
+
+def test_command_no_command_and_refusals():
+    assert c.decode_command(c.encode_command(c.Command(9, 1234.5))) == c.Command(9, 1234.5)
+    assert c.decode_command(c.encode_command(c.Command(9, None))) == c.Command(9, None)
+    msg = c.encode_command(c.Command(9, 1.0))
+    msg.header.frame_id = "map"
+    with pytest.raises(c.Refused):
+        c.decode_command(msg)
+
+
+def test_object_lists_are_checked_against_their_layout():
+    rows = np.zeros(2, dtype=c.SENSING_DTYPE)
+    rows["length"], rows["width"], rows["vx"] = 4.8, 1.8, 20.0
+    msg = c.encode_objects(11, rows)
+    assert c.decode_objects(msg, c.SENSING_FIELDS).objects.tobytes() == rows.tobytes()
+    with pytest.raises(c.Refused, match="field 'ax' is missing"):
+        c.decode_objects(msg, c.TRUTH_FIELDS)
+    rows["length"][1] = 0.0
+    with pytest.raises(c.Refused, match="non-positive"):
+        c.decode_objects(c.encode_objects(11, rows), c.SENSING_FIELDS)
+
+
+def test_readiness_messages_that_are_not_json_are_refused():
+    from std_msgs.msg import String
+    assert c.decode_ready(c.encode_ready(c.Ready("lc_acc", ("/a", "/b")))) == c.Ready("lc_acc", ("/a", "/b"))
+    for bad in ("{not json", "[1, 2]", '{"node": 3}', '{"node": "x", "inputs": "all"}'):
+        with pytest.raises(c.Refused):
+            c.decode_ready(String(data=bad))
+
+
+def test_stamps_a_message_cannot_carry_never_reach_one():
+    for bad in (c.STAMP_MAX_NS + 1, 2 ** 63, -1):
+        with pytest.raises(ValueError):
+            c.to_stamp(bad)
+    assert c.stamp_ns(c.to_stamp(c.STAMP_MAX_NS)) == c.STAMP_MAX_NS

@@ -1,0 +1,186 @@
+"""The per-tick sessions of the nodes, without ROS: what each node decides in one tick, on the
+contract's samples.  The headless engine runs these same objects."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from lc_common import contract as c
+from lc_common.params import build
+from lc_common.road import RoadParams
+from lc_common.vehicle import VehicleParams
+from lc_maneuver.fsm import ManeuverParams
+from lc_maneuver.session import COMMIT_TABLE, CommitEvent, CommitMachine, Commitment, ManeuverSession
+from lc_planner.obstacle import Request as PlanRequest, trajectory
+from lc_planner.session import PlannerParams, PlannerSession
+
+ROAD, VEH = RoadParams(), VehicleParams()
+TICK_NS = 50_000_000
+W = ROAD.lane_width_m
+
+
+# -- the commitment machine: state x event --------------------------------------------------
+F, C, H = Commitment.FREE, Commitment.COMMITTED, Commitment.HELD_OVER
+E = CommitEvent
+#: every state x every event, written from the rule (module docstring of lc_maneuver.session):
+#: a change the system advised is held from its start to its end; an indicator still on after the
+#: end is not a new intention until it is released.
+EXPECTED = {
+    (F, E.STARTED): C, (F, E.ENDED_SIGNALLING): H, (F, E.ENDED): F, (F, E.INDICATOR_OFF): F, (F, E.TICK): F,
+    (C, E.STARTED): C, (C, E.ENDED_SIGNALLING): H, (C, E.ENDED): F, (C, E.INDICATOR_OFF): C, (C, E.TICK): C,
+    (H, E.STARTED): C, (H, E.ENDED_SIGNALLING): H, (H, E.ENDED): F, (H, E.INDICATOR_OFF): F, (H, E.TICK): H,
+}
+
+
+@pytest.mark.parametrize("state, event", sorted(EXPECTED, key=lambda k: (k[0].value, k[1].value)))
+def test_commitment_state_x_event(state, event):
+    m = CommitMachine()
+    m.state = state
+    assert m.update(event, 1.0) is EXPECTED[(state, event)]
+    moved = EXPECTED[(state, event)] is not state
+    assert m.log == ([(1.0, event.value, EXPECTED[(state, event)].value)] if moved else [])
+
+
+def test_the_table_covers_every_state():
+    assert set(COMMIT_TABLE) == set(Commitment) and len(EXPECTED) == len(Commitment) * len(CommitEvent)
+
+
+# -- lc_maneuver's session over a driven change ---------------------------------------------
+def objects(t_ns, rows):
+    """/perception/objects rows (x, y, vx, role)."""
+    a = np.zeros(len(rows), dtype=c.PERCEPTION_DTYPE)
+    for i, (x, y, vx, role) in enumerate(rows):
+        a[i] = (i + 1, x, y, vx, 0.0, 0.0, 4.8, 1.8, int(y // W), 0.1, 0.1, 0.01, 0.01, int(role))
+    return c.ObjectList(t_ns, a)
+
+
+def maneuver(rows_of, y_of, left_of, n):
+    s = ManeuverSession(build(ManeuverParams, {}), ROAD, VEH, 0.3, 0.3)
+    out = []
+    for k in range(n):
+        t_ns = k * TICK_NS
+        y, left = y_of(k), left_of(k)
+        out.append(s.step(t_ns, objects(t_ns, rows_of(k, y)), c.Odom(t_ns, 20.0 * k * 0.05, y, 0.0, 20.0),
+                          c.DriverInput(t_ns, 0.0, 25.0, left, False)))
+    return s, out
+
+
+def test_an_advised_change_is_committed_from_its_start_and_released_held_over():
+    # a slower car 40 m ahead in lane 0, lane 1 empty: a change to the left is advised
+    def rows(k, y):
+        role = c.Role.A if y < W else c.Role.RIGHT_AHEAD
+        return [(40.0 + 18.0 * k * 0.05, 1.85, 18.0, role)]
+
+    def y_of(k):           # the driver starts at tick 12 and is in lane 1 from tick 40
+        return 1.85 if k < 12 else min(1.85 + (k - 12) * (W / 28), 5.55)
+
+    s, out = maneuver(rows, y_of, lambda k: 12 <= k < 50, 60)
+    phases = [o.request.phase for o in out]
+    assert phases[11] is c.Phase.ADVISE and out[11].advice.level is c.AdviceLevel.OK and out[11].advice.side == 1
+    assert phases[12] is c.Phase.START and out[12].request.side == 1
+    end = next(k for k in range(13, 60) if abs(y_of(k) - 5.55) < ROAD.lc_lateral_tol_m)
+    assert all(p is c.Phase.HOLD for p in phases[13:end])
+    assert all(o.advice.level is c.AdviceLevel.OK and o.state is out[12].state for o in out[12:end])
+    # after the end the indicator is still on (ticks end..49): held over, never ERROR, then free
+    assert [e for _, e, _ in s.commit.log] == ["started", "ended_signalling", "indicator_off"]
+    assert all(o.advice.level is not c.AdviceLevel.ERROR for o in out[end:50])
+    assert s.commit.state is Commitment.FREE and phases[end] is c.Phase.NONE
+
+
+def test_signalling_into_an_unsafe_gap_is_an_error_and_commits_nothing():
+    def rows(k, y):        # a car alongside in the left lane
+        return [(40.0 + 18.0 * k * 0.05, 1.85, 18.0, c.Role.A), (20.0 * k * 0.05 - 1.0, 5.55, 20.0, c.Role.LEFT_BEHIND)]
+    s, out = maneuver(rows, lambda k: 1.85, lambda k: k >= 5, 20)
+    assert all(o.advice.level is c.AdviceLevel.ERROR for o in out[5:])
+    assert all(o.request.phase is not c.Phase.START for o in out) and s.commit.state is Commitment.FREE
+
+
+def test_missing_inputs_give_a_defined_wait_and_no_plan():
+    s = ManeuverSession(build(ManeuverParams, {}), ROAD, VEH, 0.3, 0.3)
+    out = s.step(0, None, c.Odom(0, 0.0, 1.85, 0.0, 20.0), c.DriverInput(0, 0.0, 25.0, False, False))
+    assert out.state is c.ManeuverState.S2_WAIT and "objects" in out.advice.reason
+    assert out.request.phase is c.Phase.NONE and out.advice.level is c.AdviceLevel.WARN
+
+
+# -- lc_planner's session ----------------------------------------------------------------
+def request(t_ns, phase):
+    return c.Request(t_ns, phase, 1, 25.0, 26.0, 4.0, 102.0, -1)
+
+
+def test_planner_plans_holds_the_start_plan_and_refuses_a_hold_without_one():
+    s = PlannerSession(build(PlannerParams, {}), ROAD, VEH)
+    odom = c.Odom(0, 100.0, 1.85, 0.0, 25.0)
+    assert len(s.step(0, request(0, c.Phase.NONE), odom, None).trajectory) == 0
+    miss = s.step(1, request(1, c.Phase.HOLD), odom, None)
+    assert len(miss.trajectory) == 0 and miss.diags[0].key == "no_plan"
+    start = s.step(2, request(2, c.Phase.START), odom, None).trajectory
+    assert len(start) == 51 and start.x[0] == 100.0 and start.y[0] == 1.85
+    assert start.x[-1] == pytest.approx(100.0 + 102.0) and start.y[-1] == pytest.approx(1.85 + W)
+    assert start.vx[0] == pytest.approx(25.0) and start.vx[-1] == pytest.approx(26.0)
+    later = c.Odom(3, 180.0, 4.0, 0.0, 27.0)    # the ego has moved: the held plan does not
+    held = s.step(3, request(3, c.Phase.HOLD), later, None).trajectory
+    assert held.t_ns == 3 and np.array_equal(held.x, start.x) and np.array_equal(held.y, start.y)
+    none = s.step(4, None, odom, None)
+    assert len(none.trajectory) == 0 and none.diags[0].key == "no_plan"
+
+
+# -- lc_mpc's session: the life of one change ------------------------------------------------
+def plan_sample(t_ns, x0):
+    req = PlanRequest(25.0, 28.0, 3.576, 101.0, W, y0_m=1.85)
+    tr = trajectory(req, 0.0, np.linspace(0.0, req.T_s, 51))
+    return c.Trajectory(t_ns, tr.t, x0 + tr.x[0], tr.y[0], tr.x[1], tr.y[1], tr.x[2], tr.y[2])
+
+
+def mpc_session():
+    from lc_mpc.core import LookupParams, MpcParams, SettleParams
+    from lc_mpc.session import MpcSession
+    return MpcSession(build(MpcParams, {"jerk_max_mps3": 5.0}), VEH, ROAD, LookupParams(), SettleParams())
+
+
+def test_mpc_starts_bumpless_on_the_indicator_and_lets_go_on_an_abort():
+    s = mpc_session()
+    drv = lambda t, left: c.DriverInput(t, 0.0, 25.0, left, False)       # noqa: E731
+    assert s.step(0, c.Odom(0, 0.0, 1.85, 0.0, 25.0), None, drv(0, False), c.Trajectory.empty(0)).force_n is None
+    first = s.step(TICK_NS, c.Odom(TICK_NS, 1.25, 1.85, 0.0, 25.0), None, drv(TICK_NS, True), plan_sample(TICK_NS, 1.25))
+    # bumpless: from the force applied now (a = 0 between the two ticks: the drag b v), one move at most
+    applied = VEH.damping_n_s_per_m * 25.0
+    step = s.mpc.p.df_max_n          # eq. 5.2.1's move bound (with the shipped jerk bound: m * 5 m/s^3 * dT)
+    assert first.force_n is not None and abs(first.force_n - applied) <= step + 1e-6
+    assert first.reference.tau_s == pytest.approx(0.0, abs=0.06) and len(first.predicted_x_m) == s.p.np_steps
+    t2 = 2 * TICK_NS
+    assert s.step(t2, c.Odom(t2, 2.5, 2.0, 0.0, 25.0), None, drv(t2, True), plan_sample(t2, 2.5)).force_n is not None
+    t3 = 3 * TICK_NS      # the indicator goes off before the lane line: the change is over
+    off = s.step(t3, c.Odom(t3, 3.75, 2.0, 0.0, 25.0), None, drv(t3, False), plan_sample(t3, 3.75))
+    assert off.force_n is None and s.changes[-1]["how"] == "abort" and s.track is None
+
+
+@pytest.mark.parametrize("traj, words", [
+    (lambda t: c.Trajectory.empty(t), "empty trajectory"),
+    (lambda t: None, "no valid trajectory"),
+])
+def test_mpc_without_a_plan_for_the_change_leaves_control_to_the_acc(traj, words):
+    s = mpc_session()
+    s.step(0, c.Odom(0, 0.0, 1.85, 0.0, 25.0), None, c.DriverInput(0, 0.0, 25.0, False, False), None)
+    out = s.step(TICK_NS, c.Odom(TICK_NS, 1.25, 1.85, 0.0, 25.0), None, c.DriverInput(TICK_NS, 0.0, 25.0, True, False),
+                 traj(TICK_NS))
+    assert out.force_n is None and out.diags[0].key == "bad_trajectory" and words in out.diags[0].message
+    assert len(s.changes) == 1 and s.changes[0]["tracked"] is False and words in s.changes[0]["reason"]
+
+
+# -- lc_acc's session ------------------------------------------------------------------------
+def test_acc_holds_the_last_command_without_odometry_or_driver_input():
+    from lc_acc.core import AccParams
+    from lc_acc.session import AccSession
+    s = AccSession(build(AccParams, {}), VEH, ROAD, 0.05)
+    rows = np.zeros(1, dtype=c.SENSING_DTYPE)
+    rows[0] = (1, 60.0, 1.85, 20.0, 0.0, 4.8, 1.8)
+    objs = c.ObjectList(0, rows)
+    first = s.step(0, c.Odom(0, 0.0, 1.85, 0.0, 25.0), objs, c.DriverInput(0, 0.0, 25.0, False, False))
+    held = s.step(TICK_NS, None, objs, c.DriverInput(TICK_NS, 0.0, 25.0, False, False))
+    assert held.force_n == first.force_n and [d.key for d in held.diags] == ["missing:odom"]
+    # a forwarded "no command" of lc_mpc is not a command
+    out = s.step(2 * TICK_NS, c.Odom(2 * TICK_NS, 1.25, 1.85, 0.0, 25.0), objs,
+                 c.DriverInput(2 * TICK_NS, 0.0, 25.0, False, False), None, c.Command(2 * TICK_NS, None))
+    assert math.isfinite(out.force_n) and out.state in (c.AccState.CRUISE, c.AccState.APPROACH)
