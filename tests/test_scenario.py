@@ -89,3 +89,18 @@ def test_run_highway_refuses_a_bad_file_before_anything_starts(scenario_file, tm
     assert not out.exists()  # nothing written
     proc = run_highway("--scenario", "no_such_scenario", "--out", str(out), timeout=60)
     assert proc.returncode == 2 and "no such scenario file" in proc.stderr
+    # what a node would refuse is refused before anything starts: lc_acc's time gaps are its options only
+    bad = scenario_file(_with("ego.time_gap_s", 0.9))
+    proc = run_highway("--scenario", str(bad), "--out", str(out), timeout=60)
+    assert proc.returncode == 2 and not out.exists()
+    assert str(bad) in proc.stderr and "time_gap_s = 0.9: must be one of time_gap_options_s" in proc.stderr
+
+
+def test_scenario_ranges_are_the_nodes_ranges():
+    """The scenario schema takes its ranges from the dataclasses the nodes validate with (was 0.8-3.0 s for the
+    ACC time gap against lc_acc's 0.8-2.2 s)."""
+    for path, value, words in (("ego.time_gap_s", 2.5, "[0.8, 2.2]"), ("vehicles.0.length_m", 30.0, "[2.0, 25.0]"),
+                               ("road.lanes", 7, "[1, 6]")):
+        with pytest.raises(scn.ScenarioError) as exc:
+            scn.parse(_with(path, value), "bad.yaml")
+        assert words in exc.value.reason, path

@@ -206,7 +206,7 @@ def main(argv: list[str] | None = None) -> int:
     # with SIGINT ignored, and Python then leaves it ignored (seen: a test suite run with `&`)
     signal.signal(signal.SIGINT, signal.default_int_handler)
     args = parse_args(argv)
-    from lc_sim.node import SimParams
+    from lc_sim.params import SimParams
     try:
         sc = scn.load(args.scenario)
         sim = build(SimParams, load_yaml(str(graph.SIM.params_file), graph.SIM.name), owner=str(graph.SIM.params_file))

@@ -19,7 +19,6 @@ from dataclasses import dataclass
 import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from std_msgs.msg import Header
 
 from lc_common.params import param
 from lc_common import contract as c
@@ -95,7 +94,7 @@ class RecorderNode(LcNode):
                 self.sim_ns = max(self.sim_ns, t)
                 if self.bag.topics[name]["count"] % PROGRESS_EVERY == 0:
                     # back-pressure for lc_sim: how far the bag has got, in sim time
-                    self.pub_progress.publish(Header(stamp=c.to_stamp(t), frame_id="lc_recorder"))
+                    self.pub_progress.publish(c.encode_progress(t))
         return cb
 
     def _check_ready(self) -> None:

@@ -180,7 +180,7 @@ def _feed(g, specs, overrides, shared, ticks, recorded, types, work, timeout_s):
         def on_ready(m) -> None:
             try:
                 ready.add(c.decode_ready(m).node)
-            except c.Refused:
+            except c.Refused:       # not one of the nodes started here
                 pass
         node.create_subscription(c.READY.msg, c.READY.name, on_ready, c.READY.sub_qos)
         for s in specs:

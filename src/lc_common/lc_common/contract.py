@@ -707,6 +707,16 @@ def decode_ready(msg: String) -> Ready:
     return Ready(info["node"], tuple(inputs))
 
 
+# -- /recorder/progress -----------------------------------------------------------------
+def encode_progress(t_ns: int) -> Header:
+    return header(t_ns, "lc_recorder")
+
+
+def decode_progress(msg: Header) -> int:
+    """The newest /clock time the recorder has written [ns]."""
+    return stamp_ns(msg.stamp)
+
+
 # -- docs/interfaces.md ------------------------------------------------------------------
 def markdown_table() -> str:
     """The topic table of docs/interfaces.md (tests/test_contract.py checks the file holds exactly this)."""

@@ -26,8 +26,6 @@ from . import contract
 from .contract import QOS_LATCHED, QOS_LATCHED_SUB, QOS_PUB, QOS_SUB, Refused, Topic, stamp_ns  # noqa: F401
 from .params import ParamError, _check_scalar, _field_kind, build
 
-READY_TOPIC = contract.READY.name
-DIAG_TOPIC = contract.DIAGNOSTICS.name
 DIAG_PERIOD_S = 1.0  # one diagnostic per key per simulated second at most
 
 
@@ -185,6 +183,19 @@ class LcNode(Node):
                     self.feed(key, exc.t_ns, None)
                 return
             self.feed(key, sample.t_ns, sample)
+        return self.subscription(topic.msg, topic.name, cb, topic.sub_qos, required=required)
+
+    def listen(self, topic: Topic, decode: Callable, callback: Callable, key: str | None = None,
+               required: bool = False):
+        """Subscribe to ``topic`` outside the synchroniser: ``callback(sample)`` for each message the contract
+        accepts; a refused one is reported on /diagnostics as ``bad_<key>`` with the reason."""
+        def cb(msg) -> None:
+            try:
+                sample = decode(msg)
+            except Refused as exc:
+                self.warn(f"bad_{key or topic.name}", f"{topic.name} refused: {exc.reason}")
+                return
+            callback(sample)
         return self.subscription(topic.msg, topic.name, cb, topic.sub_qos, required=required)
 
     def output(self, topic: Topic) -> CountedPublisher:

@@ -18,13 +18,12 @@ from __future__ import annotations
 import json
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import replace
 
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
 from lc_common import contract as c
-from lc_common.params import param
 from lc_common.rosnode import LcNode, make_executor, run
 
 from . import scenario as scn
@@ -32,27 +31,11 @@ from .faults import FaultInjector
 from .lockstep import AnswerBook, LockStep
 from .messages import driver_input, odometry
 from .models import PSI
+from .params import SimParams
 from .viz import scene_markers
 from .world import World
 
 ADVICE = c.ADVICE.name  # a DiagnosticStatus answer: its stamp is the value stamp_ns
-
-
-@dataclass(frozen=True)
-class SimParams:
-    scenario: str = param("thesis_ch2", doc="scenario NAME (bringup/scenarios) or PATH")
-    seed: int = param(-1, "", -1, 2**31 - 1, "random seed; -1 takes the scenario's seed")
-    lateral_model: str = param("bicycle", choices=("bicycle", "point_mass"), doc="eq. 2.1.3-4 or eq. 2.1.2")
-    tick_s: float = param(0.05, "s", 0.01, 1.0, "sensor/controller period; a multiple of the scenario dt_s")
-    ack_timeout_s: float = param(2.0, "s", 0.01, 60.0, "wall-clock wait for an answer before counting it late")
-    startup_timeout_s: float = param(60.0, "s", 1.0, 600.0, "wall-clock wait for the graph to connect")
-    realtime: bool = param(False, doc="pace ticks to the wall clock instead of lock-step")
-    expected_nodes: str = param("", doc="comma-separated nodes that must be ready before t = 0")
-    answer_topics: str = param(c.CONTROL_CMD.name, doc="comma-separated topics awaited every tick: WrenchStamped "
-                                                 "force commands (summed) and /maneuver/advice")
-    viz_period_s: float = param(0.1, "s", 0.01, 10.0, "period of /viz/scene")
-    recorder_max_lag_s: float = param(2.0, "s", 0.1, 60.0,
-                                      "sim time the recorder may lag behind before lc_sim waits for it")
 
 
 class SimNode(LcNode):
@@ -77,54 +60,34 @@ class SimNode(LcNode):
         self.pub_viz = self.output(c.VIZ)
         self.pub_result = self.output(c.SIM_RESULT)
         self.ready_nodes: dict[str, list[str]] = {}
-        self.create_subscription(c.READY.msg, c.READY.name, self._guard(self._on_ready, c.READY.name),
-                                 c.READY.sub_qos)
+        self.listen(c.READY, c.decode_ready, self._on_ready, "ready")
         self.answers = AnswerBook([t for t in (s.strip() for s in p.answer_topics.split(",")) if t], ADVICE)
-        self.answer_subs = [self.subscription(c.BY_NAME[t].msg if t in c.BY_NAME else c.CONTROL_CMD.msg, t,
-                                              self._answer_cb(t), required=False) for t in self.answers.topics]
+        self.answer_subs = [self.listen(c.ADVICE, c.decode_advice, self._on_advice, "advice") if t == ADVICE else
+                            self.listen(c.BY_NAME.get(t) or replace(c.CONTROL_CMD, name=t), c.decode_command,
+                                        self._force_cb(t), f"cmd:{t}") for t in self.answers.topics]
         if ADVICE not in self.answers.topics:
-            self.subscription(c.ADVICE.msg, ADVICE, self._on_advice, required=False)
+            self.listen(c.ADVICE, c.decode_advice, self._on_advice, "advice")
         self.recorder_ns = -1
-        self.create_subscription(c.RECORDER_PROGRESS.msg, c.RECORDER_PROGRESS.name,
-                                 self._guard(self._on_progress, c.RECORDER_PROGRESS.name), c.RECORDER_PROGRESS.sub_qos)
+        self.listen(c.RECORDER_PROGRESS, c.decode_progress, self._on_progress, "progress")
         self.lockstep: LockStep | None = None
 
     # -- inputs -------------------------------------------------------------------------
-    def _on_ready(self, msg) -> None:
-        try:
-            r = c.decode_ready(msg)
-        except c.Refused as exc:
-            self.warn("bad_ready", f"{c.READY.name} refused: {exc.reason}")
-            return
+    def _on_ready(self, r: c.Ready) -> None:
         self.ready_nodes[r.node] = list(r.inputs)
 
-    def _on_progress(self, msg) -> None:
-        self.recorder_ns = max(self.recorder_ns, c.stamp_ns(msg.stamp))
+    def _on_progress(self, t_ns: int) -> None:
+        self.recorder_ns = max(self.recorder_ns, t_ns)
 
-    def _answer_cb(self, topic: str):
-        def cb(msg) -> None:
-            if topic == ADVICE:
-                advice = self._on_advice(msg)
-                if advice is not None:
-                    self.answers.on_advice(str(advice.t_ns))
-                return
-            try:
-                cmd = c.decode_command(msg)
-            except c.Refused as exc:
-                self.warn(f"bad_cmd:{topic}", f"{topic} refused: {exc.reason}")
-                return
+    def _force_cb(self, topic: str):
+        def cb(cmd: c.Command) -> None:
             # no command (lc_mpc outside a change) answers the tick too, with no force
             self.answers.on_force(topic, cmd.t_ns, 0.0 if cmd.force_n is None else cmd.force_n, time.perf_counter())
         return cb
 
-    def _on_advice(self, msg) -> c.Advice | None:
-        try:
-            advice = c.decode_advice(msg)
-        except c.Refused as exc:
-            self.warn("bad_advice", f"{ADVICE} refused: {exc.reason}")
-            return None
+    def _on_advice(self, advice: c.Advice) -> None:
         self.world.driver.on_advice(self.world.t, advice.level == c.AdviceLevel.OK, advice.side, advice.T)
-        return advice
+        if ADVICE in self.answers.stamp:
+            self.answers.on_advice(str(advice.t_ns))
 
     # -- outputs ------------------------------------------------------------------------
     def publish_tick(self) -> None:
