@@ -318,10 +318,10 @@ class Diag:
 
 # -- numbers in DiagnosticStatus values --------------------------------------------------
 def num(x: float | None) -> str:
-    """A number as a KeyValue string, losslessly (Python's shortest round-trip repr); None and +-inf as inf."""
-    if x is None or (isinstance(x, float) and math.isinf(x)):   # TEMP: the old 3-decimal codec
+    """A number as a KeyValue string, losslessly (Python's shortest round-trip repr: float(num(x)) == x); None as inf."""
+    if x is None:
         return "inf"
-    return f"{x:.3f}"
+    return repr(float(x))
 
 
 def _num_of(values: dict, key: str, t_ns: int | None, default: str | None = None) -> float:
