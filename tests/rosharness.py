@@ -52,6 +52,9 @@ class NodeUnderTest:
         while min(p.get_subscription_count() for p in self.pubs.values()) < 1:
             assert time.time() < end, "the node under test did not subscribe"
             self.spin(0.05)
+        # the node's readers may match our writers a moment after ours matched theirs (DDS discovery is not
+        # symmetric in time); a best-effort reader (input_sync latest) loses what is sent before that
+        self.spin(0.5)
 
     def header(self, dt: float = 0.0, frame: str = "map"):
         from std_msgs.msg import Header

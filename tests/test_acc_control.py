@@ -137,6 +137,29 @@ def test_indicator_towards_a_missing_lane_is_ignored():
     assert out.state is AccState.CRUISE and "does not exist" in out.warnings[0]
 
 
+def test_a_forged_mpc_command_is_refused_and_cannot_poison_the_limiter():
+    """Issue 15: a forged /mpc/cmd of 1e7 N was forwarded as /control/cmd, and after it the jerk limiter
+    started from that acceleration (the ego kept near 1e7 N in CRUISE)."""
+    p = build(AccParams, {})
+    core = AccCore(p, VEH, DT)
+    obj = objects((1, 80.0, 1.85, 20.0))
+    core.update(AccInput(0.0, 0.0, 1.85, 20.0, 25.0, obj))
+    a_ok = VEH.damping_n_s_per_m * 20.0 + VEH.mass_kg * 0.1       # a legitimate command: 0.1 m/s^2
+    assert core.update(AccInput(0.05, 1.0, 1.85, 20.0, 25.0, obj, left=True, mpc_force_n=a_ok,
+                                mpc_age_s=0.0)).source == "mpc"
+    for k, forged in enumerate((1e7, -1e7, a_ok + VEH.mass_kg * 1.0)):     # 1.0 m/s^2 in one tick: a 20 m/s^3 step
+        out = core.update(AccInput(0.1 + k * DT, 2.0, 1.9, 20.0, 25.0, obj, left=True, mpc_force_n=forged,
+                                   mpc_age_s=0.0))
+        assert out.source == "fallback" and any(w.startswith("/mpc/cmd refused") for w in out.warnings)
+        a = (out.force_n - VEH.damping_n_s_per_m * 20.0) / VEH.mass_kg
+        assert p.a_min_mps2 <= a <= p.a_max_mps2
+    # the change is given up (indicator off): back in the lane's own law, from an unpoisoned limiter
+    out = core.update(AccInput(0.3, 3.0, 1.85, 20.0, 25.0, obj))
+    assert out.state is not AccState.LANE_CHANGE
+    j = jerk_limit_mps3(20.0, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * DT
+    assert abs(out.a_des_mps2) <= 0.1 + 4 * j + 1e-9
+
+
 def test_emergency_braking_below_ttc_threshold():
     core = AccCore(build(AccParams, {}), VEH, DT)
     decels = []

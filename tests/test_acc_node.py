@@ -7,6 +7,7 @@ import pytest
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Joy, PointCloud2
+from std_msgs.msg import String
 
 from rosharness import NodeUnderTest, sensing_cloud
 
@@ -55,6 +56,114 @@ def test_acc_node_without_simulator_refuses_bad_input_and_keeps_running():
             cycle(sensing_cloud(h.header(), lead))
         assert h.proc.poll() is None                       # still running
         assert len(cmds) >= n + 3 + 4
+    finally:
+        code = h.close()
+    assert code == 0, h.output.decode()
+
+
+@pytest.mark.parametrize("qos_name", ["default", "sensor_data"])
+def test_latest_mode_answers_publishers_with_rclpy_default_and_sensor_data_qos(qos_name):
+    """A vehicle stack's publishers as rclpy makes them (issue 17: volatile ones never matched the
+    transient-local readers, best-effort ones never matched the reliable readers)."""
+    from rclpy.qos import QoSProfile, qos_profile_sensor_data
+    qos = QoSProfile(depth=10) if qos_name == "default" else qos_profile_sensor_data
+    h = NodeUnderTest("lc_acc.node", "-p", "input_sync:=latest")
+    try:
+        pubs = {t: h.node.create_publisher(m, t, qos) for t, m in
+                (("/vehicle/odom", Odometry), ("/sensing/objects", PointCloud2), ("/driver/input", Joy))}
+        h.pubs.update(pubs)
+        cmds = h.collect(WrenchStamped, "/control/cmd")
+        h.wait_subscribed()
+        for _ in range(20):
+            od = Odometry(header=h.header(-0.01), child_frame_id="base_link")
+            od.twist.twist.linear.x, od.pose.pose.position.y = 20.0, 1.85
+            pubs["/vehicle/odom"].publish(od)
+            pubs["/driver/input"].publish(Joy(header=h.header(-0.01), axes=[0.0, 25.0], buttons=[0, 0]))
+            h.spin(0.02)
+            pubs["/sensing/objects"].publish(sensing_cloud(h.header(), [(60.0, 1.85, 20.0)]))
+            h.spin(0.03)
+        assert len(cmds) >= 15, f"{len(cmds)} commands for 20 object lists"
+    finally:
+        code = h.close()
+    assert code == 0, h.output.decode()
+
+
+def test_a_forged_mpc_command_never_leaves_the_stack():
+    """Issue 15: /mpc/cmd = 1e7 N during LANE_CHANGE was forwarded as /control/cmd = 1e7 N, and stayed near it
+    in CRUISE after the forgery stopped (the jerk limiter started from the forged acceleration)."""
+    h = NodeUnderTest("lc_acc.node", "-p", "input_sync:=latest", "-p", "use_mpc:=true")
+    try:
+        p_odom = h.publisher(Odometry, "/vehicle/odom")
+        p_obj = h.publisher(PointCloud2, "/sensing/objects")
+        p_drv = h.publisher(Joy, "/driver/input")
+        p_mpc = h.publisher(WrenchStamped, "/mpc/cmd")
+        cmds = h.collect(WrenchStamped, "/control/cmd")
+        states = h.collect(String, "/acc/state")
+        h.wait_subscribed()
+
+        def cycle(left, forged):
+            od = Odometry(header=h.header(-0.01), child_frame_id="base_link")
+            od.twist.twist.linear.x, od.pose.pose.position.y = 20.0, 1.85
+            p_odom.publish(od)
+            p_drv.publish(Joy(header=h.header(-0.01), axes=[0.0, 25.0], buttons=[int(left), 0]))
+            if forged is not None:
+                w = WrenchStamped(header=h.header(-0.01, frame="base_link"))
+                w.wrench.force.x = forged
+                p_mpc.publish(w)
+            h.spin(0.02)
+            p_obj.publish(sensing_cloud(h.header(), [(80.0, 1.85, 20.0)]))
+            h.spin(0.03)
+
+        for _ in range(10):
+            cycle(False, None)
+        n0 = len(cmds)
+        for _ in range(20):
+            cycle(True, 1.0e7)
+        n1 = len(cmds)
+        for _ in range(20):                    # the forgery stops, the driver gives the change up
+            cycle(False, None)
+        assert "LANE_CHANGE" in {s.data for s in states[n0:n1]}
+        forces = [c.wrench.force.x for c in cmds[n0:]]
+        assert len(forces) >= 30
+        # never more than the comfort acceleration (2 m/s^2) at 20 m/s: m a + b v
+        assert max(forces) <= 1569.0 * 2.0 + 25.0 * 20.0 + 1e-6, max(forces)
+        assert any("/mpc/cmd refused" in d.message for d in h.diags)
+        assert h.proc.poll() is None
+    finally:
+        code = h.close()
+    assert code == 0, h.output.decode()
+
+
+def test_one_odometry_stamped_an_hour_ahead_is_refused_and_poisons_nothing():
+    """Issue 15: a single /vehicle/odom stamped one hour ahead (v = 0) made every real one after it
+    "out of order"; the ego accelerated at full force towards its lead."""
+    h = NodeUnderTest("lc_acc.node", "-p", "input_sync:=latest")
+    try:
+        p_odom = h.publisher(Odometry, "/vehicle/odom")
+        p_obj = h.publisher(PointCloud2, "/sensing/objects")
+        p_drv = h.publisher(Joy, "/driver/input")
+        cmds = h.collect(WrenchStamped, "/control/cmd")
+        h.wait_subscribed()
+
+        def cycle(ahead_s=None):
+            od = Odometry(header=h.header(-0.01 if ahead_s is None else ahead_s), child_frame_id="base_link")
+            od.twist.twist.linear.x, od.pose.pose.position.y = (20.0 if ahead_s is None else 0.0), 1.85
+            p_odom.publish(od)
+            p_drv.publish(Joy(header=h.header(-0.01), axes=[0.0, 20.0], buttons=[0, 0]))   # set speed = speed
+            h.spin(0.02)
+            p_obj.publish(sensing_cloud(h.header(), [(150.0, 1.85, 20.0)]))
+            h.spin(0.03)
+
+        for _ in range(10):
+            cycle()
+        n = len(cmds)
+        cycle(3600.0)
+        for _ in range(15):
+            cycle()
+        keys = h.diag_keys()
+        assert "lc_acc: future:odom" in keys and not any("out_of_order:odom" in k for k in keys), keys
+        # cruising at the set speed: about the drag force (25 N s/m * 20 m/s), not the 2 m/s^2 of a "stopped" ego
+        assert len(cmds) >= n + 12 and max(c.wrench.force.x for c in cmds[n:]) < 25.0 * 20.0 + 1569.0 * 0.2
     finally:
         code = h.close()
     assert code == 0, h.output.decode()

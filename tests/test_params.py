@@ -49,6 +49,19 @@ def test_shipped_params_files_validate():
     assert build(RoadParams, road["road"]) == RoadParams()     # the shipped file holds the defaults
 
 
+def test_lc_mpc_bounds_must_lie_inside_lc_accs_envelope():
+    import dataclasses
+    from lc_bringup import launch
+    from lc_sim import scenario as scn
+    sc = scn.load("thesis_event3")
+    acc, shared = launch.acc_params(sc), launch.shared_params(sc)
+    launch.check_envelope(acc, 0.05, shared["vehicle"])                 # the shipped files agree
+    with pytest.raises(ParamError, match=r"jerk_max_mps3 = 5.0: outside lc_acc's acc.envelope_jerk_mps3 4"):
+        launch.check_envelope(dataclasses.replace(acc, envelope_jerk_mps3=4.0), 0.05, shared["vehicle"])
+    with pytest.raises(ParamError, match=r"a_max_mps2 = 2.94: outside"):
+        launch.check_envelope(dataclasses.replace(acc, envelope_a_max_mps2=2.5), 0.05, shared["vehicle"])
+
+
 @pytest.mark.graph
 @pytest.mark.parametrize("override, words", [
     ("acc.time_gap_s:=0.5", "lc_acc.acc.time_gap_s = 0.5"),

@@ -61,6 +61,13 @@ def test_planner_node_plans_and_refuses():
         send(3.5, 94.0, obstacle_id=42)                   # vehicle b unknown
         assert len(trajs) == n + 3 and all(not t.points for t in trajs[n:])
         assert "lc_planner: no_plan" in h.diag_keys()
+        # issue 15: a stamp_ns of 10^30 killed the node (OverflowError while reporting it); now it is refused
+        p_req.publish(DiagnosticStatus(name="lane_change_request", values=[
+            KeyValue(key="stamp_ns", value=str(10 ** 30)), KeyValue(key="phase", value="none")]))
+        h.spin(0.3)
+        assert "lc_planner: bad_request" in h.diag_keys() and h.proc.poll() is None
+        send(3.5, 94.0)                                   # and goes on planning
+        assert len(trajs) == n + 4 and trajs[-1].points
         assert h.proc.poll() is None
     finally:
         code = h.close()

@@ -44,3 +44,35 @@ def test_input_sync_expires_only_in_exact_mode_with_optional_keys():
     opt = InputSync(("objects", "mpc"), "objects", "exact", 0.2, optional=("mpc",), grace_s=0.0)
     opt.add("objects", 50 * MS, "o")
     assert opt.expire(1.0) == [(50 * MS, {"objects": "o", "mpc": None})]
+
+
+S = 1_000_000_000
+
+
+@pytest.mark.parametrize("mode", ["exact", "latest"])
+def test_one_message_from_the_future_is_refused_and_poisons_nothing(mode):
+    """Issue 15: one /vehicle/odom stamped an hour ahead made every real one after it out of order."""
+    s = InputSync(("odom", "objects"), "objects", mode, stale_s=0.2, future_s=0.5)
+    now = 100 * S
+    assert s.add("odom", now + 3600 * S, "forged", now)[:2] == ("refused", "future:odom")
+    for k in range(1, 5):       # the real ones go on as if it had never come
+        t = now + k * 50 * MS
+        assert s.add("odom", t, f"d{k}", t) is None
+        res = s.add("objects", t, f"o{k}", t)
+        assert res[0] == "step" and res[2]["odom"] == f"d{k}"
+    assert s.resets == 0
+    assert s.add("odom", now + 400 * MS, "near", now) is None     # within the tolerance: accepted
+
+
+@pytest.mark.parametrize("mode", ["exact", "latest"])
+def test_a_clock_that_jumps_back_starts_the_synchroniser_afresh(mode):
+    s = InputSync(("odom", "objects"), "objects", mode, stale_s=0.2, future_s=0.5)
+    t = 500 * S
+    s.add("odom", t, "d", t)
+    assert s.add("objects", t, "o", t)[0] == "step"
+    back = 2 * S                 # the vehicle computer restarted: its clock and stamps begin again
+    assert s.add("odom", back, "d2", back) is None and s.resets == 1
+    assert s.add("objects", back, "o2", back) == ("step", back, {"odom": "d2", "objects": "o2"})
+    # without the clock reset every new message was refused as out of order
+    t3 = back + 50 * MS
+    assert s.add("odom", t3, "d3", t3) is None and s.add("objects", t3, "o3", t3)[0] == "step"

@@ -23,3 +23,5 @@ lc_acc:
       emergency_a_min_mps2: -8.0
       mpc_timeout_periods: 2
       lc_time_gap_s: 0.8           # time gap of the fallback during a lane change [s]
+      envelope_a_max_mps2: 3.0     # safety envelope: no command of any source asks more [m/s^2] (lc_mpc: 2.94)
+      envelope_jerk_mps3: 10.0     # a forwarded /mpc/cmd stepping more than this is refused [m/s^3] (lc_mpc: 5)

@@ -45,8 +45,16 @@ class AccParams:
     mpc_timeout_periods: int = param(2, "", 1, 100, "MPC command older than this many periods is stale")
     lc_time_gap_s: float = param(0.8, "s", 0.5, 2.2,
                                  "time gap the fallback keeps to the leads during a lane change (ISO 15622 minimum)")
+    envelope_a_max_mps2: float = param(3.0, "m/s^2", 0.1, 10.0,
+                                       "safety envelope: no command from any source (the ACC laws, /mpc/cmd, a "
+                                       "fallback) asks more acceleration than this (lc_mpc's own bound is 0.3 g)")
+    envelope_jerk_mps3: float = param(10.0, "m/s^3", 0.1, 100.0,
+                                      "safety envelope: a forwarded /mpc/cmd whose acceleration steps by more than "
+                                      "this per period is refused (twice lc_mpc's ISO 15622 jerk bound)")
 
     def check(self) -> None:
+        if self.envelope_a_max_mps2 < self.a_max_mps2:
+            raise ValueError("envelope_a_max_mps2: must not be below a_max_mps2")
         if self.a_min_mps2 < self.emergency_a_min_mps2:
             raise ValueError("emergency_a_min_mps2: must not be weaker than a_min_mps2")
         if not any(abs(self.time_gap_s - h) < 1e-9 for h in self.time_gap_options_s):
@@ -202,7 +210,19 @@ class AccCore:
                 warnings.append("emergency TTC in LANE_CHANGE: own law overrides /mpc/cmd")
                 fresh = False
             if fresh:
-                a, source = force_to_accel(self.vehicle, inp.mpc_force_n, v), "mpc"
+                a_mpc = force_to_accel(self.vehicle, inp.mpc_force_n, v)
+                step = abs(a_mpc - self.a_prev)
+                if not p.emergency_a_min_mps2 <= a_mpc <= p.envelope_a_max_mps2 or \
+                        step > p.envelope_jerk_mps3 * self.dt + 1e-9:
+                    # outside the envelope: a forged or broken command is not forwarded, and the limiter's memory
+                    # (a_prev) never takes it; the fallback law goes on from the acceleration applied last
+                    warnings.append(f"/mpc/cmd refused: {inp.mpc_force_n:.6g} N is {a_mpc:.3g} m/s^2, a step of "
+                                    f"{step:.3g} m/s^2 from {self.a_prev:.3g} (envelope "
+                                    f"[{p.emergency_a_min_mps2:g}, {p.envelope_a_max_mps2:g}] m/s^2, "
+                                    f"{p.envelope_jerk_mps3:g} m/s^3)")
+                    fresh = False
+            if fresh:
+                a, source = a_mpc, "mpc"
             else:
                 # own laws, against the nearer lead of the current and the target lane
                 a, source = a_cruise, "fallback"
@@ -214,7 +234,8 @@ class AccCore:
                     # E3) while never closing on a lead below 0.8 s; the driver's h returns after E14 (D28)
                     a = min(a, ctg_accel(ld.gap_m, v, ld.v_mps, min(self.h, p.lc_time_gap_s), p.ctg_lambda))
                     emergency = emergency or ttc_s(ld.gap_m, v, ld.v_mps) < p.emergency_ttc_s
-                warnings.append("no fresh /mpc/cmd in LANE_CHANGE: own following/cruise law in charge")
+                if not any(w.startswith("/mpc/cmd refused") for w in warnings):
+                    warnings.append("no fresh /mpc/cmd in LANE_CHANGE: own following/cruise law in charge")
         if not have_objects:
             # no valid object data: never accelerate toward a gap we cannot see
             a, source = min(a, 0.0, self.a_prev), "hold"

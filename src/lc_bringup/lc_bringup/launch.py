@@ -175,6 +175,25 @@ def acc_params(sc) -> AccParams:
     return build(AccParams, values, owner=f"{sc.path}: ego.time_gap_s -> lc_acc.acc")
 
 
+def check_envelope(acc: AccParams, tick_s: float, vehicle: dict) -> None:
+    """lc_mpc's own bounds must lie inside lc_acc's safety envelope, or lc_acc would refuse its commands."""
+    from lc_mpc.core import MpcParams
+    mpc = build(MpcParams, load_yaml(str(graph.MPC.params_file), graph.MPC.name).get("mpc", {}) | {"tick_s": tick_s},
+                owner=f"{graph.MPC.params_file}: lc_mpc.mpc")
+    mass = build(VehicleParams, vehicle).mass_kg
+    jerk = mpc.df_max_n / (mass * tick_s)
+    jerk = min(jerk, mpc.jerk_max_mps3) if mpc.jerk_max_mps3 > 0 else jerk
+    for name, value, ok, bound in (("a_max_mps2", mpc.a_max_mps2, mpc.a_max_mps2 <= acc.envelope_a_max_mps2,
+                                    f"lc_acc's acc.envelope_a_max_mps2 {acc.envelope_a_max_mps2:g}"),
+                                   ("a_min_mps2", mpc.a_min_mps2, mpc.a_min_mps2 >= acc.emergency_a_min_mps2,
+                                    f"lc_acc's acc.emergency_a_min_mps2 {acc.emergency_a_min_mps2:g}"),
+                                   ("jerk_max_mps3", jerk, jerk <= acc.envelope_jerk_mps3,
+                                    f"lc_acc's acc.envelope_jerk_mps3 {acc.envelope_jerk_mps3:g} (with df_max_n)")):
+        if not ok:
+            raise ParamError(f"{graph.MPC.params_file}: lc_mpc.mpc", name, value, f"outside {bound}: lc_acc would "
+                                                                                   "refuse lc_mpc's commands")
+
+
 def node_overrides(sc, tick_s: float) -> dict:
     """Per controller node, the parameters bringup derives from the scenario beyond the shared road and vehicle
     files: the control period (lc_sim's tick_s) and the driver's time gap."""
@@ -212,6 +231,7 @@ def main(argv: list[str] | None = None) -> int:
         sim = build(SimParams, load_yaml(str(graph.SIM.params_file), graph.SIM.name), owner=str(graph.SIM.params_file))
         acc = acc_params(sc)
         shared = shared_params(sc)
+        check_envelope(acc, sim.tick_s, shared["vehicle"])
     except scn.ScenarioError as exc:
         print(f"run_highway: bad scenario: {exc}", file=sys.stderr)
         return 2

@@ -58,6 +58,11 @@ QOS_PUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=Re
 #: transient-local, see docs/interfaces.md.)
 QOS_SUB = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: Subscriptions of a node in ``latest`` mode (on a vehicle stack): best effort and volatile, the QoS every
+#: publisher matches (reliable or best effort, volatile or transient-local: rclpy's default publisher,
+#: SensorDataQoS, and this graph's own).  A lost sample is a late input there, which ``latest`` tolerates.
+QOS_SUB_ANY = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.BEST_EFFORT,
+                         durability=DurabilityPolicy.VOLATILE)
 #: Latched: one sample per writer, delivered to late joiners (readiness, the run's result).
 QOS_LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -71,6 +76,9 @@ QOS_TEXT = {
             f"keep-last {QOS_SUB.depth}, transient-local",
     "latched": f"reliable, transient-local, depth {QOS_LATCHED.depth} per writer "
                f"(readers keep {QOS_LATCHED_SUB.depth})",
+    "inputs in `latest` mode": f"a controller started with `input_sync: latest` subscribes best effort, volatile, "
+                               f"keep-last {QOS_SUB_ANY.depth}: it matches every publisher (rclpy's default, "
+                               f"SensorDataQoS, transient-local)",
 }
 
 
@@ -156,6 +164,10 @@ class Topic:
     @property
     def sub_qos(self) -> QoSProfile:
         return QOS_LATCHED_SUB if self.qos == "latched" else QOS_SUB
+
+    def input_qos(self, mode: str) -> QoSProfile:
+        """A controller's subscription: lock-step (``exact``) as the graph publishes; ``latest``: any publisher."""
+        return QOS_SUB_ANY if mode == "latest" and self.qos == "data" else self.sub_qos
 
 
 def _t(name, type_name, msg, publisher, frame, content, rate, qos="data") -> Topic:

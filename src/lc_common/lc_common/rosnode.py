@@ -106,6 +106,7 @@ class LcNode(Node):
         self.diag_counts: dict[str, int] = {}
         self.now_ns = 0  # latest simulation time seen in inputs
         self._sync_dropped = 0
+        self._sync_resets = 0
         self.declare_parameter("stats_dir", "")
         self.executor_kind = self.declare_parameter("executor", "events").value
         if self.executor_kind not in EXECUTORS:
@@ -183,7 +184,8 @@ class LcNode(Node):
                     self.feed(key, exc.t_ns, None)
                 return
             self.feed(key, sample.t_ns, sample)
-        return self.subscription(topic.msg, topic.name, cb, topic.sub_qos, required=required)
+        mode = getattr(self.params, "input_sync", "exact")
+        return self.subscription(topic.msg, topic.name, cb, topic.input_qos(mode), required=required)
 
     def listen(self, topic: Topic, decode: Callable, callback: Callable, key: str | None = None,
                required: bool = False):
@@ -223,6 +225,10 @@ class LcNode(Node):
         late_s = getattr(self.params, "late_warn_s", 0.0)
         if late_s > 0 and now_ns > 0 and now_ns - t_ns > late_s * 1e9:
             self.warn(f"late:{key}", f"{key} arrived {(now_ns - t_ns) * 1e-6:.0f} ms after its stamp")
+        if self._sync_resets < self.sync.resets:
+            self._sync_resets = self.sync.resets
+            self.warn("clock_jump", f"inputs held from {self.sync.future_ns * 1e-9:g} s or more ahead of the node "
+                                    "clock (it jumped back): the input synchroniser starts afresh", level=2)
         while self._sync_dropped < self.sync.dropped:   # a tick that never completed (a lost input): count each
             self._sync_dropped += 1
             self.warn("skipped_tick", f"an incomplete tick given up ({self.sync.dropped} in all): an input of "

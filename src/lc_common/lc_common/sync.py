@@ -91,20 +91,30 @@ class InputSync:
 
     A message older than its predecessor is refused in both modes; in ``latest`` mode
     also one older than ``stale_s`` against ``now_ns`` (the node clock, 0 = unknown).
-    In ``exact`` mode the clock is not consulted: lock-step stamps say which tick a
-    message belongs to, and a node the simulator does not wait for (lc_planner) may
-    legitimately run behind the /clock.  ``add`` returns a (key, reason) pair for the
-    node to report instead of raising.
+    In ``exact`` mode staleness is not checked: lock-step stamps say which tick a message
+    belongs to, and a node the simulator does not wait for (lc_planner) may legitimately
+    run behind the /clock.
+
+    Time you can trust, in both modes, against the node clock (when it is known):
+    * a message stamped more than ``future_s`` ahead of it is refused (``future:<key>``):
+      one forged or mis-stamped message must not make every real one after it "out of order";
+    * what the synchroniser holds from more than ``future_s`` ahead of the clock means the
+      clock jumped back (a restarted vehicle computer, a replayed bag): it starts afresh
+      (``resets`` counts it) instead of refusing every new message for good.
+
+    ``add`` returns a (key, reason) pair for the node to report instead of raising.
     """
 
     def __init__(self, keys: tuple[str, ...], trigger: str, mode: str, stale_s: float,
-                 optional: tuple[str, ...] = (), grace_s: float = 0.3):
+                 optional: tuple[str, ...] = (), grace_s: float = 0.3, future_s: float = 0.5):
         if mode not in ("exact", "latest"):
             raise ValueError(f"input sync mode must be exact or latest, not {mode!r}")
         self.keys, self.trigger, self.mode, self.stale_ns = keys, trigger, mode, int(stale_s * 1e9)
-        self.optional = optional
+        self.future_ns = int(future_s * 1e9)
+        self.optional, self.grace_s = optional, grace_s
         self.exact = StampSync(keys, optional=optional, grace_s=grace_s)
         self.latest: dict[str, tuple[int, Any]] = {}
+        self.resets = 0
 
     @property
     def dropped(self) -> int:
@@ -115,8 +125,22 @@ class InputSync:
         (StampSync.expire); latest mode needs none (a stale input is passed as None)."""
         return self.exact.expire(now_s) if self.mode == "exact" and self.optional else []
 
+    def _newest_held(self) -> int:
+        held = [t for t, _ in self.latest.values()] + list(self.exact.pending) + [self.exact.last_done]
+        return max(held)
+
     def add(self, key: str, t_ns: int, value: Any, now_ns: int = 0):
         """Returns ("step", stamp, inputs), ("refused", key, reason) or None (wait for more)."""
+        if now_ns > 0:
+            if t_ns - now_ns > self.future_ns:
+                return ("refused", f"future:{key}", f"{key} stamped {(t_ns - now_ns) * 1e-9:.3f} s ahead of the "
+                                                    f"node clock (limit {self.future_ns * 1e-9:g} s)")
+            if self._newest_held() - now_ns > self.future_ns:     # the clock jumped back: start afresh
+                dropped = self.exact.dropped
+                self.exact = StampSync(self.keys, optional=self.optional, grace_s=self.grace_s)
+                self.exact.dropped = dropped
+                self.latest.clear()
+                self.resets += 1
         if self.mode == "latest" and now_ns > 0 and now_ns - t_ns > self.stale_ns:
             return ("refused", f"stale:{key}", f"{key} is {(now_ns - t_ns) * 1e-9:.3f} s old "
                                                f"(limit {self.stale_ns * 1e-9:g} s)")
@@ -152,6 +176,9 @@ class SyncParams:
     late_warn_s: float = param(0.0, "s", 0.0, 10.0, "report an input on /diagnostics (late:<key>) when it arrives "
                                                    "this much after its stamp (node clock); 0 = off, as in lock-step "
                                                    "(run_highway --realtime sets 0.025)")
+    future_s: float = param(0.5, "s", 0.05, 60.0, "an input stamped further than this ahead of the node clock is "
+                                                 "refused (future:<key>); held inputs that far ahead mean the clock "
+                                                 "jumped back: the synchroniser starts afresh")
 
     def input_sync_for(self, keys: tuple[str, ...], trigger: str, optional: tuple[str, ...] = ()) -> InputSync:
-        return InputSync(keys, trigger, self.input_sync, self.stale_s, optional)
+        return InputSync(keys, trigger, self.input_sync, self.stale_s, optional, future_s=self.future_s)
