@@ -122,3 +122,61 @@ def test_an_odometry_delay_needs_real_time(tmp_path):
     proc = run_highway("--scenario", str(path), "--out", str(tmp_path / "run"))
     assert proc.returncode == 2 and "faults.odom_delay_s" in proc.stderr and "--realtime" in proc.stderr
     assert not (tmp_path / "run").exists()
+
+
+def test_a_dead_recorder_fails_the_run_and_its_bag_is_salvaged(tmp_path):
+    """Issue 15: SIGKILL of lc_recorder 2.7 s into a run gave exit 0 "ok" and a bag no reader opens (no
+    metadata.yaml, no MCAP summary).  Now the run fails naming it, and what the file holds is rewritten."""
+    from rosbags.highlevel import AnyReader
+    out = tmp_path / "run"
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "thesis_ch2", "--out", str(out)],
+                         cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    deadline = time.time() + 120
+    mcap = out / "bag" / "bag_0.mcap"
+    while time.time() < deadline and not (mcap.exists() and mcap.stat().st_size > 800_000):
+        time.sleep(0.05)                      # a few complete 1 MB chunks are on disk
+    pids = pids_with("lc_bringup.recorder", str(out))
+    assert pids and mcap.exists()
+    os.kill(pids[0], signal.SIGKILL)
+    text, _ = p.communicate(timeout=180)
+    s = summary_of(out)
+    assert p.returncode == 1, text.decode()[-1500:]
+    assert s["nodes_died"]["lc_recorder"]["exit_code"] == -signal.SIGKILL and "lc_recorder" in s["headline"]
+    saved = s["bag_salvaged"]["messages"]
+    assert saved > 1000
+    with AnyReader([out / "bag"]) as reader:      # an independent reader opens it
+        assert sum(1 for _ in reader.messages()) == saved
+    assert (out / "bag" / "bag_0.mcap.damaged").exists()
+
+
+def test_a_garbled_readiness_message_does_not_kill_the_simulator(tmp_path):
+    """Issue 15: a /lockstep/ready that is not JSON killed lc_sim (JSONDecodeError in an unguarded callback)."""
+    import rclpy
+    from std_msgs.msg import String
+    from lc_bringup.launch import claim_domain
+    from lc_common.contract import READY
+    from lc_common.rosnode import ros_environment
+    domain, lock = claim_domain()
+    saved = dict(os.environ)
+    os.environ.update(ros_environment() | {"ROS_DOMAIN_ID": str(domain)})
+    out = tmp_path / "run"
+    p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "follow_short", "--out", str(out)],
+                         cwd=REPO, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    rclpy.init()
+    try:
+        node = rclpy.create_node("garbled_publisher")
+        pub = node.create_publisher(READY.msg, READY.name, READY.pub_qos)
+        end = time.time() + 60
+        while p.poll() is None and time.time() < end:
+            pub.publish(String(data="{this is not json"))
+            rclpy.spin_once(node, timeout_sec=0.1)
+        text, _ = p.communicate(timeout=120)
+    finally:
+        rclpy.shutdown()
+        os.environ.clear()
+        os.environ.update(saved)
+        lock.close()
+    s = summary_of(out)
+    assert p.returncode == 0, text.decode()[-1500:]
+    assert s["diagnostics"]["lc_sim"]["bad_ready"] >= 1 and s["node_exit_codes"]["lc_sim"] == 0

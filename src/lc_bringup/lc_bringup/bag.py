@@ -10,6 +10,7 @@ from __future__ import annotations
 import importlib
 import json
 import re
+import struct
 import sys
 from pathlib import Path
 
@@ -188,6 +189,40 @@ def mcap_file(path: Path) -> Path:
             raise FileNotFoundError(f"{path}: no .mcap file in the directory")
         return files[0]
     return path
+
+
+def salvage(directory: Path) -> dict:
+    """A bag whose recorder died: its MCAP has no summary and there is no metadata.yaml, so no reader opens
+    it.  What the file holds up to its last complete chunk is rewritten as a complete bag in the same
+    directory; the damaged file is kept beside it (``*.mcap.damaged``).  Returns what was saved."""
+    from mcap.exceptions import McapError
+    from mcap.reader import NonSeekingReader
+    directory = Path(directory)
+    path = mcap_file(directory)
+    damaged = path.with_name(path.name + ".damaged")
+    path.rename(damaged)
+    (directory / "metadata.yaml").unlink(missing_ok=True)
+    work = directory.parent / f".{directory.name}.salvage" / directory.name
+    w = BagWriter(str(work))
+    n, last, stopped = 0, None, "end of file"
+    try:
+        with open(damaged, "rb") as fh:
+            for schema, channel, message in NonSeekingReader(fh).iter_messages(log_time_order=False):
+                if schema is None:
+                    continue
+                w.add_topic(channel.topic, schema.name,
+                            "transient_local" in channel.metadata.get("offered_qos_profiles", ""))
+                w.write(channel.topic, message.log_time, message.data)
+                n, last = n + 1, max(last or 0, message.log_time)
+    except (McapError, EOFError, ValueError, struct.error) as exc:   # the truncated end of the file
+        stopped = f"{type(exc).__name__} {exc}".strip()
+    w.close()
+    for f in work.iterdir():
+        f.rename(directory / f.name)
+    work.rmdir()
+    work.parent.rmdir()
+    return {"messages": n, "last_log_time_s": None if last is None else last * 1e-9, "stopped_at": stopped,
+            "damaged_file": damaged.name}
 
 
 def read_bag(directory: str, topics: set[str] | None = None):

@@ -62,7 +62,10 @@ def _domain_port_free(domain: int) -> bool:
 def claim_domain() -> tuple[int, object | None]:
     """ROS_DOMAIN_ID from the environment, or a free one held by a lock file for this run."""
     if os.environ.get("ROS_DOMAIN_ID"):
-        return int(os.environ["ROS_DOMAIN_ID"]), None
+        raw = os.environ["ROS_DOMAIN_ID"]
+        if not (raw.isdigit() and 0 <= int(raw) <= 232):
+            raise ValueError(f"ROS_DOMAIN_ID={raw[:20]!r}: must be a whole number 0..232")
+        return int(raw), None
     DOMAIN_LOCK_DIR.mkdir(exist_ok=True)
     start = random.SystemRandom().randrange(1, 101)
     for i in range(100):
@@ -203,6 +206,16 @@ def node_overrides(sc, tick_s: float) -> dict:
     }
 
 
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text[:20]!r} is not a whole number") from None
+    if not -1 <= value <= 2 ** 31 - 1:
+        raise argparse.ArgumentTypeError(f"{value} is outside -1..2^31-1")
+    return value
+
+
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(prog="run_highway.py", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -210,7 +223,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--out", help="run directory (default runs/<scenario>-<timestamp>/)")
     ap.add_argument("--realtime", action="store_true", help="pace the simulation to the wall clock")
     ap.add_argument("--no-record", action="store_true", help="do not record a bag (no report either)")
-    ap.add_argument("--seed", type=int, default=-1, help="random seed (default: the scenario's)")
+    ap.add_argument("--seed", type=_seed, default=-1, help="random seed 0..2^31-1 (default -1: the scenario's)")
     ap.add_argument("--quiet", action="store_true", help="print only the summary line")
     ap.add_argument("--executor", choices=("single", "events"), default="events",
                     help="rclpy executor of every node: the EventsExecutor (default: thesis_ch2 1.3-1.7x faster, "
@@ -232,6 +245,9 @@ def main(argv: list[str] | None = None) -> int:
         acc = acc_params(sc)
         shared = shared_params(sc)
         check_envelope(acc, sim.tick_s, shared["vehicle"])
+        ratio = sim.tick_s / sc.dt_s
+        if abs(ratio - round(ratio)) > 1e-6:
+            raise scn.ScenarioError(sc.path, "dt_s", f"{sc.dt_s} s does not divide lc_sim's tick_s {sim.tick_s} s")
     except scn.ScenarioError as exc:
         print(f"run_highway: bad scenario: {exc}", file=sys.stderr)
         return 2
@@ -243,10 +259,17 @@ def main(argv: list[str] | None = None) -> int:
         print(f"run_highway: bad scenario: {sc.path}: faults.odom_delay_s: a delay needs --realtime", file=sys.stderr)
         return 2
     out = Path(args.out) if args.out else default_out(sc.name)
+    if out.exists() and not out.is_dir():
+        print(f"run_highway: --out {out}: exists and is not a directory", file=sys.stderr)
+        return 2
     if out.exists() and any(out.iterdir()):
         print(f"run_highway: --out {out}: directory exists and is not empty", file=sys.stderr)
         return 2
-    domain, lock = claim_domain()
+    try:
+        domain, lock = claim_domain()
+    except (ValueError, RuntimeError) as exc:
+        print(f"run_highway: {exc}", file=sys.stderr)
+        return 2
     env = ros_environment()
     env["ROS_DOMAIN_ID"] = str(domain)
     env.setdefault("RCUTILS_LOGGING_BUFFERED_STREAM", "1")
@@ -259,6 +282,7 @@ def main(argv: list[str] | None = None) -> int:
     interrupted = False
     sim_code = None
     failures: dict[str, dict] = {}      # optional nodes that died during the run
+    died: dict[str, dict] = {}          # required nodes that died before the run was over
     try:
         ex = {"executor": args.executor}
         if not args.no_record:
@@ -299,6 +323,7 @@ def main(argv: list[str] | None = None) -> int:
                       file=sys.stderr)
             dead = {n: c for n, c in codes.items() if n != "lc_sim" and n not in optional}
             if dead:
+                died.update({n: {"exit_code": c, "wall_s": time.perf_counter() - t_wall} for n, c in dead.items()})
                 print(f"run_highway: node(s) exited early: {dead}; see {out / 'logs'}", file=sys.stderr)
                 sim_code = g.stop("lc_sim")
                 break
@@ -316,6 +341,22 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.perf_counter() - t_wall
 
     from .summary import build_summary, load_series  # only after the run: keeps start-up light
+    # a required node that did not end cleanly (killed, crashed, or had to be killed at the stop) fails the run
+    codes = g.exited()
+    for n, c in codes.items():
+        if n != graph.SIM.name and n not in failures and c not in (0, 2) and n not in died:
+            died[n] = {"exit_code": c, "wall_s": None}
+    salvaged = None
+    bag = out / "bag"
+    if not args.no_record and graph.RECORDER.name in died and bag.is_dir() and any(bag.glob("*.mcap")):
+        from .bag import salvage
+        try:
+            salvaged = salvage(bag)
+            print(f"run_highway: the recorder died; its bag was salvaged: {salvaged['messages']} messages up to "
+                  f"{salvaged['last_log_time_s']} s (the rest is lost)", file=sys.stderr)
+        except Exception as exc:  # noqa: BLE001 - the run says the bag is lost instead
+            salvaged = {"lost": f"{type(exc).__name__}: {exc}"}
+            print(f"run_highway: the recorder died and its bag is lost: {salvaged['lost']}", file=sys.stderr)
     series, bag_error = None, None
     if not args.no_record:
         try:
@@ -323,8 +364,8 @@ def main(argv: list[str] | None = None) -> int:
         except Exception as exc:  # noqa: BLE001 - a damaged bag still gets a summary
             bag_error = f"could not read the bag: {exc}"
     summary = build_summary(sc, series, stats, wall_s=wall, sim_code=sim_code, interrupted=interrupted,
-                            recorded=not args.no_record, domain=domain, proc_codes=g.exited(),
-                            bag_error=bag_error, node_failures=failures)
+                            recorded=not args.no_record, domain=domain, proc_codes=codes,
+                            bag_error=bag_error, node_failures=failures, died=died, bag_salvaged=salvaged)
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     if summary["series_ok"]:
         from .report import write_report

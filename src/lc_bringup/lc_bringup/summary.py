@@ -187,7 +187,10 @@ def check_expectations(expect: dict, m: dict, collision) -> dict:
 
 def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_code, interrupted: bool,
                   recorded: bool, domain: int, proc_codes: dict, bag_error: str | None = None,
-                  node_failures: dict | None = None) -> dict:
+                  node_failures: dict | None = None, died: dict | None = None,
+                  bag_salvaged: dict | None = None) -> dict:
+    """``node_failures``: optional nodes that died (the run goes on, degraded); ``died``: required nodes that
+    did not end cleanly: the run failed, whatever else it shows."""
     nodes = {}
     for f in sorted(stats_dir.glob("*.json")) if stats_dir.exists() else []:
         nodes[f.stem] = json.loads(f.read_text())
@@ -215,6 +218,14 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
                     if collision else "simulation failed")
     elif interrupted:
         code, headline = 1, "interrupted"
+    elif died:
+        code = 1
+        headline = "node died: " + ", ".join(
+            f"{n} (exit {d['exit_code']}" + (f", {d['wall_s']:.1f} s into the run)" if d.get("wall_s") else ")")
+            for n, d in sorted(died.items()))
+        if bag_salvaged is not None:
+            headline += (f"; bag salvaged ({bag_salvaged['messages']} messages)" if "messages" in bag_salvaged
+                         else "; bag lost")
     elif sim_code not in (0, None):
         code, headline = (3 if sim_code == 3 else 1), f"simulator exited {sim_code}"
     elif any(not e["ok"] for e in expectations.values()):
@@ -240,5 +251,6 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
             "acc_transitions": nodes.get("lc_acc", {}).get("transitions"),
             "diagnostics": {n: v.get("diagnostics", {}) for n, v in nodes.items()},
             "cpu_s": {n: v.get("cpu_s") for n, v in nodes.items()},
-            "node_exit_codes": proc_codes, "node_failures": node_failures or {}, "series_ok": series_ok,
+            "node_exit_codes": proc_codes, "node_failures": node_failures or {}, "nodes_died": died or {},
+            "bag_salvaged": bag_salvaged, "series_ok": series_ok,
             "dt_s": sc.dt_s}

@@ -3,11 +3,17 @@
 A scenario is refused before anything starts when it is malformed: unknown
 key, wrong type, value out of range, vehicles overlapping at t = 0, lane out
 of range.  The error names the file, the key (as a dotted path) and the reason.
+
+The file itself is read defensively (a scenario may come from anyone): at most
+``MAX_FILE_BYTES``, UTF-8 only, YAML without anchors or aliases (no "billion
+laughs"), no duplicate keys, nested at most ``MAX_DEPTH`` deep, no number a
+float cannot hold; the name is a plain file name (it names the run directory).
 """
 from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -15,6 +21,7 @@ from typing import Any
 import yaml
 
 from lc_acc.core import AccParams   # the ACC-driven traffic runs lc_acc's core: the time gaps it accepts
+from lc_common.contract import AccState, ManeuverState
 from lc_common.road import RoadParams, lane_centre
 from lc_common.vehicle import VehicleParams
 
@@ -23,6 +30,63 @@ class ScenarioError(ValueError):
     def __init__(self, path: str, key: str, reason: str):
         self.path, self.key, self.reason = path, key, reason
         super().__init__(f"{path}: {key}: {reason}")
+
+
+MAX_FILE_BYTES = 256 * 1024
+MAX_DEPTH = 12
+NAME_RE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}")
+
+
+class _Loader(yaml.SafeLoader):
+    """yaml.SafeLoader that refuses anchors and aliases, duplicate keys and deep nesting."""
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            raise yaml.constructor.ConstructorError(None, None, "anchors and aliases are not allowed",
+                                                    self.peek_event().start_mark)
+        if self.check_event(yaml.ScalarEvent, yaml.SequenceStartEvent, yaml.MappingStartEvent):
+            if self.peek_event().anchor is not None:
+                raise yaml.constructor.ConstructorError(None, None, "anchors and aliases are not allowed",
+                                                        self.peek_event().start_mark)
+        self._depth = getattr(self, "_depth", 0) + 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise yaml.constructor.ConstructorError(None, None, f"nested deeper than {MAX_DEPTH} levels",
+                                                        self.peek_event().start_mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(None, None, f"duplicate key {key!r}", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
+def read_yaml(path: Path) -> Any:
+    """The YAML document of a scenario file, read defensively; ScenarioError with the reason."""
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise ScenarioError(str(path), "<file>", f"{size} bytes: larger than {MAX_FILE_BYTES} bytes")
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise ScenarioError(str(path), "<file>", f"cannot read: {exc.strerror or exc}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(str(path), "<file>", f"not UTF-8 text (byte {exc.start})") from None
+    try:
+        return yaml.load(text, Loader=_Loader)   # noqa: S506 - _Loader is a SafeLoader
+    except yaml.YAMLError as exc:
+        raise ScenarioError(str(path), "<yaml>", f"not valid YAML: {exc}".replace("\n", " ")[:400]) from None
+    except (ValueError, RecursionError, OverflowError) as exc:    # e.g. an integer of 5000 digits
+        raise ScenarioError(str(path), "<yaml>", f"not a scenario document: {type(exc).__name__}: "
+                                                 f"{str(exc)[:200]}") from None
 
 
 # Schema: key -> (type, required, lo, hi).  Types: float, int, str, bool, "choice:a|b", dict, list.
@@ -40,7 +104,7 @@ def _of(cls: type, name: str, required: bool) -> tuple:
 
 _TIME_GAP = _of(AccParams, "time_gap_s", False)
 SCHEMA: dict[str, Any] = {
-    "name": (str, True),
+    "name": ("name", True),
     "description": (str, False),
     "duration_s": (float, True, 0.1, 3600.0),
     "dt_s": (float, False, 0.001, 0.1),
@@ -77,13 +141,13 @@ SCHEMA: dict[str, Any] = {
         "drop_objects_p": (float, False, 0.0, 1.0), "odom_delay_s": (float, False, 0.0, 1.0),
     }, False),
     "expect": ({
-        "no_collision": (bool, False), "acc_states": ("strlist", False),
+        "no_collision": (bool, False), "acc_states": ("strlist:" + "|".join(st.value for st in AccState), False),
         "max_speed_mps": (float, False, 0.0, 100.0), "max_accel_mps2": (float, False, 0.0, 20.0),
         "min_accel_mps2": (float, False, -20.0, 0.0), "max_jerk_mps3": (float, False, 0.0, 100.0),
         "final_lane": (int, False, 0, 5), "min_gap_m": (float, False, 0.0, 1000.0),
         "first_maneuver_state": ("choice:S1_NORMAL_LC|S2_WAIT|S3_ACCEL_LEAD_B|S4_ACCEL_FOLLOW_B|"
                                  "S5_ACCEL_LEAD_B_VDES|S6_DECEL_FOLLOW_B|S7_ACCEL_LEAD_B_DSTAR|S8_CRUISE", False),
-        "maneuver_states_include": ("strlist", False),
+        "maneuver_states_include": ("strlist:" + "|".join(st.value for st in ManeuverState), False),
         "min_ttc_s": (float, False, 0.0, 100.0), "min_time_gap_s": (float, False, 0.0, 10.0),
         "lane_changes": (int, False, 0, 100), "lane_change_min_time_gap_s": (float, False, 0.0, 10.0),
     }, False),
@@ -107,6 +171,8 @@ def _check(path: str, key: str, value: Any, spec: tuple) -> Any:
     if kind in (float, int):
         if isinstance(value, bool) or not isinstance(value, _NUM):
             raise ScenarioError(path, key, f"must be a number, got {value!r}")
+        if isinstance(value, int) and abs(value) > 2 ** 53:
+            raise ScenarioError(path, key, f"{str(value)[:20]}... is out of range")
         if kind is int and not float(value).is_integer():
             raise ScenarioError(path, key, f"must be a whole number, got {value!r}")
         value = kind(value)
@@ -120,9 +186,18 @@ def _check(path: str, key: str, value: Any, spec: tuple) -> Any:
         if not isinstance(value, str) or not value:
             raise ScenarioError(path, key, "must be a non-empty string")
         return value
-    if kind == "strlist":
+    if kind == "name":
+        if not isinstance(value, str) or not NAME_RE.fullmatch(value):
+            raise ScenarioError(path, key, f"{str(value)[:40]!r} must be a plain name: letters, digits, _ . - "
+                                           "(it names the run directory)")
+        return value
+    if kind.startswith("strlist"):
         if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
             raise ScenarioError(path, key, "must be a list of strings")
+        allowed = kind[8:].split("|") if kind.startswith("strlist:") else None
+        bad = [v for v in value if allowed and v not in allowed]
+        if bad:
+            raise ScenarioError(path, key, f"{bad[0]!r} is not one of {allowed}")
         return value
     if kind.startswith("choice:"):
         choices = kind[7:].split("|")
@@ -135,7 +210,8 @@ def _check(path: str, key: str, value: Any, spec: tuple) -> Any:
         out = []
         for i, pt in enumerate(value):
             if (not isinstance(pt, list) or len(pt) != 2
-                    or not all(isinstance(c, _NUM) and not isinstance(c, bool) and math.isfinite(c) for c in pt)):
+                    or not all(isinstance(c, _NUM) and not isinstance(c, bool) and abs(c) <= 1e9 and math.isfinite(c)
+                               for c in pt)):
                 raise ScenarioError(path, f"{key}[{i}]", "must be a pair [t_s, v_mps] of numbers")
             if pt[1] < 0 or pt[1] > 60:
                 raise ScenarioError(path, f"{key}[{i}]", f"speed {pt[1]} is out of range [0, 60]")
@@ -313,8 +389,4 @@ def load(name_or_path: str) -> Scenario:
     path = resolve(name_or_path)
     if not path.is_file():
         raise ScenarioError(str(path), "<file>", "no such scenario file")
-    try:
-        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as exc:
-        raise ScenarioError(str(path), "<yaml>", f"not valid YAML: {exc}".replace("\n", " ")) from None
-    return parse(doc, str(path))
+    return parse(read_yaml(path), str(path))
