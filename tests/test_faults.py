@@ -102,7 +102,10 @@ def test_a_50_ms_odometry_delay_and_dropped_objects_in_real_time_are_reported_an
     moves, so the jerk bound (5.1 m/s^3 in the file) may be exceeded, by at most 2x."""
     out = tmp_path / "run"
     faults = {"drop_objects_p": 0.2, "odom_delay_s": 0.05}
-    path = _with_faults(tmp_path, "thesis_event3", "faults", faults, drop_expect=("max_jerk_mps3",))
+    # paced to the wall clock, how many of the first ticks are in time depends on the machine: on a slow one
+    # (p99 latency 300-450 ms seen) vehicle a is confirmed only after the change began, so the ACC states before
+    # it (CRUISE, APPROACH, FOLLOW on a fast machine) are not the scenario's; the change and its end are checked
+    path = _with_faults(tmp_path, "thesis_event3", "faults", faults, drop_expect=("max_jerk_mps3", "acc_states"))
     proc = run_highway("--scenario", str(path), "--out", str(out), "--realtime")
     s = summary_of(out)
     assert proc.returncode == 0, s["headline"]
@@ -114,6 +117,7 @@ def test_a_50_ms_odometry_delay_and_dropped_objects_in_real_time_are_reported_an
     assert s["latency_ms"]["p50"] > 50.0 and s["late_answers"]["/control/cmd"] > 0.5 * ticks
     (lc,) = s["metrics"]["lane_changes"]
     assert lc["end_s"] is not None and lc["to_lane"] == 1
+    assert s["metrics"]["acc_states"][-2:] == ["LANE_CHANGE", "CRUISE"]
     assert s["metrics"]["max_jerk_mps3"] <= 2 * 5.1
 
 
@@ -161,7 +165,7 @@ def test_a_garbled_readiness_message_does_not_kill_the_simulator(tmp_path):
     saved = dict(os.environ)
     os.environ.update(ros_environment() | {"ROS_DOMAIN_ID": str(domain)})
     out = tmp_path / "run"
-    p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "follow_short", "--out", str(out)],
+    p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "event_03", "--out", str(out)],
                          cwd=REPO, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     rclpy.init()
     try:

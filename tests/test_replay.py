@@ -23,13 +23,18 @@ def test_replay_republishes_every_recorded_message(tmp_path):
     saved = dict(os.environ)
     os.environ.update(env)
     import rclpy
+    from rclpy.qos import QoSProfile
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import PointCloud2
     rclpy.init()
     node = rclpy.create_node("replay_listener")
     got = {"/clock": [], "/sim/ground_truth": []}
-    node.create_subscription(Clock, "/clock", got["/clock"].append, QOS_SUB)
-    node.create_subscription(PointCloud2, "/sim/ground_truth", got["/sim/ground_truth"].append, QOS_SUB)
+    # keep-all: a slow listener holds the writer back instead of losing samples from a full history
+    from rclpy.qos import HistoryPolicy
+    keep_all = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=QOS_SUB.reliability,
+                          durability=QOS_SUB.durability)
+    node.create_subscription(Clock, "/clock", got["/clock"].append, keep_all)
+    node.create_subscription(PointCloud2, "/sim/ground_truth", got["/sim/ground_truth"].append, keep_all)
     try:
         proc = subprocess.Popen([sys.executable, str(REPO / "bringup" / "replay_bag.py"), str(out / "bag"),
                                  "--rate", "10"], env=env, stderr=subprocess.PIPE, text=True)

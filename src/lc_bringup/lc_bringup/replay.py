@@ -35,6 +35,8 @@ def parse_args(argv):
     ap.add_argument("bag", help="rosbag2 directory (or .mcap file) written by run_highway.py")
     ap.add_argument("--rate", type=float, default=1.0, help="playback speed factor (default 1.0)")
     ap.add_argument("--loop", action="store_true", help="start over at the end")
+    ap.add_argument("--delay", type=float, default=1.0,
+                    help="wall-clock wait before the first message, so that subscribers can match (default 1 s)")
     ap.add_argument("--topics", help="comma-separated topics to replay (default: all but plumbing)")
     ap.add_argument("--through", metavar="NODES",
                     help="comma-separated nodes (lc_perception, lc_maneuver, lc_planner, lc_mpc, lc_acc): run fresh "
@@ -58,8 +60,8 @@ def main(argv=None) -> int:
             return 2
         from .through import run
         return run(a.bag, a.through, a.atol, a.rtol, a.timeout_s, a.out)
-    if not a.rate > 0:
-        print("replay_bag: --rate must be > 0", file=sys.stderr)
+    if not a.rate > 0 or not 0 <= a.delay <= 3600:
+        print("replay_bag: --rate must be > 0 and --delay 0..3600 s", file=sys.stderr)
         return 2
     try:
         f = mcap_file(Path(a.bag))
@@ -82,6 +84,7 @@ def main(argv=None) -> int:
         pubs[ch.id] = node.create_publisher(msg_class(schema.name), ch.topic, QOS_PUB)
     count, code = 0, 0
     try:
+        time.sleep(a.delay)
         while True:
             t_wall0 = t_log0 = None
             with open(f, "rb") as fh:
@@ -105,6 +108,14 @@ def main(argv=None) -> int:
         print(f"replay_bag: {f}: {exc}", file=sys.stderr)
         code = 2
     finally:
+        # the publishers keep their history (transient-local): let a reader that matched late take it
+        from rclpy.duration import Duration
+        deadline = time.monotonic() + 5.0
+        for pub in pubs.values():
+            left = deadline - time.monotonic()
+            if left <= 0 or not rclpy.ok():
+                break
+            pub.wait_for_all_acked(Duration(seconds=left))
         print(f"replay_bag: {count} messages on {len(pubs)} topics", file=sys.stderr)
         node.destroy_node()
         if rclpy.ok():
