@@ -14,20 +14,27 @@ from rosharness import NodeUnderTest, sensing_cloud
 pytestmark = pytest.mark.graph
 
 
+def vehicle_inputs(h):
+    """Publishers of a vehicle stack's three inputs (odometry, objects, driver) and the collected /control/cmd."""
+    pubs = (h.publisher(Odometry, "/vehicle/odom"), h.publisher(PointCloud2, "/sensing/objects"),
+            h.publisher(Joy, "/driver/input"))
+    return pubs, h.collect(WrenchStamped, "/control/cmd")
+
+
+def odometry(h, v, dt=-0.01, y=1.85):
+    od = Odometry(header=h.header(dt), child_frame_id="base_link")   # stamps not aligned with the objects'
+    od.twist.twist.linear.x, od.pose.pose.position.y = v, y
+    return od
+
+
 def test_acc_node_without_simulator_refuses_bad_input_and_keeps_running():
     h = NodeUnderTest("lc_acc.node", "-p", "input_sync:=latest")
     try:
-        p_odom = h.publisher(Odometry, "/vehicle/odom")
-        p_obj = h.publisher(PointCloud2, "/sensing/objects")
-        p_drv = h.publisher(Joy, "/driver/input")
-        cmds = h.collect(WrenchStamped, "/control/cmd")
+        (p_odom, p_obj, p_drv), cmds = vehicle_inputs(h)
         h.wait_subscribed()
 
         def cycle(obj_msg, v=20.0, odom_nan=False):
-            od = Odometry(header=h.header(-0.01), child_frame_id="base_link")  # stamps not aligned
-            od.twist.twist.linear.x = math.nan if odom_nan else v
-            od.pose.pose.position.y = 1.85
-            p_odom.publish(od)
+            p_odom.publish(odometry(h, math.nan if odom_nan else v))
             p_drv.publish(Joy(header=h.header(-0.02), axes=[0.0, 25.0], buttons=[0, 0]))
             h.spin(0.02)
             p_obj.publish(obj_msg)
@@ -75,9 +82,7 @@ def test_latest_mode_answers_publishers_with_rclpy_default_and_sensor_data_qos(q
         cmds = h.collect(WrenchStamped, "/control/cmd")
         h.wait_subscribed()
         for _ in range(20):
-            od = Odometry(header=h.header(-0.01), child_frame_id="base_link")
-            od.twist.twist.linear.x, od.pose.pose.position.y = 20.0, 1.85
-            pubs["/vehicle/odom"].publish(od)
+            pubs["/vehicle/odom"].publish(odometry(h, 20.0))
             pubs["/driver/input"].publish(Joy(header=h.header(-0.01), axes=[0.0, 25.0], buttons=[0, 0]))
             h.spin(0.02)
             pubs["/sensing/objects"].publish(sensing_cloud(h.header(), [(60.0, 1.85, 20.0)]))
@@ -93,18 +98,13 @@ def test_a_forged_mpc_command_never_leaves_the_stack():
     in CRUISE after the forgery stopped (the jerk limiter started from the forged acceleration)."""
     h = NodeUnderTest("lc_acc.node", "-p", "input_sync:=latest", "-p", "use_mpc:=true")
     try:
-        p_odom = h.publisher(Odometry, "/vehicle/odom")
-        p_obj = h.publisher(PointCloud2, "/sensing/objects")
-        p_drv = h.publisher(Joy, "/driver/input")
+        (p_odom, p_obj, p_drv), cmds = vehicle_inputs(h)
         p_mpc = h.publisher(WrenchStamped, "/mpc/cmd")
-        cmds = h.collect(WrenchStamped, "/control/cmd")
         states = h.collect(String, "/acc/state")
         h.wait_subscribed()
 
         def cycle(left, forged):
-            od = Odometry(header=h.header(-0.01), child_frame_id="base_link")
-            od.twist.twist.linear.x, od.pose.pose.position.y = 20.0, 1.85
-            p_odom.publish(od)
+            p_odom.publish(odometry(h, 20.0))
             p_drv.publish(Joy(header=h.header(-0.01), axes=[0.0, 25.0], buttons=[int(left), 0]))
             if forged is not None:
                 w = WrenchStamped(header=h.header(-0.01, frame="base_link"))
@@ -139,16 +139,11 @@ def test_one_odometry_stamped_an_hour_ahead_is_refused_and_poisons_nothing():
     "out of order"; the ego accelerated at full force towards its lead."""
     h = NodeUnderTest("lc_acc.node", "-p", "input_sync:=latest")
     try:
-        p_odom = h.publisher(Odometry, "/vehicle/odom")
-        p_obj = h.publisher(PointCloud2, "/sensing/objects")
-        p_drv = h.publisher(Joy, "/driver/input")
-        cmds = h.collect(WrenchStamped, "/control/cmd")
+        (p_odom, p_obj, p_drv), cmds = vehicle_inputs(h)
         h.wait_subscribed()
 
         def cycle(ahead_s=None):
-            od = Odometry(header=h.header(-0.01 if ahead_s is None else ahead_s), child_frame_id="base_link")
-            od.twist.twist.linear.x, od.pose.pose.position.y = (20.0 if ahead_s is None else 0.0), 1.85
-            p_odom.publish(od)
+            p_odom.publish(odometry(h, 20.0) if ahead_s is None else odometry(h, 0.0, ahead_s))
             p_drv.publish(Joy(header=h.header(-0.01), axes=[0.0, 20.0], buttons=[0, 0]))   # set speed = speed
             h.spin(0.02)
             p_obj.publish(sensing_cloud(h.header(), [(150.0, 1.85, 20.0)]))

@@ -10,7 +10,6 @@ import copy
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import yaml
@@ -130,8 +129,8 @@ def test_every_mutant_is_refused_before_anything_starts(tmp_path, monkeypatch, c
 
 
 @pytest.mark.graph
-@pytest.mark.parametrize("label", ["billion laughs", "deep nesting", "5000-digit integer",
-                                   "thesis_ch2:latin-1", "thesis_ch2:traversal", "thesis_ch2:dt does not divide the tick"])
+@pytest.mark.parametrize("label", ["billion laughs", "deep nesting", "5000-digit integer", "thesis_ch2:latin-1",
+                                   "thesis_ch2:traversal", "thesis_ch2:dt does not divide the tick"])
 def test_the_command_line_refuses_them_too(label, tmp_path):
     data = dict(MUTANTS)[label]
     f = tmp_path / "bad.yaml"

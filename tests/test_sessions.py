@@ -143,7 +143,8 @@ def test_mpc_starts_bumpless_on_the_indicator_and_lets_go_on_an_abort():
     s = mpc_session()
     drv = lambda t, left: c.DriverInput(t, 0.0, 25.0, left, False)       # noqa: E731
     assert s.step(0, c.Odom(0, 0.0, 1.85, 0.0, 25.0), None, drv(0, False), c.Trajectory.empty(0)).force_n is None
-    first = s.step(TICK_NS, c.Odom(TICK_NS, 1.25, 1.85, 0.0, 25.0), None, drv(TICK_NS, True), plan_sample(TICK_NS, 1.25))
+    first = s.step(TICK_NS, c.Odom(TICK_NS, 1.25, 1.85, 0.0, 25.0), None, drv(TICK_NS, True),
+                   plan_sample(TICK_NS, 1.25))
     # bumpless: from the force applied now (a = 0 between the two ticks: the drag b v), one move at most
     applied = VEH.damping_n_s_per_m * 25.0
     step = s.mpc.p.df_max_n          # eq. 5.2.1's move bound (with the shipped jerk bound: m * 5 m/s^3 * dT)

@@ -197,10 +197,10 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
     sim = nodes.get("lc_sim", {})
     published: dict[str, int] = {}
     for n in nodes.values():
-        for topic, c in n.get("published", {}).items():
-            published[topic] = published.get(topic, 0) + c
+        for topic, k in n.get("published", {}).items():
+            published[topic] = published.get(topic, 0) + k
     rec = nodes.get("lc_recorder", {}).get("recorded", {})
-    counts = {t: {"published": c, "recorded": rec.get(t) if recorded else None} for t, c in sorted(published.items())}
+    counts = {t: {"published": k, "recorded": rec.get(t) if recorded else None} for t, k in sorted(published.items())}
     lost = {t: v for t, v in counts.items() if recorded and v["recorded"] != v["published"]}
     m = metrics(series) if series is not None else ({"error": bag_error} if bag_error else {})
     series_ok = series is not None and bool(m)

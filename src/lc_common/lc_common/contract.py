@@ -195,7 +195,8 @@ VIZ = _t("/viz/scene", "visualization_msgs/msg/MarkerArray", None, "lc_sim", "`m
          "lane lines (ns `road`), one cube per vehicle (ns `vehicles`, id = vehicle id, ego blue), speed labels "
          "(ns `labels`)", "`viz_period_s` (10 Hz)")
 SIM_RESULT = _t("/sim/result", "std_msgs/msg/String", String, "lc_sim", "-",
-                "JSON: scenario, sim duration, wall time, real-time factor, collision, late answers", "once, at the end",
+                "JSON: scenario, sim duration, wall time, real-time factor, collision, late answers",
+                "once, at the end",
                 "latched")
 PERCEPTION = _t("/perception/objects", "sensor_msgs/msg/PointCloud2", PointCloud2, "lc_perception", "`map`",
                 "one point per confirmed track: `id` uint32 (the tracker's own, stable), `x`, `y` [m], `vx`, `vy` "
@@ -330,7 +331,7 @@ class Diag:
 
 # -- numbers in DiagnosticStatus values --------------------------------------------------
 def num(x: float | None) -> str:
-    """A number as a KeyValue string, losslessly (Python's shortest round-trip repr: float(num(x)) == x); None as inf."""
+    """A number as a KeyValue string, losslessly (the shortest round-trip repr: float(num(x)) == x); None as inf."""
     if x is None:
         return "inf"
     return repr(float(x))

@@ -238,13 +238,14 @@ class ManeuverCore:
     def _plan_check(self, s: Situation, dec: Decision, side: int) -> str:
         p = self.p
         lane = lane_index(s.y_m, self.road.lane_width_m, self.road.lanes)
-        req = Request(s.v_mps, dec.v_ef, dec.T, dec.d, side * self.road.lane_width_m, y0_m=lane_centre(lane, self.road.lane_width_m),
+        w = self.road.lane_width_m
+        req = Request(s.v_mps, dec.v_ef, dec.T, dec.d, side * w, y0_m=lane_centre(lane, w),
                       length_m=self.vehicle.length_m, width_m=self.vehicle.width_m, a_acc_mps2=p.a_acc_mps2,
                       a_dec_mps2=p.a_dec_mps2, n_samples=101)
         obs = None
         if dec.b is not None:
             b = dec.b
-            obs = Obstacle(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, self.road.lane_width_m), 0.0, b.length_m, b.width_m)
+            obs = Obstacle(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, w), 0.0, b.length_m, b.width_m)
         try:
             pl = plan(req, obs)
         except PlannerError as exc:

@@ -107,7 +107,8 @@ class ManeuverSession:
         self.last_state: ManeuverState | None = None
         self.transitions: list[dict] = []
 
-    def step(self, t_ns: int, objects: ObjectList | None, odom: Odom | None, driver: DriverInput | None) -> ManeuverTick:
+    def step(self, t_ns: int, objects: ObjectList | None, odom: Odom | None,
+             driver: DriverInput | None) -> ManeuverTick:
         try:
             return self._step(t_ns, objects, odom, driver)
         except Exception as exc:  # noqa: BLE001 - answer the tick anyway: lock-step must not stall
