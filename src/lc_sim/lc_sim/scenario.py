@@ -319,7 +319,9 @@ def parse(doc: Any, path: str) -> Scenario:
     d = _check_map(path, "", doc, SCHEMA)
     lanes = d["road"]["lanes"]
     e = d["ego"]
-    ego = VehicleSpec(0, e["lane"], e.get("x_m", 0.0), e["v_mps"], e.get("length_m", 4.8), e.get("width_m", 1.8))
+    veh = VehicleParams()    # the ego's size defaults to the vehicle description's (vehicle.yaml)
+    ego = VehicleSpec(0, e["lane"], e.get("x_m", 0.0), e["v_mps"], e.get("length_m", veh.length_m),
+                      e.get("width_m", veh.width_m))
     vehicles = []
     for i, v in enumerate(d.get("vehicles", [])):
         key = f"vehicles[{i}]"
