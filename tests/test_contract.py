@@ -237,3 +237,11 @@ def test_stamps_a_message_cannot_carry_never_reach_one():
         with pytest.raises(ValueError):
             c.to_stamp(bad)
     assert c.stamp_ns(c.to_stamp(c.STAMP_MAX_NS)) == c.STAMP_MAX_NS
+
+
+def test_states_round_trip_and_unknown_ones_are_refused():
+    from std_msgs.msg import String
+    for state in list(c.AccState) + list(c.ManeuverState):
+        assert c.decode_state(c.encode_state(state), type(state)) is state
+    with pytest.raises(c.Refused, match="unknown AccState"):
+        c.decode_state(String(data="CRUSE"), c.AccState)

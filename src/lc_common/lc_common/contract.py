@@ -269,8 +269,6 @@ BY_NAME = {t.name: t for t in TOPICS}
 #: the object layout of each object-list topic
 LAYOUTS = {SENSING.name: SENSING_FIELDS, PERCEPTION.name: PERCEPTION_FIELDS, TRUTH.name: TRUTH_FIELDS}
 
-_DIAG_NAMES = {t.name: t for t in TOPICS}
-
 
 def _import_lazy_types() -> None:
     """Message classes imported only by the nodes that use them (rosgraph, visualization, DiagnosticArray)."""
