@@ -16,6 +16,8 @@ from lc_common import contract as c
 SRC = REPO / "src"
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
 stamps = st.integers(min_value=0, max_value=c.STAMP_MAX_NS)
+positions = st.floats(-c.POS_MAX_M, c.POS_MAX_M)
+speeds = st.floats(c.V_MIN_MPS, c.V_MAX_MPS)
 
 
 # -- one home ------------------------------------------------------------------------------
@@ -126,7 +128,8 @@ def test_no_import_cycle_between_modules():
 
 
 # -- codecs ------------------------------------------------------------------------------
-@given(stamps, finite, finite, st.floats(-3.0, 3.0), st.floats(-0.5, 80.0), finite, finite)
+@given(stamps, positions, positions, st.floats(-3.0, 3.0), speeds, st.floats(-c.VY_MAX_MPS, c.VY_MAX_MPS),
+       st.floats(-c.YAW_RATE_MAX_RPS, c.YAW_RATE_MAX_RPS))
 @settings(max_examples=200, deadline=None)
 def test_odometry_round_trips(t_ns, x, y, yaw, v, vy, r):
     o = c.decode_odom(c.encode_odom(c.Odom(t_ns, x, y, yaw, v, vy, r)))
@@ -136,8 +139,12 @@ def test_odometry_round_trips(t_ns, x, y, yaw, v, vy, r):
 
 @pytest.mark.parametrize("change, words", [
     (lambda m: setattr(m.pose.pose.position, "x", math.nan), "non-finite"),
-    (lambda m: setattr(m.twist.twist.linear, "x", -3.0), "below"),
+    (lambda m: setattr(m.twist.twist.linear, "x", -3.0), "speed [m/s] -3.0 is outside"),
     (lambda m: setattr(m.header, "frame_id", "odom"), "frame 'odom'"),
+    (lambda m: setattr(m.pose.pose.position, "x", 1e300), "position x [m] 1e+300 is outside"),   # issue 15
+    (lambda m: setattr(m.twist.twist.linear, "x", 1e9), "speed [m/s] 1000000000.0 is outside"),
+    (lambda m: setattr(m.twist.twist.angular, "z", 7.0), "yaw rate"),
+    (lambda m: setattr(m.pose.pose.orientation, "w", 0.0), "quaternion norm"),
 ])
 def test_odometry_refusals_name_the_reason_and_keep_the_tick(change, words):
     msg = c.encode_odom(c.Odom(5_000_000, 1.0, 2.0, 0.0, 20.0))
@@ -148,16 +155,17 @@ def test_odometry_refusals_name_the_reason_and_keep_the_tick(change, words):
 
 
 @given(stamps, st.sampled_from(list(c.AdviceLevel)), st.sampled_from(list(c.ManeuverState)),
-       st.sampled_from([-1, 0, 1]), st.lists(st.one_of(finite, st.just(math.inf)), min_size=8, max_size=8),
-       st.text(max_size=20))
+       st.sampled_from([-1, 0, 1]), st.one_of(st.floats(0.0, c.V_MAX_MPS), st.just(math.inf)),
+       st.lists(st.one_of(finite, st.just(math.inf)), min_size=7, max_size=7), st.text(max_size=20))
 @settings(max_examples=200, deadline=None)
-def test_advice_round_trips_losslessly(t_ns, level, state, side, nums, reason):
-    a = c.Advice(t_ns, level, state, "E3", side, *nums, reason=reason)
+def test_advice_round_trips_losslessly(t_ns, level, state, side, v_ef, nums, reason):
+    a = c.Advice(t_ns, level, state, "E3", side, v_ef, *nums, reason=reason)
     assert c.decode_advice(c.encode_advice(a)) == a
 
 
 @given(stamps, st.sampled_from([c.Phase.ADVISE, c.Phase.START, c.Phase.HOLD]), st.sampled_from([-1, 1]),
-       st.one_of(st.none(), finite), finite, finite, finite, st.integers(-1, 2 ** 31))
+       st.one_of(st.none(), speeds), st.floats(0.0, c.V_MAX_MPS), st.floats(0.0, c.PLAN_T_MAX_S), positions,
+       st.integers(-1, 2 ** 31))
 @settings(max_examples=200, deadline=None)
 def test_request_round_trips_losslessly(t_ns, phase, side, v0, v_ef, T, d, b):
     r = c.Request(t_ns, phase, side, v0, v_ef, T, d, b)
@@ -178,6 +186,8 @@ def test_a_request_without_phase_is_advise_and_none_carries_nothing():
     ({"stamp_ns": "5", "phase": "start", "side": "up", "v_ef": "1", "T": "1", "d": "1"}, 5, "side"),
     ({"stamp_ns": "5", "phase": "start", "side": "left", "v_ef": "nan", "T": "1", "d": "1"}, 5, "non-finite"),
     ({"stamp_ns": "5", "phase": "start", "side": "left", "T": "1", "d": "1"}, 5, "v_ef"),
+    ({"stamp_ns": "5", "phase": "start", "side": "left", "v_ef": "1e9", "T": "1", "d": "1"}, 5, "v_ef [m/s]"),
+    ({"stamp_ns": "5", "phase": "start", "side": "left", "v_ef": "20", "T": "-1", "d": "1"}, 5, "T [s]"),
 ])
 def test_bad_requests_are_refused_with_the_tick_when_it_is_known(values, t_ns, words):
     from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
@@ -210,18 +220,74 @@ def test_command_no_command_and_refusals():
     msg.header.frame_id = "map"
     with pytest.raises(c.Refused):
         c.decode_command(msg)
+    with pytest.raises(c.Refused, match=r"force command \[N\] 10000000.0 is outside"):   # issue 15's forgery
+        c.decode_command(c.encode_command(c.Command(9, 1.0e7)))
 
 
 def test_object_lists_are_checked_against_their_layout():
     rows = np.zeros(2, dtype=c.SENSING_DTYPE)
-    rows["length"], rows["width"], rows["vx"] = 4.8, 1.8, 20.0
+    rows["id"], rows["length"], rows["width"], rows["vx"] = [1, 2], 4.8, 1.8, 20.0
     msg = c.encode_objects(11, rows)
     assert c.decode_objects(msg, c.SENSING_FIELDS).objects.tobytes() == rows.tobytes()
     with pytest.raises(c.Refused, match="field 'ax' is missing"):
         c.decode_objects(msg, c.TRUTH_FIELDS)
-    rows["length"][1] = 0.0
-    with pytest.raises(c.Refused, match="non-positive"):
+
+
+def sensing_rows(n=2):
+    rows = np.zeros(n, dtype=c.SENSING_DTYPE)
+    rows["id"], rows["x"], rows["length"], rows["width"], rows["vx"] = np.arange(1, n + 1), 50.0, 4.8, 1.8, 20.0
+    return rows
+
+
+@pytest.mark.parametrize("field, value, words", [
+    ("length", 0.0, "`length` 0.0 of object 2 is outside (0, 40]"),
+    ("width", 7.0, "`width` 7.0 of object 2 is outside (0, 5]"),
+    ("x", 1e300, "`x` 1e+300 of object 2 is outside"),            # issue 15
+    ("vx", 1e9, "`vx` 1000000000.0 of object 2 is outside"),
+    ("vx", -3.0, "`vx` -3.0"),
+    ("vy", 30.0, "`vy` 30.0"),
+    ("id", 1, "id 1 appears 2 times"),                            # issue 15: duplicate ids
+])
+def test_implausible_objects_are_refused_with_the_field_and_the_object(field, value, words):
+    rows = sensing_rows()
+    rows[field][1] = value
+    with pytest.raises(c.Refused) as exc:
         c.decode_objects(c.encode_objects(11, rows), c.SENSING_FIELDS)
+    assert words in exc.value.reason and exc.value.t_ns == 11
+
+
+@pytest.mark.parametrize("change, words", [
+    (lambda m: setattr(m, "row_step", m.row_step + 1), "row_step"),            # issue 15: inconsistent row_step
+    (lambda m: setattr(m, "data", bytes(m.data) + b"\0"), "data holds"),
+    (lambda m: setattr(m, "height", 2), "data holds"),
+    (lambda m: setattr(m, "width", c.OBJECTS_MAX + 1), "more than 4096"),
+    (lambda m: setattr(m.header, "frame_id", "base_link"), "frame 'base_link'"),
+])
+def test_inconsistent_cloud_geometry_is_refused(change, words):
+    msg = c.encode_objects(11, sensing_rows())
+    change(msg)
+    with pytest.raises(c.Refused) as exc:
+        c.decode_objects(msg, c.SENSING_FIELDS)
+    assert words in exc.value.reason
+
+
+def test_the_degraded_flag_travels_on_perception_objects_only():
+    rows = np.zeros(1, dtype=c.PERCEPTION_DTYPE)
+    rows["id"], rows["length"], rows["width"] = 1, 4.8, 1.8
+    for degraded in (False, True):
+        msg = c.encode_objects(5, rows, degraded)
+        assert msg.is_dense is (not degraded)
+        assert c.decode_objects(msg, c.PERCEPTION_FIELDS).degraded is degraded
+    # a sensor's own is_dense (no invalid points) is not a tracker's degraded flag
+    msg = c.encode_objects(5, sensing_rows())
+    msg.is_dense = False
+    assert c.decode_objects(msg, c.SENSING_FIELDS).degraded is False
+    rows["role"] = 9
+    with pytest.raises(c.Refused, match="`role` 9"):
+        c.decode_objects(c.encode_objects(5, rows), c.PERCEPTION_FIELDS)
+    rows["role"], rows["var_x"] = 0, -1.0
+    with pytest.raises(c.Refused, match="`var_x` -1.0"):
+        c.decode_objects(c.encode_objects(5, rows), c.PERCEPTION_FIELDS)
 
 
 def test_readiness_messages_that_are_not_json_are_refused():

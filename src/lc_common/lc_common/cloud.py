@@ -2,8 +2,9 @@
 
 The topic contract (lc_common.contract: the layouts) carries object-level data in
 PointCloud2 messages: one "point" per object, named fields of fixed types.
-Decoding checks that every required field exists with the required datatype
-and that the float fields are finite, so a malformed message is refused as a
+Decoding checks the geometry (row_step = point_step x width, the data exactly
+row_step x height bytes), that every required field exists with the required
+datatype inside the point, and that the float fields are finite, so a malformed message is refused as a
 whole with a reason instead of leaking garbage into a controller.
 """
 from __future__ import annotations
@@ -67,8 +68,10 @@ def decode(msg, required) -> np.ndarray:
         formats.append(_NP[dt])
         offsets.append(f.offset)
     n = int(msg.width) * int(msg.height)
-    if len(msg.data) < n * msg.point_step:
-        raise CloudError(f"data holds {len(msg.data)} bytes, expected {n * msg.point_step}")
+    if msg.row_step != msg.point_step * msg.width:
+        raise CloudError(f"row_step {msg.row_step} is not point_step {msg.point_step} x width {msg.width}")
+    if len(msg.data) != msg.row_step * msg.height:
+        raise CloudError(f"data holds {len(msg.data)} bytes, row_step x height is {msg.row_step * msg.height}")
     view = np.dtype({"names": names, "formats": formats, "offsets": offsets,
                      "itemsize": msg.point_step})
     raw = np.frombuffer(bytes(msg.data[: n * msg.point_step]), dtype=view, count=n)

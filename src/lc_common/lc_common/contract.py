@@ -359,8 +359,30 @@ def _kv(values: dict) -> list:
     return [KeyValue(key=k, value=v) for k, v in values.items()]
 
 
+# -- physical ranges (plausibility, docs/safety.md) --------------------------------------
+# A message inside the contract's types can still be nonsense: a car is not 1e300 m away, not 0 m long
+# and does not drive at 1e9 m/s.  Every decoder refuses values outside these ranges.
+V_MIN_MPS = -0.5         # a highway vehicle does not reverse: a speed below this is refused
+V_MAX_MPS = 100.0        # 360 km/h: speeds along the road (odometry, objects, set speed, plans)
+VY_MAX_MPS = 20.0        # lateral speed, |vy|
+POS_MAX_M = 1.0e6        # |x|, |y| in `map` (1000 km)
+YAW_RATE_MAX_RPS = 5.0   # |yaw rate|
+STEER_MAX_RAD = 20.0     # |steering wheel angle| (three turns each way)
+LENGTH_MAX_M = 40.0      # object length in (0, 40] m
+WIDTH_MAX_M = 5.0        # object width in (0, 5] m
+ACCEL_MAX_MPS2 = 20.0    # |acceleration| of an object or a plan point (2 g)
+FORCE_MAX_N = 1.0e6      # |force| of a command (a 40 t truck at 2.5 g)
+OBJECTS_MAX = 4096       # points per object cloud; more is refused (lc_perception tracks the nearest `max_objects`)
+PLAN_POINTS_MAX = 10000  # points per trajectory
+PLAN_T_MAX_S = 120.0     # a plan's duration and a request's T
+
+
+def _within(reason: str, value: float, lo: float, hi: float, t_ns: int | None) -> None:
+    if not lo <= value <= hi:
+        raise Refused(f"{reason} {value!r} is outside [{lo:g}, {hi:g}]", t_ns)
+
+
 # -- /vehicle/odom -----------------------------------------------------------------------
-V_MIN_MPS = -0.5     # a highway ego does not reverse: a speed below this is refused
 
 
 @dataclass(frozen=True)
@@ -389,9 +411,14 @@ def decode_odom(msg: Odometry) -> Odom:
         raise Refused(f"odometry in frame '{msg.header.frame_id}', expected '{MAP}'", t_ns)
     p, q, tw = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist
     vals = (p.x, p.y, tw.linear.x, tw.linear.y, tw.angular.z, q.z, q.w)
-    _finite("odometry", *vals, t_ns=t_ns)
-    if tw.linear.x < V_MIN_MPS:
-        raise Refused(f"odometry speed {tw.linear.x} m/s is below {V_MIN_MPS} m/s", t_ns)
+    _finite("odometry", *vals, q.x, q.y, t_ns=t_ns)
+    _within("odometry speed [m/s]", tw.linear.x, V_MIN_MPS, V_MAX_MPS, t_ns)
+    _within("odometry lateral speed [m/s]", tw.linear.y, -VY_MAX_MPS, VY_MAX_MPS, t_ns)
+    _within("odometry yaw rate [rad/s]", tw.angular.z, -YAW_RATE_MAX_RPS, YAW_RATE_MAX_RPS, t_ns)
+    for name, val in (("x", p.x), ("y", p.y)):
+        _within(f"odometry position {name} [m]", val, -POS_MAX_M, POS_MAX_M, t_ns)
+    _within("odometry orientation: quaternion norm", math.sqrt(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2),
+            0.99, 1.01, t_ns)
     return Odom(t_ns, p.x, p.y, 2.0 * math.atan2(q.z, q.w), tw.linear.x, tw.linear.y, tw.angular.z)
 
 
@@ -418,8 +445,8 @@ def decode_driver(msg: Joy) -> DriverInput:
                       t_ns)
     steer, v_set = msg.axes[0], msg.axes[1]
     _finite("driver input", steer, v_set, t_ns=t_ns)
-    if v_set < 0:
-        raise Refused(f"driver input: set speed {v_set} m/s is negative", t_ns)
+    _within("driver input: set speed [m/s]", v_set, 0.0, V_MAX_MPS, t_ns)
+    _within("driver input: steering wheel angle [rad]", steer, -STEER_MAX_RAD, STEER_MAX_RAD, t_ns)
     return DriverInput(t_ns, steer, v_set, bool(msg.buttons[0]), bool(msg.buttons[1]),
                        len(msg.buttons) > 2 and bool(msg.buttons[2]))
 
@@ -427,30 +454,59 @@ def decode_driver(msg: Joy) -> DriverInput:
 # -- object lists (PointCloud2) ----------------------------------------------------------
 @dataclass(frozen=True)
 class ObjectList:
-    """The rows of an object-list cloud (a structured array of the topic's layout), in ``map``."""
+    """The rows of an object-list cloud (a structured array of the topic's layout), in ``map``.
+    ``degraded`` (/perception/objects only, ``is_dense`` false on the wire): the tracker's input was refused or
+    missing this tick, the tracks are predicted, not measured; a controller must not accelerate on it."""
     t_ns: int
     objects: np.ndarray = field(compare=False)
+    degraded: bool = False
 
 
-def encode_objects(t_ns: int, objects: np.ndarray) -> PointCloud2:
-    return cloud.encode(PointCloud2, PointField, header(t_ns, MAP), objects)
+def encode_objects(t_ns: int, objects: np.ndarray, degraded: bool = False) -> PointCloud2:
+    msg = cloud.encode(PointCloud2, PointField, header(t_ns, MAP), objects)
+    msg.is_dense = not degraded
+    return msg
+
+
+def _in_range(objs: np.ndarray, name: str, lo: float, hi: float, t_ns: int, open_lo: bool = False) -> None:
+    col = objs[name]
+    bad = ((col <= lo) if open_lo else (col < lo)) | (col > hi)
+    if bad.any():
+        raise Refused(f"object list: `{name}` {col[bad][0].item()!r} of object {objs['id'][bad][0]} is outside "
+                      f"{'(' if open_lo else '['}{lo:g}, {hi:g}]", t_ns)
 
 
 def decode_objects(msg: PointCloud2, layout) -> ObjectList:
-    """Validated rows of ``layout`` (one of LAYOUTS): frame map, the fields with their types, finite floats,
-    positive sizes, no vehicle driving backwards along the road."""
+    """Validated rows of ``layout`` (one of LAYOUTS): frame map, consistent cloud geometry, at most
+    OBJECTS_MAX points, the fields with their types, finite floats within the physical ranges above, unique
+    ids; /perception/objects: variances >= 0, known roles, and the degraded flag (``is_dense`` false)."""
     t_ns = stamp_ns(msg.header.stamp)
     if msg.header.frame_id != MAP:
         raise Refused(f"object list in frame '{msg.header.frame_id}', expected '{MAP}'", t_ns)
+    n = int(msg.width) * int(msg.height)
+    if n > OBJECTS_MAX:
+        raise Refused(f"object list: {n} points, more than {OBJECTS_MAX}", t_ns)
     try:
         objs = cloud.decode(msg, layout)
     except CloudError as exc:
         raise Refused(f"object list: {exc}", t_ns) from None
-    if objs.size and ((objs["length"] <= 0).any() or (objs["width"] <= 0).any()):
-        raise Refused("object list: non-positive length or width", t_ns)
-    if objs.size and (objs["vx"] < V_MIN_MPS).any():
-        raise Refused(f"object list: a speed below {V_MIN_MPS} m/s", t_ns)
-    return ObjectList(t_ns, objs)
+    if objs.size:
+        for name in ("x", "y"):
+            _in_range(objs, name, -POS_MAX_M, POS_MAX_M, t_ns)
+        _in_range(objs, "vx", V_MIN_MPS, V_MAX_MPS, t_ns)
+        _in_range(objs, "vy", -VY_MAX_MPS, VY_MAX_MPS, t_ns)
+        _in_range(objs, "length", 0.0, LENGTH_MAX_M, t_ns, open_lo=True)
+        _in_range(objs, "width", 0.0, WIDTH_MAX_M, t_ns, open_lo=True)
+        if "ax" in objs.dtype.names:
+            _in_range(objs, "ax", -ACCEL_MAX_MPS2, ACCEL_MAX_MPS2, t_ns)
+        ids, counts = np.unique(objs["id"], return_counts=True)
+        if (counts > 1).any():
+            raise Refused(f"object list: id {ids[counts > 1][0]} appears {counts[counts > 1][0]} times", t_ns)
+    if layout is PERCEPTION_FIELDS and objs.size:
+        for name in ("var_x", "var_y", "var_vx", "var_vy"):
+            _in_range(objs, name, 0.0, math.inf, t_ns)
+        _in_range(objs, "role", 0, max(Role), t_ns)
+    return ObjectList(t_ns, objs, layout is PERCEPTION_FIELDS and not msg.is_dense)
 
 
 # -- /control/cmd, /mpc/cmd --------------------------------------------------------------
@@ -473,6 +529,7 @@ def decode_command(msg: WrenchStamped) -> Command:
         return Command(t_ns, None)
     if msg.header.frame_id != BASE_LINK or not math.isfinite(msg.wrench.force.x):
         raise Refused(f"force command refused (frame '{msg.header.frame_id}', force {msg.wrench.force.x})", t_ns)
+    _within("force command [N]", msg.wrench.force.x, -FORCE_MAX_N, FORCE_MAX_N, t_ns)
     return Command(t_ns, float(msg.wrench.force.x))
 
 
@@ -542,6 +599,8 @@ def decode_advice(msg: DiagnosticStatus) -> Advice:
     nums = {k: _num_of(v, k, t_ns, "inf") for k in _ADVICE_NUMBERS}
     if any(math.isnan(x) for x in nums.values()):
         raise Refused("advice holds NaN", t_ns)
+    if math.isfinite(nums["v_ef"]):
+        _within("advice v_ef [m/s]", nums["v_ef"], 0.0, V_MAX_MPS, t_ns)
     return Advice(t_ns, level, state, v.get("event", ""), SIDE_OF.get(side, 0), reason=v.get("reason", ""), **nums)
 
 
@@ -587,6 +646,11 @@ def decode_request(msg: DiagnosticStatus) -> Request:
     v0 = _num_of(v, "v0", t_ns) if "v0" in v else None
     v_ef, T, d = (_num_of(v, k, t_ns) for k in ("v_ef", "T", "d"))
     _finite("request", v_ef, T, d, *(() if v0 is None else (v0,)), t_ns=t_ns)
+    _within("request v_ef [m/s]", v_ef, 0.0, V_MAX_MPS, t_ns)
+    _within("request T [s]", T, 0.0, PLAN_T_MAX_S, t_ns)
+    _within("request d [m]", d, -POS_MAX_M, POS_MAX_M, t_ns)
+    if v0 is not None:
+        _within("request v0 [m/s]", v0, V_MIN_MPS, V_MAX_MPS, t_ns)
     try:
         b = int(v.get("obstacle_id", "-1"))
     except ValueError:
@@ -653,6 +717,8 @@ def decode_trajectory(msg: MultiDOFJointTrajectory) -> Trajectory:
     pts = msg.points
     if not pts:
         return Trajectory.empty(t_ns)
+    if len(pts) > PLAN_POINTS_MAX:
+        raise Refused(f"trajectory of {len(pts)} points, more than {PLAN_POINTS_MAX}", t_ns)
     if any(not (p.transforms and p.velocities and p.accelerations) for p in pts):
         raise Refused("a trajectory point without its transform, velocity or acceleration", t_ns)
     t = np.array([p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in pts])
@@ -661,6 +727,14 @@ def decode_trajectory(msg: MultiDOFJointTrajectory) -> Trajectory:
                       p.accelerations[0].linear.x, p.accelerations[0].linear.y) for p in pts])
     if not (np.all(np.isfinite(cols)) and np.all(np.isfinite(t))):
         raise Refused("the trajectory holds a non-finite value", t_ns)
+    if t[0] < 0 or t[-1] > PLAN_T_MAX_S or (np.diff(t) < 0).any():
+        raise Refused(f"trajectory times must rise from >= 0 to <= {PLAN_T_MAX_S:g} s", t_ns)
+    limits = (POS_MAX_M, POS_MAX_M, V_MAX_MPS, VY_MAX_MPS, ACCEL_MAX_MPS2, ACCEL_MAX_MPS2)
+    over = np.abs(cols) > np.array(limits)
+    if over.any():
+        k, i = np.argwhere(over)[0]
+        name = ("x", "y", "vx", "vy", "ax", "ay")[i]
+        raise Refused(f"trajectory point {k}: {name} {cols[k, i]!r} is outside +-{limits[i]:g}", t_ns)
     return Trajectory(t_ns, t, *(np.ascontiguousarray(cols[:, i]) for i in range(6)))
 
 
@@ -691,7 +765,9 @@ def encode_reference(r: MpcReference) -> PointStamped:
 
 
 def decode_reference(msg: PointStamped) -> MpcReference:
-    return MpcReference(stamp_ns(msg.header.stamp), msg.point.x, msg.point.y, msg.point.z)
+    t_ns = stamp_ns(msg.header.stamp)
+    _finite("mpc reference", msg.point.x, msg.point.y, msg.point.z, t_ns=t_ns)
+    return MpcReference(t_ns, msg.point.x, msg.point.y, msg.point.z)
 
 
 # -- /lockstep/ready ---------------------------------------------------------------------
