@@ -3,9 +3,10 @@
 subscriptions -> contract decode -> synchroniser -> ``PerceptionSession.step`` -> encode ->
 publish.  The output carries the track state, its variances, the lane and the role of each
 confirmed track (lc_common.contract).  A refused input (NaN, missing or mistyped fields, wrong
-frame, time going backwards) is reported on /diagnostics; the tracks survive and, in
-lock-step, the tick is still answered with the predicted tracks so that the controllers
-downstream keep running.
+frame, implausible values, time going backwards) is reported on /diagnostics; the tracks
+survive (predicted, not deleted) and, in lock-step, the tick is still answered with the
+predicted tracks, flagged degraded, so that the controllers downstream keep running and
+know not to accelerate on them.
 """
 from __future__ import annotations
 
@@ -40,7 +41,7 @@ class PerceptionNode(LcNode):
         out = self.session.step(t_ns, inputs["odom"], inputs["objects"])
         self.report(out.diags)
         if out.objects is not None:
-            self.pub.publish(c.encode_objects(t_ns, out.objects))
+            self.pub.publish(c.encode_objects(t_ns, out.objects, out.degraded))
 
     def stats_extra(self) -> dict:
         return {"frames": self.session.frames, "tracks_created": self.session.tracker.next_id - 1}

@@ -5,34 +5,52 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lc_common.contract import SENSING_DTYPE, Diag, ObjectList, Odom
+from lc_common.contract import Diag, ObjectList, Odom
 from lc_common.road import RoadParams
 
 from .tracker import Tracker, TrackerParams
-
-NO_DETECTIONS = np.zeros(0, dtype=SENSING_DTYPE)
-
 
 @dataclass
 class PerceptionOutput:
     objects: np.ndarray | None            # /perception/objects rows (PERCEPTION_DTYPE); None: nothing to publish
     diags: list[Diag] = field(default_factory=list)
+    degraded: bool = False                # the list is predicted, not measured (ObjectList.degraded)
 
 
 class PerceptionSession:
     def __init__(self, p: TrackerParams, road: RoadParams):
         self.tracker = Tracker(p, road)
         self.frames = 0
+        self.ego_xy: tuple[float, float] | None = None     # the last valid odometry's position
 
     def step(self, t_ns: int, odom: Odom | None, objects: ObjectList | None) -> PerceptionOutput:
-        """A refused detection list (None) is a frame without detections: the tracks coast on their prediction.
-        Without odometry the roles are not assigned this frame."""
+        """A refused or missing detection list (None) is not an empty road: the tracks are predicted (none is
+        missed or deleted) and the output is flagged degraded.  Without odometry the roles cannot be assigned:
+        the output is degraded too (a controller reading vehicle a from the roles must not take "no role" for
+        "no lead").  Of more than ``max_objects`` detections the nearest to the ego are tracked."""
+        diags = []
+        if odom is not None:
+            self.ego_xy = (odom.x_m, odom.y_m)
         try:
-            self.tracker.step(t_ns, objects.objects if objects is not None else NO_DETECTIONS)
+            if objects is None:
+                self.tracker.predict(t_ns)
+                diags.append(Diag("degraded:objects", "no valid detections: tracks predicted, output degraded"))
+            else:
+                self.tracker.step(t_ns, self._nearest(objects.objects, diags))
         except ValueError as exc:
             return PerceptionOutput(None, [Diag("time_jump", str(exc))])
         self.frames += 1
         if odom is None:
-            return PerceptionOutput(self.tracker.objects(None, None),
-                                    [Diag("missing:odom", "no valid odometry: roles not assigned this frame")])
-        return PerceptionOutput(self.tracker.objects(odom.x_m, odom.y_m))
+            diags.append(Diag("missing:odom", "no valid odometry: roles not assigned, output degraded"))
+            return PerceptionOutput(self.tracker.objects(None, None), diags, True)
+        return PerceptionOutput(self.tracker.objects(odom.x_m, odom.y_m), diags, objects is None)
+
+    def _nearest(self, det: np.ndarray, diags: list) -> np.ndarray:
+        n_max = self.tracker.p.max_objects
+        if len(det) <= n_max:
+            return det
+        x0, y0 = self.ego_xy if self.ego_xy is not None else (0.0, 0.0)
+        keep = np.sort(np.argsort(np.hypot(det["x"] - x0, det["y"] - y0), kind="stable")[:n_max])
+        diags.append(Diag("overload:objects", f"{len(det)} detections: the nearest {n_max} tracked, "
+                                              f"{len(det) - n_max} dropped"))
+        return det[keep]

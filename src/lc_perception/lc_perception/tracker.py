@@ -39,6 +39,8 @@ class TrackerParams:
     n_confirm: int = param(3, "", 1, 50, "hits before a track is confirmed (published)")
     n_delete: int = param(5, "", 1, 100, "consecutive misses before a confirmed track is deleted")
     lane_hysteresis_m: float = param(0.3, "m", 0.0, 2.0, "a track changes lane this far past the boundary")
+    max_objects: int = param(64, "", 1, 4096, "detections per frame tracked: the nearest to the ego (the rest "
+                                              "are reported as overload:objects)")
 
 
 class Tracker:
@@ -59,8 +61,9 @@ class Tracker:
         self.next_id = 1
 
     # -- one frame --------------------------------------------------------------------
-    def step(self, t_ns: int, det: np.ndarray) -> None:
-        """Predict to t, associate ``det`` (fields x, y, vx, vy, length, width), update, manage."""
+    def predict(self, t_ns: int) -> None:
+        """Advance every track to t by the motion model (a frame without a valid measurement: nothing is
+        missed, nothing deleted)."""
         if self.t_ns is not None:
             if t_ns <= self.t_ns:
                 raise ValueError(f"time went backwards: {t_ns} ns after {self.t_ns} ns")
@@ -69,6 +72,10 @@ class Tracker:
                 self.x, self.P = kf.predict(self.x, self.P, kf.transition(self.m, dt),
                                             kf.process_noise(self.m, dt, self.p.q_long, self.p.q_lat))
         self.t_ns = t_ns
+
+    def step(self, t_ns: int, det: np.ndarray) -> None:
+        """Predict to t, associate ``det`` (fields x, y, vx, vy, length, width), update, manage."""
+        self.predict(t_ns)
         z = np.column_stack([det["x"], det["y"], det["vx"], det["vy"]]) if len(det) else np.zeros((0, 4))
         rows, cols = self._associate(z)
         if len(rows):
