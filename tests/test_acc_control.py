@@ -113,7 +113,7 @@ def test_no_object_data_never_accelerates():
     core = AccCore(build(AccParams, {}), VEH, DT)
     for _ in range(20):
         out = core.update(AccInput(0.0, 0.0, 1.85, 20.0, 25.0, None))
-        assert out.a_des_mps2 <= 0.0 and out.source == "hold"
+        assert out.a_des_mps2 <= 0.0 and out.source == "degraded"
 
 
 def test_lane_change_forwards_fresh_mpc_and_falls_back_when_stale():

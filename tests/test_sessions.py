@@ -171,17 +171,136 @@ def test_mpc_without_a_plan_for_the_change_leaves_control_to_the_acc(traj, words
 
 
 # -- lc_acc's session ------------------------------------------------------------------------
-def test_acc_holds_the_last_command_without_odometry_or_driver_input():
+def _acc_run(ticks, v0=20.0, lead=(150.0, 25.0), bad=lambda k: None, set_speed=25.0):
+    """AccSession on a point-mass plant (eq. 2.1.1, VehicleParams): per tick ``bad(k)`` names the input that
+    is refused ("odom", "objects", "driver", "degraded" = flagged predicted tracks) or None.  Returns the speed,
+    the acceleration the plant applied and the diagnostics keys, per tick."""
+    from lc_acc.controllers import force_to_accel
+    from lc_acc.core import AccParams
+    from lc_acc.session import AccSession
+    s = AccSession(build(AccParams, {}), VEH, ROAD, 0.05)
+    x, v, xl = 0.0, v0, lead[0]
+    vs, accs, keys = [], [], []
+    for k in range(ticks):
+        t = k * TICK_NS
+        what = bad(k)
+        rows = np.zeros(1, dtype=c.SENSING_DTYPE)
+        rows[0] = (1, xl, 1.85, lead[1], 0.0, 4.8, 1.8)
+        objs = None if what == "objects" else c.ObjectList(t, rows, degraded=what == "degraded")
+        out = s.step(t, None if what == "odom" else c.Odom(t, x, 1.85, 0.0, v), objs,
+                     None if what == "driver" else c.DriverInput(t, 0.0, set_speed, False, False))
+        a = force_to_accel(VEH, out.force_n, v)
+        vs.append(v)
+        accs.append(a)
+        keys.append({d.key for d in out.diags})
+        x, v, xl = x + v * 0.05, v + a * 0.05, xl + lead[1] * 0.05
+    return np.array(vs), np.array(accs), keys
+
+
+@pytest.mark.parametrize("what", ["objects", "degraded", "driver"])
+def test_acc_never_accelerates_on_bad_data_holds_then_brakes_gently(what):
+    """Issue 15 item 3: refused object data was "no vehicles" and the ego cruised up (20.0 -> 24.1 m/s).
+    Policy (docs/interfaces.md): no acceleration; after degraded_hold_s = 1 s, -1 m/s^2 (jerk-limited) down to
+    0.8 of the speed at the start; then hold."""
+    start, stop = 40, 40 + 200                     # 2 s good data (accelerating towards 25 m/s), 10 s bad
+    vs, accs, keys = _acc_run(stop + 20, bad=lambda k: what if start <= k < stop else None)
+    assert accs[start - 1] > 0.3                   # the law was accelerating
+    blind = accs[start:stop]
+    assert blind.max() <= 1e-9                     # never accelerates, from the first bad tick
+    assert np.all(np.diff(vs[start:stop + 1]) <= 1e-9)
+    assert blind[:20].min() >= -0.125 - 1e-9       # the first second: holds (jerk-limited release only)
+    assert blind.min() == pytest.approx(-1.0)      # then the gentle braking, not more
+    # down to 0.8 v: the jerk-limited release from -1 m/s^2 (3 m/s^3 at 17 m/s) costs about 0.17 m/s more
+    assert 0.8 * vs[start] - 0.25 <= vs[stop] <= 0.8 * vs[start]
+    assert accs[stop - 1] == pytest.approx(0.0, abs=1e-9)        # and holds there
+    assert all(("degraded" in kk) for kk in keys[start:stop])
+    assert "degraded" not in keys[stop + 5]
+
+
+def test_acc_without_odometry_decays_the_last_command_to_a_gentle_brake():
+    """Issue 15: without odometry the last command was held for ever.  Now the acceleration steps down by the
+    ISO 15622 jerk bound (2.5 m/s^3 above 20 m/s) to -1 m/s^2 on the speed dead-reckoned from the last
+    odometry, until that estimate is at 0.8 of it, then returns to 0."""
+    from lc_acc.controllers import accel_to_force
+    from lc_acc.core import AccParams
+    from lc_acc.session import AccSession
+    s = AccSession(build(AccParams, {}), VEH, ROAD, 0.05)
+    rows = np.zeros(1, dtype=c.SENSING_DTYPE)
+    rows[0] = (1, 30.0, 1.85, 20.0, 0.0, 4.8, 1.8)        # a lead 25 m ahead, the ego at 25 m/s: braking
+    out = s.step(0, c.Odom(0, 0.0, 1.85, 0.0, 25.0), c.ObjectList(0, rows), c.DriverInput(0, 0.0, 25.0, False, False))
+    a, v = s.core.a_prev, 25.0
+    assert a < 0
+    forces, expect, accs = [], [], []
+    for k in range(1, 200):
+        out = s.step(k * TICK_NS, None, c.ObjectList(k * TICK_NS, rows), c.DriverInput(k * TICK_NS, 0.0, 25.0, 0, 0))
+        assert {"missing:odom", "degraded:odom"} <= {d.key for d in out.diags}
+        v = v + a * 0.05                                   # dead reckoning: the last acceleration
+        j = 0.125 if v >= 20.0 else (5.0 + (2.5 - 5.0) * (v - 5.0) / 15.0) * 0.05
+        a = min(a, max(-1.0, a - j), 0.0) if v > 20.0 else min(a + j, 0.0)
+        forces.append(out.force_n)
+        accs.append(a)
+        expect.append(accel_to_force(VEH, a, v))
+    assert forces == pytest.approx(expect, abs=1e-6)
+    assert min(accs) == -1.0 and accs[-1] == 0.0 and 19.5 < v <= 20.0
+    assert forces[-1] == pytest.approx(accel_to_force(VEH, 0.0, v), abs=1e-6)    # holds at ~20 m/s
+
+
+def test_acc_no_command_of_lc_mpc_is_not_a_command():
     from lc_acc.core import AccParams
     from lc_acc.session import AccSession
     s = AccSession(build(AccParams, {}), VEH, ROAD, 0.05)
     rows = np.zeros(1, dtype=c.SENSING_DTYPE)
     rows[0] = (1, 60.0, 1.85, 20.0, 0.0, 4.8, 1.8)
     objs = c.ObjectList(0, rows)
-    first = s.step(0, c.Odom(0, 0.0, 1.85, 0.0, 25.0), objs, c.DriverInput(0, 0.0, 25.0, False, False))
-    held = s.step(TICK_NS, None, objs, c.DriverInput(TICK_NS, 0.0, 25.0, False, False))
-    assert held.force_n == first.force_n and [d.key for d in held.diags] == ["missing:odom"]
     # a forwarded "no command" of lc_mpc is not a command
     out = s.step(2 * TICK_NS, c.Odom(2 * TICK_NS, 1.25, 1.85, 0.0, 25.0), objs,
                  c.DriverInput(2 * TICK_NS, 0.0, 25.0, False, False), None, c.Command(2 * TICK_NS, None))
     assert math.isfinite(out.force_n) and out.state in (c.AccState.CRUISE, c.AccState.APPROACH)
+
+
+# -- lc_perception's session ---------------------------------------------------------------
+def _detections(n, t_ns, x0=0.0):
+    rows = np.zeros(n, dtype=c.SENSING_DTYPE)
+    rows["id"] = np.arange(1, n + 1)
+    rows["x"] = x0 + 20.0 + 10.0 * np.arange(n)                # 20, 30, 40, ... m ahead
+    rows["y"], rows["vx"], rows["length"], rows["width"] = 1.85, 20.0, 4.8, 1.8
+    return c.ObjectList(t_ns, rows)
+
+
+def test_refused_detections_are_not_an_empty_road():
+    """Issue 15 item 3: a refused cloud was taken for "no detections": the tracks were deleted after n_delete
+    frames and lc_acc cruised up.  Now the tracks are predicted (none deleted) and the output is degraded."""
+    from lc_perception.session import PerceptionSession
+    from lc_perception.tracker import TrackerParams
+    s = PerceptionSession(build(TrackerParams, {}), ROAD)
+    for k in range(10):
+        t = k * TICK_NS
+        out = s.step(t, c.Odom(t, 20.0 * k * 0.05, 1.85, 0.0, 20.0), _detections(3, t, 20.0 * k * 0.05))
+    assert len(out.objects) == 3 and not out.degraded
+    lead_x = out.objects["x"][out.objects["role"] == c.Role.A][0]
+    for k in range(10, 70):                                      # 3 s of refused clouds (n_delete = 5 frames)
+        t = k * TICK_NS
+        out = s.step(t, c.Odom(t, 20.0 * k * 0.05, 1.85, 0.0, 20.0), None)
+        assert out.degraded and len(out.objects) == 3 and "degraded:objects" in {d.key for d in out.diags}
+    # vehicle a is still there, predicted 3 s on at its 20 m/s
+    assert out.objects["x"][out.objects["role"] == c.Role.A][0] == pytest.approx(lead_x + 60.0, abs=1.0)
+    t = 70 * TICK_NS
+    out = s.step(t, None, _detections(3, t, 70.0))
+    assert out.degraded and not out.objects["role"].any()        # no odometry: no roles, so degraded
+
+
+def test_an_overloaded_frame_tracks_the_nearest_and_reports_the_rest():
+    """Issue 15 item 4: 1000 objects per frame stalled lc_perception.  The nearest max_objects are tracked."""
+    from lc_perception.session import PerceptionSession
+    from lc_perception.tracker import TrackerParams
+    s = PerceptionSession(build(TrackerParams, {"max_objects": 8}), ROAD)
+    for k in range(4):
+        t = k * TICK_NS
+        det = _detections(1000, t, 1.0 * k)
+        det.objects["x"][:] = det.objects["x"][::-1].copy()       # the nearest are last in the cloud
+        det.objects["id"][:] = np.arange(1, 1001)
+        out = s.step(t, c.Odom(t, 1.0 * k, 1.85, 0.0, 20.0), det)
+    assert len(out.objects) == 8
+    assert sorted(np.round(out.objects["x"] - 3.0)) == [20.0 + 10 * i for i in range(8)]
+    msg = [d.message for d in out.diags if d.key == "overload:objects"]
+    assert msg == ["1000 detections: the nearest 8 tracked, 992 dropped"]

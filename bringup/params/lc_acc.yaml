@@ -25,3 +25,6 @@ lc_acc:
       lc_time_gap_s: 0.8           # time gap of the fallback during a lane change [s]
       envelope_a_max_mps2: 3.0     # safety envelope: no command of any source asks more [m/s^2] (lc_mpc: 2.94)
       envelope_jerk_mps3: 10.0     # a forwarded /mpc/cmd stepping more than this is refused [m/s^3] (lc_mpc: 5)
+      degraded_hold_s: 1.0         # bad/missing objects or driver input: hold (never accelerate) this long [s]
+      degraded_a_mps2: -1.0        # ... then brake this gently [m/s^2]; without odometry the command decays to it
+      degraded_speed_fraction: 0.8 # ... down to this fraction of the speed when the data went bad, then hold

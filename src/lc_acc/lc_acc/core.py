@@ -52,6 +52,14 @@ class AccParams:
                                       "safety envelope: a forwarded /mpc/cmd whose acceleration steps by more than "
                                       "this per period is refused (twice lc_mpc's ISO 15622 jerk bound)")
 
+    degraded_hold_s: float = param(1.0, "s", 0.0, 10.0,
+                                   "bad or missing object data or driver input: the ego never accelerates and "
+                                   "holds at least its braking this long, then brakes gently (docs/interfaces.md)")
+    degraded_a_mps2: float = param(-1.0, "m/s^2", -3.5, -0.1, "the gentle braking after degraded_hold_s, and what "
+                                   "the last command decays to without odometry")
+    degraded_speed_fraction: float = param(0.8, "", 0.0, 1.0, "the gentle braking ends at this fraction of the "
+                                           "speed the ego had when its data went bad; then it holds")
+
     def check(self) -> None:
         if self.envelope_a_max_mps2 < self.a_max_mps2:
             raise ValueError("envelope_a_max_mps2: must not be below a_max_mps2")
@@ -118,6 +126,7 @@ class AccInput:
     mpc_force_n: float | None = None
     mpc_age_s: float = math.inf
     lc_speed_mps: float | None = None   # the maneuver's v_Ef while a change is advised
+    degraded: bool = False          # the objects are predicted, not measured, or the driver input is old
 
 
 @dataclass
@@ -126,7 +135,7 @@ class AccOutput:
     event: str | None
     a_des_mps2: float
     force_n: float
-    source: str                      # cruise | approach | follow | mpc | fallback | hold
+    source: str                      # cruise | approach | follow | mpc | fallback | degraded
     lead: Lead | None
     emergency: bool
     warnings: list = field(default_factory=list)
@@ -147,6 +156,8 @@ class AccCore:
         self.watch = LaneChangeWatch.of(road)
         self._lc_over = False
         self._gap_btn_prev = False
+        self.blind: Blind | None = None          # since when the data is bad, and what the ego did then
+        self.last_odom: tuple[float, float] | None = None   # (t_s, v_mps) of the last step with odometry
 
     def lane_of(self, y_m: float) -> int:
         return lane_index(y_m, self.road.lane_width_m, self.road.lanes)
@@ -236,9 +247,11 @@ class AccCore:
                     emergency = emergency or ttc_s(ld.gap_m, v, ld.v_mps) < p.emergency_ttc_s
                 if not any(w.startswith("/mpc/cmd refused") for w in warnings):
                     warnings.append("no fresh /mpc/cmd in LANE_CHANGE: own following/cruise law in charge")
-        if not have_objects:
-            # no valid object data: never accelerate toward a gap we cannot see
-            a, source = min(a, 0.0, self.a_prev), "hold"
+        blind = not have_objects or inp.degraded
+        if blind:
+            a, source = self._degraded_accel(inp.t_s, v, a), "degraded"
+        else:
+            self.blind = None
         if source == "mpc":
             # forwarded as it is: the MPC enforces its own force, force-rate and speed
             # constraints (eq. 5.1.14-5.1.15); the arbiter only chooses who is in charge
@@ -251,8 +264,52 @@ class AccCore:
                 a = max(a, self.a_prev - 4.0 * j)  # braking may build up faster, but not as a step
             else:
                 a = rate_limit(a, self.a_prev, j)
-            if source == "hold":
+            if source == "degraded":
                 a = min(a, 0.0)  # blind: stop accelerating now; comfort (jerk) comes second
             force = accel_to_force(self.vehicle, a, v)
         self.a_prev = a
+        self.last_odom = (inp.t_s, v)
         return AccOutput(state, event, a, force, source, lead, emergency, warnings)
+
+    # -- degraded data (docs/interfaces.md, "Degraded inputs") -----------------------
+    def _degraded_accel(self, t_s: float, v: float, a_law: float) -> float:
+        """Bad or missing object data or driver input: never accelerate; keep at least the braking of the moment
+        the data went bad; after ``degraded_hold_s`` brake at least ``degraded_a_mps2`` down to
+        ``degraded_speed_fraction`` of the speed of that moment; then hold."""
+        p = self.p
+        if self.blind is None:
+            self.blind = Blind(t_s, v, min(self.a_prev, 0.0))
+        b = self.blind
+        a = min(a_law, 0.0)
+        if v > p.degraded_speed_fraction * b.v_mps:
+            a = min(a, b.a_mps2)
+            if t_s - b.t_s >= p.degraded_hold_s - 1e-9:
+                a = min(a, p.degraded_a_mps2)
+        return a
+
+    def without_odometry(self, t_s: float) -> float:
+        """The force of a step without valid odometry: the last command decays (jerk-limited) to the gentle
+        braking ``degraded_a_mps2`` (harder braking is kept) on the speed dead-reckoned from the last odometry,
+        until that estimate is down to ``degraded_speed_fraction`` of it; then the ego holds.  No odometry yet:
+        no force."""
+        p = self.p
+        if self.last_odom is None:
+            return 0.0
+        t_prev, v_prev = self.last_odom
+        if self.blind is None:
+            self.blind = Blind(t_prev, v_prev, min(self.a_prev, 0.0))
+        v = max(v_prev + self.a_prev * max(t_s - t_prev, 0.0), 0.0)
+        j = jerk_limit_mps3(v, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * self.dt
+        if v > p.degraded_speed_fraction * self.blind.v_mps:
+            a = min(self.a_prev, max(p.degraded_a_mps2, self.a_prev - j), 0.0)
+        else:
+            a = min(self.a_prev + j, 0.0)
+        self.a_prev, self.last_odom = a, (t_s, v)
+        return accel_to_force(self.vehicle, a, v)
+
+
+@dataclass(frozen=True)
+class Blind:
+    t_s: float        # when the data went bad
+    v_mps: float      # the speed then
+    a_mps2: float     # the braking then (<= 0)
