@@ -128,3 +128,61 @@ def test_through_refuses_a_missing_or_damaged_bag(tmp_path):
     bad.write_bytes(b"\x89MCAP0\r\n" + bytes(range(200)))
     r = _through(bad, "lc_acc")
     assert r.returncode == 2 and "cannot read" in r.stderr and "Traceback" not in r.stderr
+
+
+def _foreign_bag(path, channels):
+    """An MCAP as another stack writes it: ``channels`` = [(topic, schema name, [serialized messages])]."""
+    from mcap.writer import Writer
+    with open(path, "wb") as fh:
+        w = Writer(fh)
+        w.start(profile="ros2", library="foreign")
+        for k, (topic, schema, msgs) in enumerate(channels):
+            sid = w.register_schema(name=schema, encoding="ros2msg", data=b"float64 x\n")
+            cid = w.register_channel(topic=topic, message_encoding="cdr", schema_id=sid)
+            for j, data in enumerate(msgs):
+                w.add_message(channel_id=cid, log_time=(j + 1) * 50_000_000, publish_time=(j + 1) * 50_000_000,
+                              data=data, sequence=j)
+        w.finish()
+    return path
+
+
+def _odom_bytes():
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import serialize_message
+    return serialize_message(Odometry())
+
+
+def test_plain_replay_skips_unknown_types_with_a_warning(tmp_path):
+    """Issue 15 item 7: a type it does not know (foo_msgs/...) or a schema name without a package gave a
+    traceback."""
+    bag = _foreign_bag(tmp_path / "foreign.mcap", [("/foo", "foo_msgs/msg/Bar", [b"\0" * 12]),
+                                                  ("/odd", "Bar", [b"\0" * 12]),
+                                                  ("/vehicle/odom", "nav_msgs/msg/Odometry", [_odom_bytes()] * 3)])
+    from lc_bringup.launch import claim_domain
+    domain, lock = claim_domain()
+    try:
+        r = subprocess.run([sys.executable, str(REPO / "bringup" / "replay_bag.py"), str(bag), "--delay", "0"],
+                           capture_output=True, text=True, timeout=60, env=os.environ | {"ROS_DOMAIN_ID": str(domain)})
+    finally:
+        lock.close()
+    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
+    assert "skipping /foo: unknown message type 'foo_msgs/msg/Bar'" in r.stderr
+    assert "skipping /odd: 'Bar' is not a ROS message type name" in r.stderr
+    assert "3 messages on 1 topics" in r.stderr
+
+
+def test_through_refuses_a_bag_without_the_inputs_it_needs_with_the_list(tmp_path):
+    """Issue 15 item 7: --through on such a bag gave exit 3 after 30 s; now exit 2 at once with what is missing
+    (or of the wrong type)."""
+    bag = _foreign_bag(tmp_path / "foreign.mcap", [("/foo", "foo_msgs/msg/Bar", [b"\0" * 12]),
+                                                  ("/vehicle/odom", "nav_msgs/msg/Odometry", [_odom_bytes()] * 3)])
+    t0 = time.monotonic()
+    r = _through(bag, "lc_acc")
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert "the bag lacks topics the nodes need: /clock, /driver/input, /perception/objects or /sensing/objects" \
+        in r.stderr
+    assert time.monotonic() - t0 < 20.0
+    bag = _foreign_bag(tmp_path / "wrong.mcap", [("/vehicle/odom", "foo_msgs/msg/Odom", [b"\0" * 12])])
+    r = _through(bag, "lc_perception")
+    assert r.returncode == 2 and "/vehicle/odom is foo_msgs/msg/Odom, the contract's is nav_msgs/msg/Odometry" \
+        in r.stderr, r.stderr

@@ -28,10 +28,23 @@ def share_dir() -> Path:
     return Path(sys.prefix) / "share"
 
 
+class UnknownType(ValueError):
+    """A bag's schema name that is not a message type installed here."""
+
+
 def msg_class(type_name: str):
-    """'sensor_msgs/msg/PointCloud2' -> the Python message class."""
-    pkg, kind, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+    """'sensor_msgs/msg/PointCloud2' -> the Python message class; UnknownType for a name that is not
+    ``pkg/msg/Name`` or a type whose interface is not installed (only installed ROS interfaces are imported)."""
+    parts = type_name.split("/")
+    if len(parts) != 3 or parts[1] != "msg" or not all(p.isidentifier() for p in parts):
+        raise UnknownType(f"'{type_name}' is not a ROS message type name (pkg/msg/Name)")
+    pkg, _, name = parts
+    if not (share_dir() / pkg / "msg" / f"{name}.msg").is_file():
+        raise UnknownType(f"unknown message type '{type_name}' (not installed here)")
+    try:
+        return getattr(importlib.import_module(f"{pkg}.msg"), name)
+    except (ImportError, AttributeError):
+        raise UnknownType(f"message type '{type_name}' cannot be imported") from None
 
 
 def _msg_text(pkg: str, name: str) -> str:
@@ -40,6 +53,8 @@ def _msg_text(pkg: str, name: str) -> str:
 
 def stamped_first(type_name: str) -> bool:
     """True if the message's first field is a Header or a Time (stamp readable from the CDR)."""
+    if type_name.count("/") != 2:
+        return False
     pkg, _, name = type_name.split("/")
     try:
         text = (share_dir() / pkg / "msg" / f"{name}.msg").read_text(encoding="utf-8")

@@ -32,6 +32,7 @@ class NodeSpec:
     publishes: tuple[str, ...]
     optional: bool = False     # the graph goes on without it if it dies (reported in the summary)
     subscribes: tuple[str, ...] = ()  # its inputs (with the shipped params): what replay --through feeds it
+    needs: tuple[tuple[str, ...], ...] = ()  # inputs it cannot run without: one topic of each group
 
     @property
     def params_file(self) -> Path:
@@ -41,19 +42,24 @@ class NodeSpec:
 SIM = NodeSpec("lc_sim", "lc_sim.node", ("vehicle",),
                names(c.CLOCK, c.ODOM, c.DRIVER, c.SENSING, c.TRUTH, c.VIZ, c.SIM_RESULT))
 PERCEPTION = NodeSpec("lc_perception", "lc_perception.node", ("road",), names(c.PERCEPTION),
-                      subscribes=names(c.CLOCK, c.ODOM, c.SENSING))
+                      subscribes=names(c.CLOCK, c.ODOM, c.SENSING),
+                      needs=(names(c.CLOCK), names(c.ODOM), names(c.SENSING)))
 ACC = NodeSpec("lc_acc", "lc_acc.node", ("road", "vehicle"), names(c.CONTROL_CMD, c.ACC_STATE),
-               subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.SENSING, c.DRIVER, c.ADVICE, c.MPC_CMD))
+               subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.SENSING, c.DRIVER, c.ADVICE, c.MPC_CMD),
+               needs=(names(c.CLOCK), names(c.ODOM), names(c.PERCEPTION, c.SENSING), names(c.DRIVER)))
 MANEUVER = NodeSpec("lc_maneuver", "lc_maneuver.node", ("road", "vehicle"),
                     names(c.MANEUVER_STATE, c.ADVICE, c.REQUEST),
-                    subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.DRIVER))
+                    subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.DRIVER),
+                    needs=(names(c.CLOCK), names(c.ODOM), names(c.PERCEPTION), names(c.DRIVER)))
 PLANNER = NodeSpec("lc_planner", "lc_planner.node", ("road", "vehicle"), names(c.TRAJECTORY, c.PLANNER_PATH),
-                   subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.REQUEST))
+                   subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.REQUEST),
+                   needs=(names(c.CLOCK), names(c.ODOM), names(c.PERCEPTION), names(c.REQUEST)))
 RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", (), names(c.RECORDER_PROGRESS))
 
 #: optional: if it dies, lc_acc stops waiting for /mpc/cmd and its fallback law drives
 MPC = NodeSpec("lc_mpc", "lc_mpc.node", ("road", "vehicle"), names(c.MPC_CMD, c.MPC_PREDICTION, c.MPC_REFERENCE),
-               optional=True, subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.DRIVER, c.TRAJECTORY))
+               optional=True, subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.DRIVER, c.TRAJECTORY),
+               needs=(names(c.CLOCK), names(c.ODOM), names(c.PERCEPTION), names(c.DRIVER), names(c.TRAJECTORY)))
 
 #: in start order: upstream first.  The lock-step chain of one tick:
 #: lc_sim -> lc_perception -> lc_maneuver -> lc_planner -> lc_mpc -> lc_acc -> lc_sim

@@ -2,7 +2,8 @@
 
 Messages go out as the serialized CDR bytes stored in the MCAP (no decoding), paced by
 their log times divided by --rate, so any node started with use_sim_time (or a real
-vehicle stack) can be driven from a recording.  --loop starts over at the end.
+vehicle stack) can be driven from a recording.  A topic whose type is not installed here
+(a foreign bag) is skipped with a warning.  --loop starts over at the end.
 Runs on the shipped loopback DDS profile and the ROS domain of the environment.
 
 ``--through lc_perception,lc_maneuver,...`` instead feeds the recorded inputs to fresh
@@ -25,7 +26,7 @@ from lc_common.rosnode import ros_environment
 
 from lc_common import contract as c
 
-from .bag import mcap_file, msg_class
+from .bag import UnknownType, mcap_file, msg_class
 
 SKIP = {c.READY.name, c.RECORDER_PROGRESS.name, c.ROSOUT}  # the recording run's own plumbing
 
@@ -70,6 +71,17 @@ def main(argv=None) -> int:
     except (OSError, ValueError, McapError) as exc:
         print(f"replay_bag: cannot read {a.bag}: {exc}", file=sys.stderr)
         return 2
+    if summary is None:
+        print(f"replay_bag: cannot read {a.bag}: the MCAP has no summary (an unfinished recording: run_highway "
+              f"salvages those)", file=sys.stderr)
+        return 2
+    classes = {}
+    for ch in summary.channels.values():
+        try:
+            classes[ch.id] = msg_class(summary.schemas[ch.schema_id].name if ch.schema_id in summary.schemas
+                                       else "")
+        except UnknownType as exc:
+            print(f"replay_bag: skipping {ch.topic}: {exc}", file=sys.stderr)
     wanted = set(a.topics.split(",")) if a.topics else None
     for k, v in ros_environment().items():
         os.environ.setdefault(k, v)
@@ -78,10 +90,9 @@ def main(argv=None) -> int:
     node = rclpy.create_node("lc_replay")
     pubs = {}
     for ch in summary.channels.values():
-        if ch.topic in SKIP or (wanted and ch.topic not in wanted):
+        if ch.topic in SKIP or (wanted and ch.topic not in wanted) or ch.id not in classes:
             continue
-        schema = summary.schemas[ch.schema_id]
-        pubs[ch.id] = node.create_publisher(msg_class(schema.name), ch.topic, QOS_PUB)
+        pubs[ch.id] = node.create_publisher(classes[ch.id], ch.topic, QOS_PUB)
     count, code = 0, 0
     try:
         time.sleep(a.delay)

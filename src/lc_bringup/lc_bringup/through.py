@@ -85,6 +85,21 @@ def read_ticks(mcap: Path, inputs: set[str], outputs: set[str]):
     return out, recorded, types
 
 
+def check_inputs(specs, types: dict[str, str], fed: set[str]) -> str | None:
+    """Why the bag cannot drive these nodes (None: it can): a topic they need is not in it (the list), or a
+    topic of theirs has another type than the contract's."""
+    produced = {t for s in specs for t in s.publishes}
+    wrong = [f"{t} is {ty}, the contract's is {c.BY_NAME[t].type}" for t, ty in sorted(types.items())
+             if t in fed and t in c.BY_NAME and ty != c.BY_NAME[t].type]
+    if wrong:
+        return "wrong message types: " + "; ".join(wrong)
+    missing = sorted({" or ".join(group) for s in specs for group in s.needs
+                      if not any(t in types or t in produced for t in group)})
+    if missing:
+        return f"the bag lacks topics the nodes need: {', '.join(missing)}"
+    return None
+
+
 def launch_overrides(bag_dir: Path) -> tuple[dict, dict[str, Path], str]:
     """The per-node parameter overrides of the recording run and its road and vehicle files (launch.json),
     and where from."""
@@ -110,6 +125,10 @@ def run(bag: str, names: str, atol: float, rtol: float, timeout_s: float, out: s
         ticks, recorded, types = read_ticks(mcap, inputs, outputs)
     except (OSError, ValueError, McapError) as exc:
         print(f"replay_bag: cannot read {bag}: {exc}", file=sys.stderr)
+        return 2
+    problem = check_inputs(specs, types, inputs | outputs)
+    if problem:
+        print(f"replay_bag: {bag}: {problem}", file=sys.stderr)
         return 2
     if not ticks:
         print(f"replay_bag: {bag}: no message on the inputs of {names} ({', '.join(sorted(inputs))})",
