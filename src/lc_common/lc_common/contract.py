@@ -300,6 +300,14 @@ def stamp_ns(stamp) -> int:
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
 
+def _t_of(stamp) -> int:
+    """A message's stamp [ns], refused (without a tick) when no clock can show it: before 1970 or a nanosec
+    field of a second or more."""
+    if stamp.sec < 0 or not 0 <= stamp.nanosec < 1_000_000_000:
+        raise Refused(f"stamp {stamp.sec} s {stamp.nanosec} ns is not a time (sec >= 0, nanosec < 1e9)")
+    return stamp_ns(stamp)
+
+
 def to_stamp(t_ns: int) -> Time:
     t_ns = int(t_ns)
     if not 0 <= t_ns <= STAMP_MAX_NS:
@@ -406,7 +414,7 @@ def encode_odom(o: Odom) -> Odometry:
 
 
 def decode_odom(msg: Odometry) -> Odom:
-    t_ns = stamp_ns(msg.header.stamp)
+    t_ns = _t_of(msg.header.stamp)
     if msg.header.frame_id != MAP:
         raise Refused(f"odometry in frame '{msg.header.frame_id}', expected '{MAP}'", t_ns)
     p, q, tw = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist
@@ -417,8 +425,7 @@ def decode_odom(msg: Odometry) -> Odom:
     _within("odometry yaw rate [rad/s]", tw.angular.z, -YAW_RATE_MAX_RPS, YAW_RATE_MAX_RPS, t_ns)
     for name, val in (("x", p.x), ("y", p.y)):
         _within(f"odometry position {name} [m]", val, -POS_MAX_M, POS_MAX_M, t_ns)
-    _within("odometry orientation: quaternion norm", math.sqrt(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2),
-            0.99, 1.01, t_ns)
+    _within("odometry orientation: quaternion norm", math.hypot(q.x, q.y, q.z, q.w), 0.99, 1.01, t_ns)
     return Odom(t_ns, p.x, p.y, 2.0 * math.atan2(q.z, q.w), tw.linear.x, tw.linear.y, tw.angular.z)
 
 
@@ -439,7 +446,7 @@ def encode_driver(d: DriverInput) -> Joy:
 
 
 def decode_driver(msg: Joy) -> DriverInput:
-    t_ns = stamp_ns(msg.header.stamp)
+    t_ns = _t_of(msg.header.stamp)
     if len(msg.axes) < 2 or len(msg.buttons) < 2:
         raise Refused(f"driver input needs 2 axes and 2 buttons (axes {list(msg.axes)}, buttons {list(msg.buttons)})",
                       t_ns)
@@ -480,7 +487,7 @@ def decode_objects(msg: PointCloud2, layout) -> ObjectList:
     """Validated rows of ``layout`` (one of LAYOUTS): frame map, consistent cloud geometry, at most
     OBJECTS_MAX points, the fields with their types, finite floats within the physical ranges above, unique
     ids; /perception/objects: variances >= 0, known roles, and the degraded flag (``is_dense`` false)."""
-    t_ns = stamp_ns(msg.header.stamp)
+    t_ns = _t_of(msg.header.stamp)
     if msg.header.frame_id != MAP:
         raise Refused(f"object list in frame '{msg.header.frame_id}', expected '{MAP}'", t_ns)
     n = int(msg.width) * int(msg.height)
@@ -524,7 +531,7 @@ def encode_command(c: Command) -> WrenchStamped:
 
 
 def decode_command(msg: WrenchStamped) -> Command:
-    t_ns = stamp_ns(msg.header.stamp)
+    t_ns = _t_of(msg.header.stamp)
     if msg.header.frame_id == "":
         return Command(t_ns, None)
     if msg.header.frame_id != BASE_LINK or not math.isfinite(msg.wrench.force.x):
@@ -711,7 +718,7 @@ def encode_trajectory(tr: Trajectory) -> tuple[MultiDOFJointTrajectory, Path]:
 
 
 def decode_trajectory(msg: MultiDOFJointTrajectory) -> Trajectory:
-    t_ns = stamp_ns(msg.header.stamp)
+    t_ns = _t_of(msg.header.stamp)
     if msg.header.frame_id != MAP:
         raise Refused(f"trajectory in frame '{msg.header.frame_id}', expected '{MAP}'", t_ns)
     pts = msg.points
@@ -765,7 +772,7 @@ def encode_reference(r: MpcReference) -> PointStamped:
 
 
 def decode_reference(msg: PointStamped) -> MpcReference:
-    t_ns = stamp_ns(msg.header.stamp)
+    t_ns = _t_of(msg.header.stamp)
     _finite("mpc reference", msg.point.x, msg.point.y, msg.point.z, t_ns=t_ns)
     return MpcReference(t_ns, msg.point.x, msg.point.y, msg.point.z)
 

@@ -23,6 +23,10 @@ class AdviceFilter:
     _lost: float | None = None
     _cand_side: int = 0
 
+    def withdraw(self) -> None:
+        """At once, without the off_s debounce: the inputs the advice rests on are invalid."""
+        self.advised_side, self._since, self._lost = 0, None, None
+
     def update(self, t: float, dec: Decision, signalled_side: int, signalled: Decision | None) -> int:
         if dec.advised:
             self._lost = None

@@ -128,9 +128,14 @@ class ManeuverSession:
             event = CommitEvent.TICK
         if self.commit.peek(event) is not Commitment.COMMITTED:
             self.committed = None
-        if objects is None or odom is None or driver is None:
+        if objects is None or objects.degraded or odom is None or driver is None:
+            # degraded objects are predicted, not measured: no gap is advised on them (docs/interfaces.md)
             missing = [k for k, v in (("objects", objects), ("odom", odom), ("driver", driver)) if v is None]
-            dec = Decision(ManeuverState.S2_WAIT, "bad_input", reason=f"no valid {', '.join(missing)}")
+            why = [f"no valid {', '.join(missing)}"] if missing else []
+            dec = Decision(ManeuverState.S2_WAIT, "bad_input",
+                           reason="; ".join(why + (["degraded objects (predicted tracks)"]
+                                                   if objects is not None and objects.degraded else [])))
+            self.filter.withdraw()        # no change is advised on data the decision cannot rest on
             signalled_side, signalled = 0, None
         else:
             sit = situation(objects.objects, odom, driver.set_speed_mps)
@@ -165,9 +170,10 @@ class ManeuverSession:
                         _inf(shown.ttc_front), _inf(shown.ttc_rear), _inf(shown.tiv_front), _inf(shown.tiv_rear),
                         _inf(shown.wait_s), shown.reason)
         # every tick (lc_planner answers every tick, in lock-step); the plan's values only when one is wanted
-        if shown.advised and odom is not None and phase is not Phase.NONE:
-            request = Request(t_ns, phase, shown.side, odom.v_mps, _inf(shown.v_ef), _inf(shown.T), _inf(shown.d),
-                              shown.b.id if shown.b is not None else -1)
+        # (a tick without odometry in a change being driven still says `hold`: lc_planner keeps the plan)
+        if shown.advised and phase is not Phase.NONE and (odom is not None or phase is Phase.HOLD):
+            request = Request(t_ns, phase, shown.side, odom.v_mps if odom is not None else None, _inf(shown.v_ef),
+                              _inf(shown.T), _inf(shown.d), shown.b.id if shown.b is not None else -1)
         else:
             request = Request(t_ns, Phase.NONE)
         return ManeuverTick(shown.state, advice, request, transition, diags)
