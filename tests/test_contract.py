@@ -311,3 +311,19 @@ def test_states_round_trip_and_unknown_ones_are_refused():
         assert c.decode_state(c.encode_state(state), type(state)) is state
     with pytest.raises(c.Refused, match="unknown AccState"):
         c.decode_state(String(data="CRUSE"), c.AccState)
+
+
+def test_acceleration_command_and_acc_status_round_trip_and_refuse():
+    from geometry_msgs.msg import AccelStamped
+    assert c.decode_accel(c.encode_accel(c.AccelCommand(7, -1.25))) == c.AccelCommand(7, -1.25)
+    bad = c.encode_accel(c.AccelCommand(7, 30.0))
+    with pytest.raises(c.Refused, match=r"acceleration command \[m/s\^2\] 30.0 is outside"):
+        c.decode_accel(bad)
+    with pytest.raises(c.Refused, match="frame 'map'"):
+        c.decode_accel(AccelStamped(header=c.header(7, c.MAP)))
+    s = c.AccStatus(9, c.AccState.FOLLOW, "follow", -0.5, 1.5, 3, 22.5, 20.0)
+    assert c.decode_acc_status(c.encode_acc_status(s)) == s
+    msg = c.encode_acc_status(s)
+    msg.values[2].value = "warp"
+    with pytest.raises(c.Refused, match="source 'warp'"):
+        c.decode_acc_status(msg)

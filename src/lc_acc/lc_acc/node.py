@@ -5,7 +5,8 @@ subscriptions -> contract decode -> synchroniser -> session -> encode -> publish
 and with ``use_maneuver`` /maneuver/advice, with ``use_mpc`` /mpc/cmd (lc_mpc answers every
 tick, frame_id "" when it has no command), whose force is forwarded while in LANE_CHANGE.
 Outputs: /control/cmd (WrenchStamped, force.x in N, stamped with the inputs' time: the
-lock-step answer) and /acc/state.
+lock-step answer), /control/accel (the same command as an acceleration), /acc/state and
+/acc/status (the state with the tick's stamp).
 """
 from __future__ import annotations
 
@@ -45,7 +46,9 @@ class AccNode(LcNode):
         if n.use_mpc:
             self.watch_optional_inputs()
         self.pub_cmd = self.output(c.CONTROL_CMD)
+        self.pub_accel = self.output(c.CONTROL_ACCEL)
         self.pub_state = self.output(c.ACC_STATE)
+        self.pub_status = self.output(c.ACC_STATUS)
         objects = c.BY_NAME[n.objects_topic]
         self.input("odom", c.ODOM, c.decode_odom)
         self.input("objects", objects, lambda m: c.decode_objects(m, c.LAYOUTS[objects.name]))
@@ -62,7 +65,9 @@ class AccNode(LcNode):
             self.get_logger().info(f"t={t_ns * 1e-9:.2f}s {out.transition['event']} -> {out.state.value}")
         self.report(out.diags)
         self.pub_cmd.publish(c.encode_command(c.Command(t_ns, out.force_n)))
+        self.pub_accel.publish(c.encode_accel(c.AccelCommand(t_ns, out.status.accel_mps2)))
         self.pub_state.publish(c.encode_state(out.state))
+        self.pub_status.publish(c.encode_acc_status(out.status))
 
     def stats_extra(self) -> dict:
         return {"transitions": self.session.transitions, "sync_dropped": self.sync.dropped}

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from lc_common.contract import Advice, AccState, Command, Diag, DriverInput, ObjectList, Odom
+from lc_common.contract import Advice, AccState, AccStatus, Command, Diag, DriverInput, ObjectList, Odom
 from lc_common.road import RoadParams
 from lc_common.vehicle import VehicleParams
 
@@ -16,6 +16,9 @@ class AccTick:
     state: AccState
     transition: dict | None = None       # {"t_s", "event", "state"} when the state machine moved
     diags: list[Diag] = field(default_factory=list)
+    status: AccStatus | None = None      # /acc/status: the state with the tick's stamp, the acceleration asked
+
+
 
 
 class AccSession:
@@ -38,7 +41,8 @@ class AccSession:
         if odom is None:
             self.last_force = self.core.without_odometry(t_ns * 1e-9)
             diags.append(Diag("degraded:odom", "no valid odometry: the last command decays to a gentle brake"))
-            return AccTick(self.last_force, self.core.fsm.state, None, diags)
+            status = AccStatus(t_ns, self.core.fsm.state, "no_odometry", self.core.a_prev, self.core.h)
+            return AccTick(self.last_force, self.core.fsm.state, None, diags, status)
         blind = objects is None or objects.degraded or driver is None
         if driver is None:
             driver = self.last_driver or DriverInput(t_ns, 0.0, odom.v_mps, False, False)
@@ -61,4 +65,7 @@ class AccSession:
         if out.emergency:
             diags.append(Diag("emergency", "TTC below the emergency threshold: emergency deceleration allowed", 2))
         self.last_force = out.force_n
-        return AccTick(out.force_n, self.core.fsm.state, transition, diags)
+        lead = out.lead
+        status = AccStatus(t_ns, out.state, out.source, out.a_des_mps2, self.core.h, lead.id if lead else -1,
+                           lead.gap_m if lead else float("inf"), odom.v_mps)
+        return AccTick(out.force_n, self.core.fsm.state, transition, diags, status)

@@ -44,7 +44,8 @@ SIM = NodeSpec("lc_sim", "lc_sim.node", ("vehicle",),
 PERCEPTION = NodeSpec("lc_perception", "lc_perception.node", ("road",), names(c.PERCEPTION),
                       subscribes=names(c.CLOCK, c.ODOM, c.SENSING),
                       needs=(names(c.CLOCK), names(c.ODOM), names(c.SENSING)))
-ACC = NodeSpec("lc_acc", "lc_acc.node", ("road", "vehicle"), names(c.CONTROL_CMD, c.ACC_STATE),
+ACC = NodeSpec("lc_acc", "lc_acc.node", ("road", "vehicle"), names(c.CONTROL_CMD, c.CONTROL_ACCEL, c.ACC_STATE,
+                                                                  c.ACC_STATUS),
                subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.SENSING, c.DRIVER, c.ADVICE, c.MPC_CMD),
                needs=(names(c.CLOCK), names(c.ODOM), names(c.PERCEPTION, c.SENSING), names(c.DRIVER)))
 MANEUVER = NodeSpec("lc_maneuver", "lc_maneuver.node", ("road", "vehicle"),

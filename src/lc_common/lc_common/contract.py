@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from builtin_interfaces.msg import Duration, Time
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PointStamped, PoseStamped, Transform, Twist, WrenchStamped
+from geometry_msgs.msg import AccelStamped, PointStamped, PoseStamped, Transform, Twist, WrenchStamped
 from nav_msgs.msg import Odometry, Path
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Joy, PointCloud2, PointField
@@ -206,10 +206,20 @@ PERCEPTION = _t("/perception/objects", "sensor_msgs/msg/PointCloud2", PointCloud
                 "refused or missing this tick, the tracks are predicted, not measured (`ObjectList.degraded`)",
                 "every tick")
 CONTROL_CMD = _t("/control/cmd", "geometry_msgs/msg/WrenchStamped", WrenchStamped, "lc_acc", "`base_link`",
-                 "`wrench.force.x`: the single net longitudinal force the plant applies [N] (eq. 2.1.1's c*u); the "
-                 "lock-step answer of the tick in `header.stamp`", "every tick")
+                 "`wrench.force.x` [N]: the longitudinal force the powertrain and brakes must deliver, eq. 2.1.1 "
+                 "solved for c*u: m a + b v with `vehicle.yaml`'s mass m and drag b, so it *includes* the modelled "
+                 "drag b v (a plant that applies F/m, or has its own resistance model, reads `/control/accel`); "
+                 "the lock-step answer of the tick in `header.stamp`", "every tick")
+CONTROL_ACCEL = _t("/control/accel", "geometry_msgs/msg/AccelStamped", AccelStamped, "lc_acc", "`base_link`",
+                   "`accel.linear.x` [m/s^2]: the acceleration `/control/cmd` asks for (the same tick, the same "
+                   "bounds), for a vehicle whose own longitudinal controller takes an acceleration", "every tick")
 ACC_STATE = _t("/acc/state", "std_msgs/msg/String", String, "lc_acc", "-",
                " | ".join(f"`{s.value}`" for s in AccState) + " (Fig. 2.6)", "every tick")
+ACC_STATUS = _t("/acc/status", "diagnostic_msgs/msg/DiagnosticStatus", DiagnosticStatus, "lc_acc", "-",
+                "the ACC state with the tick's stamp (to align a recording; `/maneuver/advice` carries the maneuver "
+                "state the same way), name `lc_acc/status`; values: `stamp_ns`, `state` (`AccState`), `source` "
+                "(cruise, approach, follow, mpc, fallback, degraded), `accel` [m/s^2], `time_gap` [s] (the "
+                "driver's), `lead_id` (-1 none), `gap` [m], `v` [m/s] (`AccStatus`)", "every tick")
 MPC_CMD = _t("/mpc/cmd", "geometry_msgs/msg/WrenchStamped", WrenchStamped, "lc_mpc", "`base_link`",
              "force.x [N] while lc_mpc tracks a lane change (from the indicator's rising edge until it releases the "
              "ego on the plan's end state); `header.frame_id` empty = no command this tick (the lock-step answer "
@@ -264,8 +274,8 @@ READY = _t("/lockstep/ready", "std_msgs/msg/String", String, "every node", "-",
 ROSOUT = "/rosout"                      # ROS's own: every node's log
 PARAMETER_EVENTS = "/parameter_events"  # ROS's own: parameter changes (not recorded)
 
-TOPICS: tuple[Topic, ...] = (CLOCK, ODOM, DRIVER, SENSING, TRUTH, VIZ, SIM_RESULT, PERCEPTION, CONTROL_CMD, ACC_STATE,
-                             MPC_CMD, MPC_PREDICTION, MPC_REFERENCE, MANEUVER_STATE, ADVICE, REQUEST, TRAJECTORY,
+TOPICS: tuple[Topic, ...] = (CLOCK, ODOM, DRIVER, SENSING, TRUTH, VIZ, SIM_RESULT, PERCEPTION, CONTROL_CMD,
+                             CONTROL_ACCEL, ACC_STATE, ACC_STATUS, MPC_CMD, MPC_PREDICTION, MPC_REFERENCE, MANEUVER_STATE, ADVICE, REQUEST, TRAJECTORY,
                              PLANNER_PATH, DIAGNOSTICS, RECORDER_PROGRESS, READY)
 BY_NAME = {t.name: t for t in TOPICS}
 #: the object layout of each object-list topic
@@ -540,6 +550,65 @@ def decode_command(msg: WrenchStamped) -> Command:
         raise Refused(f"force command refused (frame '{msg.header.frame_id}', force {msg.wrench.force.x})", t_ns)
     _within("force command [N]", msg.wrench.force.x, -FORCE_MAX_N, FORCE_MAX_N, t_ns)
     return Command(t_ns, float(msg.wrench.force.x))
+
+
+# -- /control/accel ---------------------------------------------------------------------
+@dataclass(frozen=True)
+class AccelCommand:
+    t_ns: int
+    accel_mps2: float
+
+
+def encode_accel(a: AccelCommand) -> AccelStamped:
+    msg = AccelStamped(header=header(a.t_ns, BASE_LINK))
+    msg.accel.linear.x = float(a.accel_mps2)
+    return msg
+
+
+def decode_accel(msg: AccelStamped) -> AccelCommand:
+    t_ns = _t_of(msg.header.stamp)
+    if msg.header.frame_id != BASE_LINK:
+        raise Refused(f"acceleration command in frame '{msg.header.frame_id}', expected '{BASE_LINK}'", t_ns)
+    _finite("acceleration command", msg.accel.linear.x, t_ns=t_ns)
+    _within("acceleration command [m/s^2]", msg.accel.linear.x, -ACCEL_MAX_MPS2, ACCEL_MAX_MPS2, t_ns)
+    return AccelCommand(t_ns, msg.accel.linear.x)
+
+
+# -- /acc/status -------------------------------------------------------------------------
+ACC_STATUS_NAME = "lc_acc/status"
+ACC_SOURCES = ("cruise", "approach", "follow", "mpc", "fallback", "degraded", "no_odometry")
+
+
+@dataclass(frozen=True)
+class AccStatus:
+    t_ns: int
+    state: AccState
+    source: str
+    accel_mps2: float
+    time_gap_s: float
+    lead_id: int = -1
+    gap_m: float = math.inf
+    v_mps: float = math.nan
+
+
+def encode_acc_status(s: AccStatus) -> DiagnosticStatus:
+    vals = {"stamp_ns": str(s.t_ns), "state": s.state.value, "source": s.source, "accel": num(s.accel_mps2),
+            "time_gap": num(s.time_gap_s), "lead_id": str(int(s.lead_id)), "gap": num(s.gap_m), "v": num(s.v_mps)}
+    return DiagnosticStatus(name=ACC_STATUS_NAME, hardware_id="lc_acc", message=s.state.value, values=_kv(vals))
+
+
+def decode_acc_status(msg: DiagnosticStatus) -> AccStatus:
+    v = {kv.key: kv.value for kv in msg.values}
+    t_ns = _stamp_of(v)
+    try:
+        state = AccState(v.get("state"))
+        lead = int(v.get("lead_id", "-1"))
+    except ValueError:
+        raise Refused(f"acc status with state {v.get('state')!r} / lead_id {v.get('lead_id')!r}", t_ns) from None
+    if v.get("source") not in ACC_SOURCES:
+        raise Refused(f"acc status source {v.get('source')!r}", t_ns)
+    nums = [_num_of(v, k, t_ns, d) for k, d in (("accel", None), ("time_gap", None), ("gap", "inf"), ("v", "nan"))]
+    return AccStatus(t_ns, state, v["source"], nums[0], nums[1], lead, nums[2], nums[3])
 
 
 # -- /acc/state, /maneuver/state ---------------------------------------------------------
