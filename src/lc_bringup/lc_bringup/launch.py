@@ -100,11 +100,14 @@ class Graph:
         self.procs: dict[str, subprocess.Popen] = {}
         (out / "logs").mkdir(parents=True, exist_ok=True)
 
-    def start(self, spec: graph.NodeSpec, overrides: dict[str, object], shared: dict[str, Path] | None = None) -> None:
-        """``shared``: the files of the shared descriptions (road, vehicle) this run uses."""
+    def start(self, spec: graph.NodeSpec, overrides: dict[str, object], shared: dict[str, Path] | None = None,
+              params_dir: Path | None = None) -> None:
+        """``shared``: the files of the shared descriptions (road, vehicle) this run uses; ``params_dir``: where
+        the node's params file is (default bringup/params)."""
         cmd = [sys.executable, "-m", spec.module, "--ros-args"]
-        if spec.params_file.exists():
-            cmd += ["--params-file", str(spec.params_file)]
+        params_file = spec.params_file if params_dir is None else params_dir / spec.params_file.name
+        if params_file.exists():
+            cmd += ["--params-file", str(params_file)]
         files = {"road": graph.ROAD_PARAMS, "vehicle": graph.VEHICLE_PARAMS} | (shared or {})
         for name in spec.shared:
             cmd += ["--params-file", str(files[name])]
@@ -178,11 +181,11 @@ def acc_params(sc) -> AccParams:
     return build(AccParams, values, owner=f"{sc.path}: ego.time_gap_s -> lc_acc.acc")
 
 
-def check_envelope(acc: AccParams, tick_s: float, vehicle: dict) -> None:
+def check_envelope(acc: AccParams, tick_s: float, vehicle: dict, mpc_file: Path = graph.MPC.params_file) -> None:
     """lc_mpc's own bounds must lie inside lc_acc's safety envelope, or lc_acc would refuse its commands."""
     from lc_mpc.core import MpcParams
-    mpc = build(MpcParams, load_yaml(str(graph.MPC.params_file), graph.MPC.name).get("mpc", {}) | {"tick_s": tick_s},
-                owner=f"{graph.MPC.params_file}: lc_mpc.mpc")
+    mpc = build(MpcParams, load_yaml(str(mpc_file), graph.MPC.name).get("mpc", {}) | {"tick_s": tick_s},
+                owner=f"{mpc_file}: lc_mpc.mpc")
     mass = build(VehicleParams, vehicle).mass_kg
     jerk = mpc.df_max_n / (mass * tick_s)
     jerk = min(jerk, mpc.jerk_max_mps3) if mpc.jerk_max_mps3 > 0 else jerk
@@ -193,7 +196,7 @@ def check_envelope(acc: AccParams, tick_s: float, vehicle: dict) -> None:
                                    ("jerk_max_mps3", jerk, jerk <= acc.envelope_jerk_mps3,
                                     f"lc_acc's acc.envelope_jerk_mps3 {acc.envelope_jerk_mps3:g} (with df_max_n)")):
         if not ok:
-            raise ParamError(f"{graph.MPC.params_file}: lc_mpc.mpc", name, value, f"outside {bound}: lc_acc would "
+            raise ParamError(f"{mpc_file}: lc_mpc.mpc", name, value, f"outside {bound}: lc_acc would "
                                                                                    "refuse lc_mpc's commands")
 
 
