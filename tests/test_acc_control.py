@@ -222,3 +222,66 @@ def test_a_vehicle_ahead_in_a_lane_the_body_still_covers_is_the_lead():
     assert out.lead is not None and out.lead.id == 1 and out.state is AccState.FOLLOW
     out = core.update(AccInput(0.05, 1.0, 5.55, 20.0, 30.0, obj))
     assert out.lead is None and out.event == "E2"
+
+
+# -- a plant that is not the model (issue 17 item 2) ----------------------------------------------
+def _mismatched(km, kb, observer_s, case, seconds):
+    """AccCore on a point mass with km x the modelled mass and kb x the modelled drag, 10 ms substeps.
+    ``case`` "cruise": 20 -> 30 m/s set speed, then 15 m/s at 20 s; "follow": a 20 m/s lead 40 m ahead.
+    Returns the acceleration the ego showed per tick, its speed, and the final time gap."""
+    from lc_common.contract import SENSING_DTYPE
+    core = AccCore(build(AccParams, {"resistance_observer_s": observer_s}), VEH, DT)
+    m_t, b_t = km * VEH.mass_kg, kb * VEH.damping_n_s_per_m
+    x, v, xl = 0.0, 20.0, 40.0
+    shown, speeds = [], []
+    for k in range(int(seconds / DT)):
+        t = k * DT
+        rows = np.zeros(1 if case == "follow" else 0, dtype=SENSING_DTYPE)
+        if case == "follow":
+            rows[0] = (1, xl, 1.85, 20.0, 0.0, 4.8, 1.8)
+        out = core.update(AccInput(t, x, 1.85, v, 30.0 if case == "follow" or t < 20 else 15.0, rows))
+        shown.append((out.force_n - b_t * v) / m_t)
+        speeds.append(v)
+        for _ in range(5):
+            a = (out.force_n - b_t * v) / m_t
+            x, v, xl = x + v * 0.01, v + a * 0.01, xl + 20.0 * 0.01
+    return np.array(shown), np.array(speeds), (xl - x - 4.8) / v
+
+
+PLANTS = [(km, kb) for km in (0.8, 1.0, 1.2) for kb in (0.0, 1.0, 2.0)]
+
+
+@pytest.mark.parametrize("km, kb", PLANTS)
+def test_on_a_mismatched_plant_the_ego_shows_the_bounds_and_the_time_gap(km, kb):
+    """With the resistance observer (run_stack turns it on): on plants with 0, 1x and 2x the modelled drag and
+    +-20 % mass the acceleration the ego shows stays in [-3.5, 2.0] m/s^2, the jerk within the ISO 15622 bound
+    (times m_model/m_true for a lighter car: the force it is given accelerates it more), and the following
+    gap is the selected 1.5 s (the observer is the integral action: without it 1.44 s on 0 drag, 1.56 s on 2x)."""
+    from lc_acc.controllers import jerk_limit_mps3
+    for case, seconds in (("cruise", 40.0), ("follow", 60.0)):
+        a, v, gap = _mismatched(km, kb, 0.3, case, seconds)
+        assert -3.5 - 1e-3 <= a.min() and a.max() <= 2.0 + 1e-3, (case, a.min(), a.max())
+        jerk = np.abs(np.diff(a)) / DT
+        bound = np.array([jerk_limit_mps3(s, 5.0, 2.5) for s in v[1:]]) * max(1.0, 1.0 / km)
+        assert np.all(jerk <= bound * 1.02 + 0.02), (case, (jerk - bound).max())
+        if case == "follow":
+            assert gap == pytest.approx(1.5, abs=2e-3)
+
+
+@pytest.mark.parametrize("kb, gap_off", [(0.0, 1.44), (2.0, 1.56)])
+def test_without_the_observer_a_drag_mismatch_leaves_a_time_gap_error(kb, gap_off):
+    """The issue's finding (1.43-1.45 s on a plant that applies F/m), reproduced: the CTG law alone has no
+    integral action against a force it does not know."""
+    assert _mismatched(1.0, kb, 0.0, "follow", 60.0)[2] == pytest.approx(gap_off, abs=0.01)
+
+
+def test_the_observer_keeps_a_platoon_string_stable_on_a_mismatched_plant():
+    from lc_sim.platoon import simulate_platoon
+    r = simulate_platoon(n=8, h_s=1.5, acc={"resistance_observer_s": 0.3},
+                         plant={"damping_n_s_per_m": 50.0, "mass_kg": 1.2 * VEH.mass_kg})
+    # from the lead's braking at 5 s on (before it each follower's observer converges on its own plant: 0.19 m
+    # spacing error for each, not amplified either)
+    peaks = np.abs(r["delta"][100:]).max(axis=0)
+    assert peaks[0] > 0.1 and np.all(np.diff(peaks) <= 1e-6), peaks
+    assert np.abs(r["delta"][:100]).max() < 0.25
+    assert r["gap"].min() > 10.0

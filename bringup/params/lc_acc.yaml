@@ -28,3 +28,6 @@ lc_acc:
       degraded_hold_s: 1.0         # bad/missing objects or driver input: hold (never accelerate) this long [s]
       degraded_a_mps2: -1.0        # ... then brake this gently [m/s^2]; without odometry the command decays to it
       degraded_speed_fraction: 0.8 # ... down to this fraction of the speed when the data went bad, then hold
+      resistance_observer_s: 0.0   # 0 = off: lc_sim's plant is eq. 2.1.1 with vehicle.yaml; run_stack sets 0.3 s
+      resistance_max_n: 6000.0     # bound of the resistance estimate [N]
+      resistance_rate_mps3: 0.5    # the estimate moves the acceleration at most this per second [m/s^3]

@@ -60,6 +60,16 @@ class AccParams:
     degraded_speed_fraction: float = param(0.8, "", 0.0, 1.0, "the gentle braking ends at this fraction of the "
                                            "speed the ego had when its data went bad; then it holds")
 
+    resistance_observer_s: float = param(0.0, "s", 0.0, 10.0,
+                                         "time constant of the resistance observer; 0 = off (the plant is eq. "
+                                         "2.1.1 with vehicle.yaml, as lc_sim's). On: what eq. 2.1.1 does not "
+                                         "explain (other drag, grade, a mass error) is estimated from the measured "
+                                         "speed and added to the force, so the ego shows the acceleration asked "
+                                         "(run_stack: 0.3 s)")
+    resistance_max_n: float = param(6000.0, "N", 0.0, 1.0e5, "bound of the resistance estimate (|.|)")
+    resistance_rate_mps3: float = param(0.5, "m/s^3", 0.01, 10.0, "the estimate moves the acceleration by at most "
+                                        "this per second (it adds at most this to the jerk)")
+
     def check(self) -> None:
         if self.envelope_a_max_mps2 < self.a_max_mps2:
             raise ValueError("envelope_a_max_mps2: must not be below a_max_mps2")
@@ -158,12 +168,36 @@ class AccCore:
         self._gap_btn_prev = False
         self.blind: Blind | None = None          # since when the data is bad, and what the ego did then
         self.last_odom: tuple[float, float] | None = None   # (t_s, v_mps) of the last step with odometry
+        self.resistance_n = 0.0                  # the observer's estimate (0 when it is off)
+        self._applied: tuple[float, float, float] | None = None   # (t_s, v_mps, force_n) of the last command
 
     def lane_of(self, y_m: float) -> int:
         return lane_index(y_m, self.road.lane_width_m, self.road.lanes)
 
+    def observe(self, t_s: float, v_mps: float) -> None:
+        """The resistance observer: over the last period the command was ``force`` and the speed went from v0 to
+        v; eq. 2.1.1 explains m (v - v0)/dt = c force - b v0 - r: the rest r is low-pass filtered (time constant
+        ``resistance_observer_s``) into ``resistance_n``."""
+        p, veh = self.p, self.vehicle
+        if p.resistance_observer_s <= 0 or self._applied is None:
+            return
+        t0, v0, force = self._applied
+        dt = t_s - t0
+        if not 0 < dt <= 3 * self.dt + 1e-9:         # no measurement over a gap: keep the estimate
+            return
+        r = veh.transmission_c * force - veh.damping_n_s_per_m * v0 - veh.mass_kg * (v_mps - v0) / dt
+        step = dt / (p.resistance_observer_s + dt) * (r - self.resistance_n)
+        limit = veh.mass_kg * p.resistance_rate_mps3 * dt
+        self.resistance_n += min(max(step, -limit), limit)
+        self.resistance_n = min(max(self.resistance_n, -p.resistance_max_n), p.resistance_max_n)
+
+    def force_of(self, a_mps2: float, v_mps: float) -> float:
+        """The force that gives the ego ``a_mps2``: eq. 2.1.1 solved for the input, plus the observed resistance."""
+        return accel_to_force(self.vehicle, a_mps2, v_mps) + self.resistance_n / self.vehicle.transmission_c
+
     def update(self, inp: AccInput) -> AccOutput:
         p, warnings, road, ego_length = self.p, [], self.road, self.vehicle.length_m
+        self.observe(inp.t_s, inp.v_mps)
         if inp.gap_button and not self._gap_btn_prev:
             opts = p.time_gap_options_s
             i = min(range(len(opts)), key=lambda k: abs(opts[k] - self.h))
@@ -255,20 +289,24 @@ class AccCore:
         if source == "mpc":
             # forwarded as it is: the MPC enforces its own force, force-rate and speed
             # constraints (eq. 5.1.14-5.1.15); the arbiter only chooses who is in charge
-            force = inp.mpc_force_n
+            # (plus the observed resistance its model does not know: 0 with the observer off)
+            force = inp.mpc_force_n + self.resistance_n / self.vehicle.transmission_c
         else:
             lo = p.emergency_a_min_mps2 if emergency else p.a_min_mps2
             a = min(max(a, lo), p.a_max_mps2)
             j = jerk_limit_mps3(v, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * self.dt
+            if p.resistance_observer_s > 0:
+                j = max(j - p.resistance_rate_mps3 * self.dt, 0.5 * j)   # the observer may add its rate
             if emergency and a < self.a_prev:
                 a = max(a, self.a_prev - 4.0 * j)  # braking may build up faster, but not as a step
             else:
                 a = rate_limit(a, self.a_prev, j)
             if source == "degraded":
                 a = min(a, 0.0)  # blind: stop accelerating now; comfort (jerk) comes second
-            force = accel_to_force(self.vehicle, a, v)
+            force = self.force_of(a, v)
         self.a_prev = a
         self.last_odom = (inp.t_s, v)
+        self._applied = (inp.t_s, v, force)
         return AccOutput(state, event, a, force, source, lead, emergency, warnings)
 
     # -- degraded data (docs/interfaces.md, "Degraded inputs") -----------------------
@@ -304,8 +342,8 @@ class AccCore:
             a = min(self.a_prev, max(p.degraded_a_mps2, self.a_prev - j), 0.0)
         else:
             a = min(self.a_prev + j, 0.0)
-        self.a_prev, self.last_odom = a, (t_s, v)
-        return accel_to_force(self.vehicle, a, v)
+        self.a_prev, self.last_odom, self._applied = a, (t_s, v), None
+        return self.force_of(a, v)
 
 
 @dataclass(frozen=True)

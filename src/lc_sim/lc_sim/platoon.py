@@ -24,11 +24,15 @@ def lead_accel(t: float) -> float:
 
 
 def simulate_platoon(n: int = 8, h_s: float = 1.5, seconds: float = 80.0, tick_s: float = 0.05,
-                     substeps: int = 5, v0: float = 25.0, length_m: float = 4.8) -> dict:
-    """Returns t [s], v [m/s] (n+1 columns, 0 = lead), gap [m] and spacing error delta = h v - gap."""
+                     substeps: int = 5, v0: float = 25.0, length_m: float = 4.8, acc: dict | None = None,
+                     plant: dict | None = None) -> dict:
+    """Returns t [s], v [m/s] (n+1 columns, 0 = lead), gap [m] and spacing error delta = h v - gap.
+    ``acc``: AccParams overrides; ``plant``: VehicleParams overrides of the followers' plant only (a vehicle
+    that is not the one the controllers model)."""
     options = AccParams().time_gap_options_s
-    p = build(AccParams, {"time_gap_s": h_s, "time_gap_options_s": sorted(set(options) | {h_s})})
+    p = build(AccParams, {"time_gap_s": h_s, "time_gap_options_s": sorted(set(options) | {h_s})} | (acc or {}))
     veh = VehicleParams(length_m=length_m)
+    real = VehicleParams(**{"length_m": length_m} | (plant or {}))
     cores = [AccCore(p, veh, tick_s, state=AccState.FOLLOW) for _ in range(n)]
     x = np.array([-(i * (h_s * v0 + length_m)) for i in range(n + 1)], dtype=float)
     v = np.full(n + 1, v0)
@@ -49,7 +53,7 @@ def simulate_platoon(n: int = 8, h_s: float = 1.5, seconds: float = 80.0, tick_s
             out = cores[i - 1].update(AccInput(t, x[i], 1.85, v[i], v0 + 5.0, obj))
             s = np.array([x[i], 1.85, 0, v[i], 0, 0])
             for _ in range(substeps):
-                s = rk4_step(veh, "point_mass", s, out.force_n, 0.0, tick_s / substeps)
+                s = rk4_step(real, "point_mass", s, out.force_n, 0.0, tick_s / substeps)
             new_x[i], new_v[i] = s[X], s[V]
         x, v = new_x, new_v
     return {"t": t_out, "v": v_out, "gap": gap_out, "delta": h_s * v_out[:, 1:] - gap_out}
