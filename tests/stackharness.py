@@ -101,20 +101,9 @@ class PointMassStack:
         self.env = ros_environment() | {"ROS_DOMAIN_ID": str(self.domain)}
         self._saved = dict(os.environ)
         os.environ.update(self.env)
-        repo = repo_of_nodes()
-        params = repo / "bringup" / "params"
         (workdir / "logs").mkdir(parents=True, exist_ok=True)
         self.procs: dict[str, subprocess.Popen] = {}
-        for name in NODES:
-            cmd = [sys.executable, "-m", f"{name}.node", "--ros-args", "--params-file", str(params / f"{name}.yaml")]
-            for shared in shared_files(name):
-                cmd += ["--params-file", str(params / shared)]
-            cmd += ["-p", "input_sync:=latest"] + [a for o in (overrides or {}).get(name, []) for a in ("-p", o)]
-            if name == "lc_mpc":
-                cmd += ["-p", "mpc.time_limit_s:=0.02"]
-            log = open(workdir / "logs" / f"{name}.log", "w")
-            self.procs[name] = subprocess.Popen(cmd, env=self.env, stdout=log, stderr=subprocess.STDOUT,
-                                                stdin=subprocess.DEVNULL, start_new_session=True)
+        self.start(workdir, overrides or {})
         import rclpy
         from rclpy.qos import QoSProfile
         self.rclpy = rclpy
@@ -142,6 +131,20 @@ class PointMassStack:
         self.node.create_subscription(DiagnosticArray, "/diagnostics",
                                       lambda m: self.rec.diags.extend((s.name, s.message) for s in m.status), sub_qos)
         self.node.create_subscription(String, "/acc/state", lambda m: self.rec.states.append(m.data), sub_qos)
+
+    def start(self, workdir: Path, overrides: dict[str, list[str]]) -> None:
+        """The five nodes, each its own process, as docs/interfaces.md starts them by hand."""
+        params = repo_of_nodes() / "bringup" / "params"
+        for name in NODES:
+            cmd = [sys.executable, "-m", f"{name}.node", "--ros-args", "--params-file", str(params / f"{name}.yaml")]
+            for shared in shared_files(name):
+                cmd += ["--params-file", str(params / shared)]
+            cmd += ["-p", "input_sync:=latest"] + [a for o in overrides.get(name, []) for a in ("-p", o)]
+            if name == "lc_mpc":
+                cmd += ["-p", "mpc.time_limit_s:=0.02"]
+            log = open(workdir / "logs" / f"{name}.log", "w")
+            self.procs[name] = subprocess.Popen(cmd, env=self.env, stdout=log, stderr=subprocess.STDOUT,
+                                                stdin=subprocess.DEVNULL, start_new_session=True)
 
     def _on_cmd(self, m) -> None:
         self.force = m.wrench.force.x

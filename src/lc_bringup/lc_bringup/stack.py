@@ -107,6 +107,9 @@ def parse_args(argv):
     ap.add_argument("--tick-s", type=float, default=0.05, help="the control period [s] (default 0.05)")
     ap.add_argument("--use-sim-time", action="store_true", help="the nodes follow /clock (a simulator's)")
     ap.add_argument("--no-mpc", action="store_true", help="without lc_mpc: lc_acc's fallback drives lane changes")
+    ap.add_argument("--resistance-observer-s", type=float, default=0.3,
+                    help="lc_acc's resistance observer time constant [s] (default 0.3; 0 = off: the vehicle is "
+                         "exactly eq. 2.1.1 with the vehicle file)")
     ap.add_argument("--duration-s", type=float, default=0.0, help="stop after this long (default 0: until Ctrl-C)")
     return ap.parse_args(argv)
 
@@ -118,6 +121,8 @@ def main(argv=None) -> int:
     try:
         if not 0.005 <= a.tick_s <= 1.0:
             raise StackError(f"--tick-s: {a.tick_s}: outside [0.005, 1] s")
+        if not 0 <= a.resistance_observer_s <= 10:
+            raise StackError(f"--resistance-observer-s: {a.resistance_observer_s}: outside [0, 10] s")
         if not 0 <= a.duration_s <= 1e6:
             raise StackError(f"--duration-s: {a.duration_s}: outside [0, 1e6] s")
         shared = load_shared(a.road, a.vehicle)
@@ -137,7 +142,10 @@ def main(argv=None) -> int:
     overrides = {"input_sync": "latest", "use_sim_time": a.use_sim_time, "late_warn_s": a.tick_s / 2,
                  "stats_dir": str(out / "stats")}
     per_node = {graph.MPC.name: {"mpc.tick_s": a.tick_s, "mpc.time_limit_s": min(0.02, 0.4 * a.tick_s)},
-                graph.ACC.name: {"tick_s": a.tick_s, **({"use_mpc": False} if a.no_mpc else {})}}
+                # a vehicle is not eq. 2.1.1 with vehicle.yaml: the resistance observer closes the loop on the
+                # measured speed (bounds and time gap on the acceleration the ego shows)
+                graph.ACC.name: {"tick_s": a.tick_s, "acc.resistance_observer_s": a.resistance_observer_s,
+                                 **({"use_mpc": False} if a.no_mpc else {})}}
     (out / "launch.json").write_text(json.dumps(
         {"stack": True, "nodes": {s.name: overrides | per_node.get(s.name, {}) for s in controllers},
          "shared": {k: str(v.relative_to(out)) for k, v in files.items()}}, indent=1))
