@@ -161,3 +161,26 @@ def test_the_lane_change_completes_and_lane_change_ends(bicycle_run):
     assert abs(log["y"][-1] - 1.5 * LANE_W) < 0.3 and log["lane_change"].any() and not log["lane_change"][-1]
     assert "LANE_CHANGE" in states and states[-1] in ("CRUISE", "FOLLOW", "APPROACH")
     assert np.nanmin(log["tgap"]) > 1.0
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--road", "bringup/params/vehicle.yaml"], "road: missing"),
+    (["--vehicle", "bringup/params/road.yaml"], "vehicle: missing"),
+    (["--road", "{bad_road}"], "road: lanes: 0: must be in [1, 6]"),
+    (["--road", "{not_yaml}"], "not UTF-8"),
+    (["--params-dir", "{empty}"], "lc_perception.yaml: <file>: missing"),
+    (["--record", "{full}"], "exists and is not an empty directory"),
+    (["--tick-s", "0"], "--tick-s: 0.0: outside"),
+])
+def test_run_stack_refuses_bad_files_and_arguments_before_anything_starts(tmp_path, args, words):
+    (tmp_path / "bad_road.yaml").write_text("/**:\n  ros__parameters:\n    road:\n      lanes: 0\n")
+    (tmp_path / "not_yaml.yaml").write_bytes(b"\xff\xfe road")
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "full").mkdir()
+    (tmp_path / "full" / "x").write_text("x")
+    args = [a.format(**{n: tmp_path / f for n, f in (("bad_road", "bad_road.yaml"), ("not_yaml", "not_yaml.yaml"),
+                                                      ("empty", "empty"), ("full", "full"))}) for a in args]
+    r = subprocess.run([sys.executable, str(REPO / "bringup" / "run_stack.py"), *args], capture_output=True,
+                       text=True, timeout=60, cwd=REPO)
+    assert r.returncode == 2 and words in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert r.stdout == ""                                  # nothing started, nothing written
