@@ -157,6 +157,42 @@ def test_mpc_starts_bumpless_on_the_indicator_and_lets_go_on_an_abort():
     assert off.force_n is None and s.changes[-1]["how"] == "abort" and s.track is None
 
 
+def test_mpc_starting_while_the_acc_brakes_beyond_its_bound_is_feasible_from_the_state():
+    """Issue 17 item 6: lc_acc braking at -3.3 m/s^2 (beyond lc_mpc's -2.94) when the change began made the QP
+    infeasible (the first move could not reach a >= -2.94 within m * 5 m/s^3 * dT = 392 N): 36 failures, a
+    held force for 1.8 s.  Now the first move starts from the nearest force that can."""
+    s = mpc_session()
+    drv = lambda t, left: c.DriverInput(t, 0.0, 25.0, left, False)       # noqa: E731
+    s.step(0, c.Odom(0, 0.0, 1.85, 0.0, 25.0), None, drv(0, False), c.Trajectory.empty(0))
+    v1 = 25.0 - 3.3 * 0.05                                               # measured: -3.3 m/s^2 over the tick
+    first = s.step(TICK_NS, c.Odom(TICK_NS, 1.25, 1.85, 0.0, v1), None, drv(TICK_NS, True), plan_sample(TICK_NS, 1.25))
+    assert s.solves == {"ok": 1, "failed": 0} and first.force_n is not None
+    a_first = (first.force_n - VEH.damping_n_s_per_m * v1) / VEH.mass_kg
+    assert -2.94 - 1e-9 <= a_first <= -2.94 + 5.0 * 0.05 + 1e-9
+
+
+def test_a_failed_mpc_solve_gives_no_command_never_a_held_force(monkeypatch):
+    """Issue 17 item 6: the fallback on a failed solve was the previous plan's next move (a held force); now
+    there is no command that tick (lc_acc's law drives) and the next solve starts from the force applied."""
+    from lc_mpc.core import MpcResult
+    s = mpc_session()
+    drv = lambda t, left: c.DriverInput(t, 0.0, 25.0, left, False)       # noqa: E731
+    s.step(0, c.Odom(0, 0.0, 1.85, 0.0, 25.0), None, drv(0, False), c.Trajectory.empty(0))
+    s.step(TICK_NS, c.Odom(TICK_NS, 1.25, 1.85, 0.0, 25.0), None, drv(TICK_NS, True), plan_sample(TICK_NS, 1.25))
+    real = s.mpc.step
+    monkeypatch.setattr(s.mpc, "step", lambda *a, **k: MpcResult(900.0, False, "infeasible", 0.0, np.zeros(50),
+                                                                  np.zeros(50), np.nan, False))
+    t2 = 2 * TICK_NS
+    out = s.step(t2, c.Odom(t2, 2.5, 1.9, 0.0, 25.0), None, drv(t2, True), plan_sample(t2, 2.5))
+    assert out.force_n is None and out.diags[0].key == "solver" and "lc_acc's law drives" in out.diags[0].message
+    monkeypatch.setattr(s.mpc, "step", real)
+    t3 = 3 * TICK_NS
+    v3 = 25.0 + 1.0 * 0.05                                               # lc_acc's law accelerated at 1 m/s^2
+    out = s.step(t3, c.Odom(t3, 3.75, 2.0, 0.0, v3), None, drv(t3, True), plan_sample(t3, 3.75))
+    applied = VEH.mass_kg * 1.0 + VEH.damping_n_s_per_m * v3
+    assert out.force_n is not None and abs(out.force_n - applied) <= s.mpc.p.df_max_n + 1e-6
+
+
 @pytest.mark.parametrize("traj, words", [
     (lambda t: c.Trajectory.empty(t), "empty trajectory"),
     (lambda t: None, "no valid trajectory"),

@@ -377,6 +377,13 @@ class LongitudinalMpc:
     def step(self, x0: np.ndarray, r: np.ndarray, leads: list, follower=None) -> MpcResult:
         """One MPC step from state x0 = [p, v] with reference r (Np positions)."""
         import time
+        # bumpless from the state: a previous force the first move cannot leave within the force-rate bound and
+        # reach the force and acceleration bounds (lc_acc braked harder than a_min_mps2 when the change began)
+        # would make the QP infeasible; the move starts from the nearest force that can
+        drag = self.alpha * float(x0[1])
+        band_lo = max(self.p.f_min_n, self.m * self.p.a_min_mps2 + drag)
+        band_hi = min(self.p.f_max_n, self.m * self.p.a_max_mps2 + drag)
+        self._u_prev = min(max(self._u_prev, band_lo - self.p.df_max_n), band_hi + self.p.df_max_n)
         q, l, u = self.vectors(np.asarray(x0, dtype=float), self._u_prev, r, leads, follower)
         t0 = time.perf_counter()
         sol = self.qp.solve(q, l, u)
@@ -386,7 +393,6 @@ class LongitudinalMpc:
             U = sol.x[:self.nc]
             self._last_plan = U
             # the solver meets the bounds to its tolerance (eps); the command meets them exactly
-            drag = self.alpha * float(x0[1])
             lo = max(self.p.f_min_n, self._u_prev - self.p.df_max_n, self.m * self.p.a_min_mps2 + drag)
             hi = min(self.p.f_max_n, self._u_prev + self.p.df_max_n, self.m * self.p.a_max_mps2 + drag)
             force = float(np.clip(U[0], lo, hi)) if lo <= hi else float(np.clip(U[0], self._u_prev - self.p.df_max_n,

@@ -46,6 +46,7 @@ class MpcSession:
         self.track: Tracking | None = None
         self.gap_limited = False
         self.solves = {"ok": 0, "failed": 0}
+        self.failed = False        # the last solve failed: the next one starts from the force applied
         self.changes: list[dict] = []
 
     def step(self, t_ns: int, odom: c.Odom | None, objects: c.ObjectList | None, driver: c.DriverInput | None,
@@ -93,12 +94,19 @@ class MpcSession:
             return MpcTick(None)
         r = self.track.horizon(t_s, tau, self.p.np_steps, self.p.tick_s)
         leads, follower = self.neighbours(None if objects is None else objects.objects, odom)
+        if self.failed and v_prev is not None:
+            # the last tick lc_acc's law drove: start again from the force it applied (estimated, bumpless)
+            a_now = (odom.v_mps - v_prev) / self.p.tick_s
+            self.mpc.reset(self.vehicle.mass_kg * a_now + self.vehicle.damping_n_s_per_m * odom.v_mps)
         res = self.mpc.step(np.array([odom.x_m, odom.v_mps]), r, leads, follower)
         self.gap_limited = res.gap_limited
         self.solves["ok" if res.ok else "failed"] += 1
-        diags = [] if res.ok else [c.Diag("solver", f"{self.p.solver} {res.status}: holding the previous plan's "
-                                                    "next move", 2)]
-        return MpcTick(res.force_n, res.predicted_p, c.MpcReference(t_ns, x_ref, odom.y_m, float(tau)), diags)
+        self.failed = not res.ok
+        if not res.ok:
+            # never a held force: no command this tick, lc_acc's own law drives from the acceleration it applied
+            return MpcTick(None, diags=[c.Diag("solver", f"{self.p.solver} {res.status}: no command this tick "
+                                                         "(lc_acc's law drives)", 2)])
+        return MpcTick(res.force_n, res.predicted_p, c.MpcReference(t_ns, x_ref, odom.y_m, float(tau)))
 
     def neighbours(self, objs: np.ndarray | None, odom: c.Odom) -> tuple[list, tuple | None]:
         """The nearest vehicle ahead (centre ahead of the ego's centre) in the lane the change started from and in
