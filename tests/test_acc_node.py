@@ -162,3 +162,50 @@ def test_one_odometry_stamped_an_hour_ahead_is_refused_and_poisons_nothing():
     finally:
         code = h.close()
     assert code == 0, h.output.decode()
+
+
+def test_latest_mode_forwards_the_mpc_answer_to_the_same_object_list_one_command_per_tick():
+    """Issue 17 item 5: lc_acc and lc_mpc both step on the same object list; lc_acc forwarded sometimes this tick's
+    MPC force and sometimes the previous one (329 of 3,142 ticks repeated one, peak jerk 10-11 m/s^3).  Here the
+    MPC's answer comes 10 ms after the object list on odd ticks and before it on even ones: every forwarded force
+    must be the answer of its own tick."""
+    h = NodeUnderTest("lc_acc.node", "-p", "input_sync:=latest", "-p", "use_mpc:=true")
+    try:
+        (p_odom, p_obj, p_drv), cmds = vehicle_inputs(h)
+        p_mpc = h.publisher(WrenchStamped, "/mpc/cmd")
+        states = h.collect(String, "/acc/state")
+        h.wait_subscribed()
+        answers = {}
+
+        def mpc_answer(hdr, k):
+            w = WrenchStamped()
+            w.header.stamp, w.header.frame_id = hdr.stamp, "base_link"
+            w.wrench.force.x = 400.0 + 20.0 * k
+            answers[hdr.stamp.sec * 1_000_000_000 + hdr.stamp.nanosec] = w.wrench.force.x
+            return w
+
+        for k in range(40):
+            p_odom.publish(odometry(h, 20.0))
+            p_drv.publish(Joy(header=h.header(-0.01), axes=[0.0, 25.0], buttons=[int(k >= 5), 0]))
+            h.spin(0.01)
+            hdr = h.header()
+            if k % 2 == 0:
+                p_mpc.publish(mpc_answer(hdr, k))
+                h.spin(0.005)
+                p_obj.publish(sensing_cloud(hdr, [(80.0, 1.85, 20.0)]))
+            else:
+                p_obj.publish(sensing_cloud(hdr, [(80.0, 1.85, 20.0)]))
+                h.spin(0.01)
+                p_mpc.publish(mpc_answer(hdr, k))
+            h.spin(0.04)
+        h.spin(0.2)
+        lc = [i for i, s in enumerate(states) if s.data == "LANE_CHANGE"]
+        assert len(lc) >= 25, [s.data for s in states]
+        forwarded = [(c.header.stamp.sec * 1_000_000_000 + c.header.stamp.nanosec, c.wrench.force.x)
+                     for i, c in enumerate(cmds) if i in lc[1:]]
+        assert len(forwarded) >= 25
+        wrong = [(t, f, answers.get(t)) for t, f in forwarded if f != answers.get(t)]
+        assert not wrong, wrong
+    finally:
+        code = h.close()
+    assert code == 0, h.output.decode()

@@ -76,3 +76,68 @@ def test_a_clock_that_jumps_back_starts_the_synchroniser_afresh(mode):
     # without the clock reset every new message was refused as out of order
     t3 = back + 50 * MS
     assert s.add("odom", t3, "d3", t3) is None and s.add("objects", t3, "o3", t3)[0] == "step"
+
+
+MS = 1_000_000
+
+
+def _waiting():
+    return InputSync(("odom", "objects", "mpc"), "objects", "latest", 0.2, optional=("mpc",), wait_for=("mpc",),
+                     wait_s=0.03)
+
+
+def test_latest_mode_steps_with_the_answer_to_the_same_trigger_whatever_the_order():
+    """Issue 17 item 5: lc_acc and lc_mpc step on the same object list; lc_acc forwarded sometimes this tick's MPC
+    force, sometimes the previous one (329 of 3,142 ticks repeated a force).  Now it waits for the answer."""
+    s = _waiting()
+    now = 1000 * MS
+    s.add("odom", now - 5 * MS, "o1", now)
+    s.add("mpc", now - 50 * MS, "m0", now)
+    # objects first, the MPC's answer 10 ms later: the step waits for it
+    assert s.add("objects", now, "b1", now) is None
+    assert s.add("mpc", now, "m1", now + 10 * MS) == ("step", now, {"odom": "o1", "objects": "b1", "mpc": "m1"})
+    # the answer first (lc_mpc was faster than lc_acc's own reader): at once
+    t2 = now + 50 * MS
+    s.add("mpc", t2, "m2", t2 + 2 * MS)
+    assert s.add("objects", t2, "b2", t2 + 3 * MS) == ("step", t2, {"odom": "o1", "objects": "b2", "mpc": "m2"})
+
+
+def test_an_answer_that_does_not_come_within_the_bound_is_not_replaced_by_the_previous_one():
+    s = _waiting()
+    now = 1000 * MS
+    s.add("odom", now, "o", now)
+    s.add("mpc", now - 50 * MS, "m0", now)
+    assert s.add("objects", now, "b", now) is None
+    assert s.expire_waits(now + 29 * MS) is None
+    # 30 ms: the step goes on without it (the fallback law), not with the previous tick's command
+    assert s.expire_waits(now + 30 * MS) == ("step", now, {"odom": "o", "objects": "b", "mpc": None})
+    assert s.gave_up == 1 and s.expire_waits(now + 40 * MS) is None
+
+
+def test_a_dead_mpc_is_awaited_three_times_then_not_until_it_answers_again():
+    s = _waiting()
+    t = 1000 * MS
+    for k in range(3):
+        assert s.add("objects", t + k * 50 * MS, k, t + k * 50 * MS) is None
+        assert s.expire_waits(t + k * 50 * MS + 30 * MS)[0] == "step"
+    t3 = t + 150 * MS
+    assert s.add("objects", t3, 3, t3) == ("step", t3, {"odom": None, "objects": 3, "mpc": None})
+    s.add("mpc", t3, "back", t3 + MS)                     # it answers again: awaited again
+    t4 = t3 + 50 * MS
+    assert s.add("objects", t4, 4, t4) is None
+
+
+def test_a_new_trigger_releases_the_pending_step_first():
+    s = _waiting()
+    t = 1000 * MS
+    assert s.add("objects", t, "b1", t) is None
+    assert s.add("objects", t + 50 * MS, "b2", t + 50 * MS) == ("step", t, {"odom": None, "objects": "b1",
+                                                                            "mpc": None})
+    assert s.add("mpc", t + 50 * MS, "m2", t + 55 * MS) == ("step", t + 50 * MS,
+                                                             {"odom": None, "objects": "b2", "mpc": "m2"})
+
+
+def test_exact_mode_ignores_the_wait():
+    from lc_common.sync import SyncParams
+    s = SyncParams().input_sync_for(("objects", "mpc"), "objects", wait_for=("mpc",), wait_s=0.03)
+    assert s.wait_for == () and s.wait_ns == 0

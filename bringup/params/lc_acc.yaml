@@ -6,6 +6,7 @@ lc_acc:
     objects_topic: /perception/objects  # tracked objects from lc_perception (vehicle a from its roles)
     use_maneuver: true                  # synchronise on /maneuver/advice (v_Ef of an advised change)
     use_mpc: true                       # synchronise on /mpc/cmd and forward it in LANE_CHANGE (run_highway --no-mpc: false)
+    mpc_wait_s: 0.03                    # latest mode: wait for lc_mpc's answer to the same object list [s]
     acc:
       time_gap_s: 1.5              # h of eq. 2.2.4 [s], one of the options below
       time_gap_options_s: [1.0, 1.5, 2.2]

@@ -32,6 +32,8 @@ class AccNodeParams(SyncParams):
                                           "MPC command, cruise towards the maneuver's v_Ef when it is above v_des")
     use_mpc: bool = param(False, doc="also synchronise on /mpc/cmd (lc_mpc in the graph): in LANE_CHANGE its "
                                      "force is forwarded, without one the fallback law is in charge")
+    mpc_wait_s: float = param(0.03, "s", 0.0, 0.5, "latest mode: wait this long for lc_mpc's answer to the same "
+                                                   "object list (one command per tick), then go on without it")
 
 
 class AccNode(LcNode):
@@ -42,9 +44,13 @@ class AccNode(LcNode):
         self.session = AccSession(self.load_params(AccParams, "acc."), self.vehicle, self.road, n.tick_s)
         keys = ("odom", "objects", "driver") + (("advice",) if n.use_maneuver else ()) + (("mpc",) if n.use_mpc else ())
         # lc_mpc is optional: if it dies, the arbiter's fallback takes over after one grace period
-        self.sync = n.input_sync_for(keys, "objects", optional=("mpc",) if n.use_mpc else ())
+        # in latest mode lc_mpc answers the same object list: wait for that answer (one command per tick)
+        self.sync = n.input_sync_for(keys, "objects", optional=("mpc",) if n.use_mpc else (),
+                                     wait_for=("mpc",) if n.use_mpc else (), wait_s=n.mpc_wait_s)
         if n.use_mpc:
             self.watch_optional_inputs()
+            if self.sync.wait_for:
+                self.watch_awaited_inputs()
         self.pub_cmd = self.output(c.CONTROL_CMD)
         self.pub_accel = self.output(c.CONTROL_ACCEL)
         self.pub_state = self.output(c.ACC_STATE)

@@ -252,6 +252,21 @@ class LcNode(Node):
             lost_before = set(self.sync.exact.lost)
             self.step(t_ns, inputs)
 
+    def watch_awaited_inputs(self) -> None:
+        """latest mode with ``wait_for`` keys: a steady 5 ms timer runs the pending step once what it waits for
+        came or its wait is over (reported ``late:<key>``)."""
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+
+        def check() -> None:
+            gave_up = self.sync.gave_up
+            res = self.sync.expire_waits(self.get_clock().now().nanoseconds)
+            if self.sync.gave_up > gave_up:
+                self.warn(f"late:{','.join(self.sync.wait_for)}", f"no {', '.join(self.sync.wait_for)} of the "
+                          f"step's stamp within {self.sync.wait_ns * 1e-9:g} s: the step goes without it")
+            if res is not None:
+                self.step(res[1], res[2])
+        self._wait_timer = self.create_timer(0.005, self._guard(check, "wait"), clock=steady)
+
     def watch_optional_inputs(self) -> None:
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._expiry_timer = self.create_timer(0.05, self._guard(self.expire_optional_inputs, "expiry"),

@@ -106,7 +106,8 @@ class InputSync:
     """
 
     def __init__(self, keys: tuple[str, ...], trigger: str, mode: str, stale_s: float,
-                 optional: tuple[str, ...] = (), grace_s: float = 0.3, future_s: float = 0.5):
+                 optional: tuple[str, ...] = (), grace_s: float = 0.3, future_s: float = 0.5,
+                 wait_for: tuple[str, ...] = (), wait_s: float = 0.0):
         if mode not in ("exact", "latest"):
             raise ValueError(f"input sync mode must be exact or latest, not {mode!r}")
         self.keys, self.trigger, self.mode, self.stale_ns = keys, trigger, mode, int(stale_s * 1e9)
@@ -115,6 +116,12 @@ class InputSync:
         self.exact = StampSync(keys, optional=optional, grace_s=grace_s)
         self.latest: dict[str, tuple[int, Any]] = {}
         self.resets = 0
+        # latest mode: keys computed on the trigger itself (lc_mpc's answer to the same object list): a step
+        # waits up to wait_s (node clock) for their message of the trigger's stamp; then it goes without them
+        self.wait_for, self.wait_ns = tuple(wait_for), int(wait_s * 1e9)
+        self.pending: tuple[int, int, Any] | None = None  # (the trigger's stamp, node clock then, its value)
+        self.missed = {k: 0 for k in wait_for}           # consecutive waits given up, per key (3: not awaited)
+        self.gave_up = 0
 
     @property
     def dropped(self) -> int:
@@ -154,13 +161,50 @@ class InputSync:
         if last is not None and t_ns < last[0]:
             return ("refused", f"out_of_order:{key}", f"{key} stamped {t_ns} ns is older than the previous one")
         self.latest[key] = (t_ns, value)
+        if key in self.missed:
+            self.missed[key] = 0
         if key != self.trigger:
+            if self.pending is not None and not self._awaited(self.pending[0]):
+                (t_p, _, trig), self.pending = self.pending, None
+                return ("step", t_p, self._inputs(t_p, trig))
             return None
+        out = self._give_up() if self.pending is not None else None   # a new trigger: the old one goes on
+        if out is not None or (self.wait_ns > 0 and self._awaited(t_ns)):
+            self.pending = (t_ns, now_ns, value)
+            return out
+        return ("step", t_ns, self._inputs(t_ns, value))
+
+    def _inputs(self, t_ns: int, trigger_value: Any, without: tuple[str, ...] = ()) -> dict[str, Any]:
+        """The step of the trigger of stamp t_ns: its value, the newest of the others (None when stale)."""
         inputs = {}
         for k in self.keys:
             got = self.latest.get(k)
-            inputs[k] = None if got is None or t_ns - got[0] > self.stale_ns else got[1]
-        return ("step", t_ns, inputs)
+            inputs[k] = None if got is None or t_ns - got[0] > self.stale_ns or k in without else got[1]
+        inputs[self.trigger] = trigger_value
+        return inputs
+
+    def _awaited(self, t_ns: int) -> list[str]:
+        """The wait_for keys without a message of stamp t_ns yet (a key given up 3 times running is not
+        awaited until it comes again: a dead lc_mpc does not delay every step)."""
+        return [k for k in self.wait_for if self.missed[k] < 3 and (k not in self.latest or self.latest[k][0] < t_ns)]
+
+    def _give_up(self):
+        (t_p, _, trig), self.pending = self.pending, None
+        late = tuple(self._awaited(t_p))
+        for k in late:
+            self.missed[k] += 1
+        self.gave_up += bool(late)
+        return ("step", t_p, self._inputs(t_p, trig, without=late))
+
+    def expire_waits(self, now_ns: int):
+        """latest mode: the pending step, once what it waits for came or ``wait_s`` is over (node clock)."""
+        if self.pending is None:
+            return None
+        t_p, since, trig = self.pending
+        if not self._awaited(t_p):
+            self.pending = None
+            return ("step", t_p, self._inputs(t_p, trig))
+        return self._give_up() if now_ns - since >= self.wait_ns else None
 
 
 @dataclass(frozen=True)
@@ -180,5 +224,9 @@ class SyncParams:
                                                  "refused (future:<key>); held inputs that far ahead mean the clock "
                                                  "jumped back: the synchroniser starts afresh")
 
-    def input_sync_for(self, keys: tuple[str, ...], trigger: str, optional: tuple[str, ...] = ()) -> InputSync:
-        return InputSync(keys, trigger, self.input_sync, self.stale_s, optional, future_s=self.future_s)
+    def input_sync_for(self, keys: tuple[str, ...], trigger: str, optional: tuple[str, ...] = (),
+                       wait_for: tuple[str, ...] = (), wait_s: float = 0.0) -> InputSync:
+        """``wait_for``/``wait_s``: in latest mode, keys computed on the trigger itself (InputSync)."""
+        latest = self.input_sync == "latest"
+        return InputSync(keys, trigger, self.input_sync, self.stale_s, optional, future_s=self.future_s,
+                         wait_for=wait_for if latest else (), wait_s=wait_s if latest else 0.0)
