@@ -93,14 +93,19 @@ def test_latest_mode_answers_publishers_with_rclpy_default_and_sensor_data_qos(q
     assert code == 0, h.output.decode()
 
 
+def acc_with_mpc():
+    """lc_acc in latest mode forwarding /mpc/cmd, with the vehicle's inputs, an /mpc/cmd publisher and the
+    collected /control/cmd and /acc/state."""
+    h = NodeUnderTest("lc_acc.node", "-p", "input_sync:=latest", "-p", "use_mpc:=true")
+    pubs, cmds = vehicle_inputs(h)
+    return h, pubs, cmds, h.publisher(WrenchStamped, "/mpc/cmd"), h.collect(String, "/acc/state")
+
+
 def test_a_forged_mpc_command_never_leaves_the_stack():
     """Issue 15: /mpc/cmd = 1e7 N during LANE_CHANGE was forwarded as /control/cmd = 1e7 N, and stayed near it
     in CRUISE after the forgery stopped (the jerk limiter started from the forged acceleration)."""
-    h = NodeUnderTest("lc_acc.node", "-p", "input_sync:=latest", "-p", "use_mpc:=true")
+    h, (p_odom, p_obj, p_drv), cmds, p_mpc, states = acc_with_mpc()
     try:
-        (p_odom, p_obj, p_drv), cmds = vehicle_inputs(h)
-        p_mpc = h.publisher(WrenchStamped, "/mpc/cmd")
-        states = h.collect(String, "/acc/state")
         h.wait_subscribed()
 
         def cycle(left, forged):
@@ -169,11 +174,8 @@ def test_latest_mode_forwards_the_mpc_answer_to_the_same_object_list_one_command
     MPC force and sometimes the previous one (329 of 3,142 ticks repeated one, peak jerk 10-11 m/s^3).  Here the
     MPC's answer comes 10 ms after the object list on odd ticks and before it on even ones: every forwarded force
     must be the answer of its own tick."""
-    h = NodeUnderTest("lc_acc.node", "-p", "input_sync:=latest", "-p", "use_mpc:=true")
+    h, (p_odom, p_obj, p_drv), cmds, p_mpc, states = acc_with_mpc()
     try:
-        (p_odom, p_obj, p_drv), cmds = vehicle_inputs(h)
-        p_mpc = h.publisher(WrenchStamped, "/mpc/cmd")
-        states = h.collect(String, "/acc/state")
         h.wait_subscribed()
         answers = {}
 

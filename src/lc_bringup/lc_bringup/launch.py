@@ -133,6 +133,13 @@ class Graph:
                 p.wait()
         return procs[-1].returncode if procs else None
 
+    def shutdown(self, controllers) -> None:
+        """The end of a run: the controllers (SIGINT, all at once), then the recorder (it drains what is in
+        flight), then SIGKILL for anything left."""
+        self.stop(*(c.name for c in controllers))
+        self.stop(graph.RECORDER.name)
+        self.kill_all()
+
     def exited(self) -> dict[str, int]:
         return {n: p.returncode for n, p in self.procs.items() if p.poll() is not None}
 
@@ -336,9 +343,7 @@ def main(argv: list[str] | None = None) -> int:
         print("run_highway: interrupted, stopping the graph", file=sys.stderr)
         sim_code = g.stop("lc_sim")
     finally:
-        g.stop(*(c.name for c in controllers))
-        g.stop(graph.RECORDER.name)
-        g.kill_all()
+        g.shutdown(controllers)
         if lock is not None:
             lock.close()
     wall = time.perf_counter() - t_wall

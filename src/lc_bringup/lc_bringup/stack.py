@@ -174,9 +174,7 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("run_stack: stopping", file=sys.stderr)
     finally:
-        g.stop(*(s.name for s in controllers))
-        g.stop(graph.RECORDER.name)
-        g.kill_all()
+        g.shutdown(controllers)
         if lock is not None:
             lock.close()
     bad = {n: c_ for n, c_ in g.exited().items() if c_ != 0}
