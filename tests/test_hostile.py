@@ -279,11 +279,16 @@ def test_perception_session_output_always_meets_the_contract(run):
     from lc_perception.session import PerceptionSession
     from lc_perception.tracker import TrackerParams
     s = PerceptionSession(build(TrackerParams, {}), ROAD)
+    last_objs = last_odom = None
     for t, odom, objs, _ in run:
         out = s.step(t, odom, objs)
         assert out.objects is not None
         back = c.decode_objects(c.encode_objects(t, out.objects, out.degraded), c.PERCEPTION_FIELDS)
-        assert back.degraded == (objs is None or odom is None)
+        last_objs = t if objs is not None else last_objs
+        last_odom = t if odom is not None else last_odom
+        # degraded when either input is older than coast_s (0.1 s)
+        stale = [last is None or t - last > 100_000_000 for last in (last_objs, last_odom)]
+        assert back.degraded == any(stale)
 
 
 @given(ticks(c.PERCEPTION_DTYPE, 40), st.lists(st.one_of(st.none(), st.floats(-c.FORCE_MAX_N, c.FORCE_MAX_N)),

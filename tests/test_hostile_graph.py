@@ -39,6 +39,7 @@ RUN_S = 24.0
 #: the plant's speed moves within the tick a command is in flight: the drag b dv of one tick (<= 0.1 m/s) is
 #: 1.6e-3 m/s^2 of apparent acceleration in a command that holds the speed
 HOLD_TOL_MPS2 = 2e-3
+COAST_S = 0.1         # lc_perception bridges refused clouds by prediction this long (tracker.coast_s)
 
 
 def case_at(t):
@@ -61,19 +62,21 @@ def inject(tick, stack):
         fields = tuple((n, 7, 4) if n == "x" else (n, d, s) for n, d, s in
                        (("id", 6, 4), ("x", 8, 8), ("y", 8, 8), ("vx", 8, 8), ("vy", 8, 8), ("length", 8, 8),
                         ("width", 8, 8)))
-        tick.sensing, tick.invalid = sensing_cloud(hdr, rows, fields=fields), True
+        tick.sensing, tick.invalid = sensing_cloud(hdr, rows, fields=fields), into >= COAST_S - 1e-9
     elif case == "future_odom":
         tick.odom.header.stamp.sec += 3600
         tick.odom.twist.twist.linear.x = 0.0
     elif case == "cloud_1e300":
-        tick.sensing, tick.invalid = sensing_cloud(hdr, rows + [(2, 1e300, 5.55, 20.0, 0.0, 4.8, 1.8)]), True
+        tick.sensing, tick.invalid = sensing_cloud(hdr, rows + [(2, 1e300, 5.55, 20.0, 0.0, 4.8, 1.8)]), \
+            into >= COAST_S - 1e-9
     elif case == "duplicate_ids":
-        tick.sensing, tick.invalid = sensing_cloud(hdr, rows + [(1, x_lead + 40, 1.85, 20.0, 0.0, 4.8, 1.8)]), True
+        tick.sensing, tick.invalid = sensing_cloud(hdr, rows + [(1, x_lead + 40, 1.85, 20.0, 0.0, 4.8, 1.8)]), \
+            into >= COAST_S - 1e-9
     elif case == "row_step":
-        tick.sensing, tick.invalid = sensing_cloud(hdr, rows, row_step_extra=8), True
+        tick.sensing, tick.invalid = sensing_cloud(hdr, rows, row_step_extra=8), into >= COAST_S - 1e-9
     elif case == "other_frame":
         hdr.frame_id = "base_link"
-        tick.sensing, tick.invalid = sensing_cloud(hdr, rows), True
+        tick.sensing, tick.invalid = sensing_cloud(hdr, rows), into >= COAST_S - 1e-9
     elif case == "odom_1e300":
         tick.odom.pose.pose.position.x = 1e300
         tick.invalid = into >= STALE_S

@@ -317,12 +317,15 @@ def test_refused_detections_are_not_an_empty_road():
     for k in range(10, 70):                                      # 3 s of refused clouds (n_delete = 5 frames)
         t = k * TICK_NS
         out = s.step(t, c.Odom(t, 20.0 * k * 0.05, 1.85, 0.0, 20.0), None)
-        assert out.degraded and len(out.objects) == 3 and "degraded:objects" in {d.key for d in out.diags}
+        assert len(out.objects) == 3
+        # coast_s = 0.1 s after the last valid list (k = 9) the prediction bridges; from k = 12 on: degraded
+        assert out.degraded == (k >= 12) and ("degraded:objects" in {d.key for d in out.diags}) == (k >= 12)
     # vehicle a is still there, predicted 3 s on at its 20 m/s
     assert out.objects["x"][out.objects["role"] == c.Role.A][0] == pytest.approx(lead_x + 60.0, abs=1.0)
-    t = 70 * TICK_NS
-    out = s.step(t, None, _detections(3, t, 70.0))
-    assert out.degraded and not out.objects["role"].any()        # no odometry: no roles, so degraded
+    for k in range(70, 74):                                      # no odometry: roles from the last position ...
+        t = k * TICK_NS
+        out = s.step(t, None, _detections(3, t, 20.0 * k * 0.05))
+        assert out.degraded == (k >= 72) and out.objects["role"].any() == (k < 72)   # ... for 0.1 s
 
 
 def test_an_overloaded_frame_tracks_the_nearest_and_reports_the_rest():

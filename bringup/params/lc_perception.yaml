@@ -14,4 +14,5 @@ lc_perception:
       n_confirm: 3               # hits to confirm a track
       n_delete: 5                # consecutive misses to delete a confirmed track
       lane_hysteresis_m: 0.3     # [m]
+      coast_s: 0.1               # a refused/missing list (or odometry) bridged by prediction this long [s]
       max_objects: 64            # detections per frame tracked, the nearest to the ego

@@ -21,29 +21,41 @@ class PerceptionSession:
     def __init__(self, p: TrackerParams, road: RoadParams):
         self.tracker = Tracker(p, road)
         self.frames = 0
-        self.ego_xy: tuple[float, float] | None = None     # the last valid odometry's position
+        self.coast_ns = int(p.coast_s * 1e9)
+        self.ego_xy: tuple[float, float] | None = None     # the last valid odometry's position ...
+        self.odom_ns: int | None = None                    # ... and its stamp
+        self.detections_ns: int | None = None              # the last valid detection list's stamp
+
+    def _recent(self, since_ns: int | None, t_ns: int) -> bool:
+        return since_ns is not None and t_ns - since_ns <= self.coast_ns
 
     def step(self, t_ns: int, odom: Odom | None, objects: ObjectList | None) -> PerceptionOutput:
         """A refused or missing detection list (None) is not an empty road: the tracks are predicted (none is
-        missed or deleted) and the output is flagged degraded.  Without odometry the roles cannot be assigned:
-        the output is degraded too (a controller reading vehicle a from the roles must not take "no role" for
-        "no lead").  Of more than ``max_objects`` detections the nearest to the ego are tracked."""
+        missed or deleted). Up to ``coast_s`` after the last valid list the prediction bridges the gap; later
+        the output is flagged degraded.  Without odometry the roles are assigned from the last valid position
+        for ``coast_s``; later they cannot be, and the output is degraded too (a controller reading vehicle a
+        from the roles must not take "no role" for "no lead").  Of more than ``max_objects`` detections the
+        nearest to the ego are tracked."""
         diags = []
         if odom is not None:
-            self.ego_xy = (odom.x_m, odom.y_m)
+            self.ego_xy, self.odom_ns = (odom.x_m, odom.y_m), t_ns
         try:
             if objects is None:
                 self.tracker.predict(t_ns)
-                diags.append(Diag("degraded:objects", "no valid detections: tracks predicted, output degraded"))
             else:
                 self.tracker.step(t_ns, self._nearest(objects.objects, diags))
+                self.detections_ns = t_ns
         except ValueError as exc:
             return PerceptionOutput(None, [Diag("time_jump", str(exc))])
         self.frames += 1
-        if odom is None:
+        degraded = False
+        if objects is None and not self._recent(self.detections_ns, t_ns):
+            degraded = True
+            diags.append(Diag("degraded:objects", "no valid detections: tracks predicted, output degraded"))
+        if odom is None and not self._recent(self.odom_ns, t_ns):
             diags.append(Diag("missing:odom", "no valid odometry: roles not assigned, output degraded"))
             return PerceptionOutput(self.tracker.objects(None, None), diags, True)
-        return PerceptionOutput(self.tracker.objects(odom.x_m, odom.y_m), diags, objects is None)
+        return PerceptionOutput(self.tracker.objects(*self.ego_xy), diags, degraded)
 
     def _nearest(self, det: np.ndarray, diags: list) -> np.ndarray:
         n_max = self.tracker.p.max_objects

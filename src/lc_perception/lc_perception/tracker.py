@@ -39,6 +39,9 @@ class TrackerParams:
     n_confirm: int = param(3, "", 1, 50, "hits before a track is confirmed (published)")
     n_delete: int = param(5, "", 1, 100, "consecutive misses before a confirmed track is deleted")
     lane_hysteresis_m: float = param(0.3, "m", 0.0, 2.0, "a track changes lane this far past the boundary")
+    coast_s: float = param(0.1, "s", 0.0, 1.0, "a refused or missing detection list (or odometry) is bridged by "
+                                               "the prediction, the output not degraded, up to this long after the "
+                                               "last valid one")
     max_objects: int = param(64, "", 1, 4096, "detections per frame tracked: the nearest to the ego (the rest "
                                               "are reported as overload:objects)")
 
