@@ -116,14 +116,27 @@ def test_bad_data_is_refused_and_the_workspace_survives(problem):
     assert check_data(q, l, u) is None
 
 
-def test_an_infeasible_qp_falls_back_within_the_force_bounds():
-    """A force of 20 kN applied at the start (above F_max = 10 kN, and dF = 3 kN cannot bring
-    it back in one move): the rate rows and the force rows conflict, DAQP says infeasible and
-    the step holds the safe fallback within eq. 5.2.1's bounds."""
+def test_a_start_outside_the_bounds_starts_from_the_state_not_infeasible():
+    """Issue 17 item 6: a force of 20 kN applied at the start (above F_max = 10 kN and the 0.3 g bound; dF cannot
+    bring it back in one move) made the rate rows and the force rows conflict: DAQP said infeasible and the step
+    held a fallback.  Now the move starts from the nearest force from which the bounds are reachable: solved, and
+    the first move is at the acceleration bound (m a_max + b v = 5238 N at 25 m/s)."""
     p = build(MpcParams, {})
     mpc = LongitudinalMpc(p, VEH.mass_kg, VEH.damping_n_s_per_m)
     mpc.reset(20000.0)
     res = mpc.step(np.array([0.0, 25.0]), REF.horizon(0.0, p.np_steps, p.tick_s), [])
+    assert res.ok, res.status
+    assert res.force_n == pytest.approx(VEH.mass_kg * p.a_max_mps2 + VEH.damping_n_s_per_m * 25.0, abs=1e-6)
+
+
+def test_an_infeasible_qp_falls_back_within_the_force_bounds():
+    """An ego above the speed bound (45 m/s against v_max 40 m/s) cannot be brought under it in one step at
+    -2.94 m/s^2: the speed rows are infeasible, DAQP says so and the step's force stays within eq. 5.2.1's
+    bounds (lc_mpc's session then sends no command: tests/test_sessions.py)."""
+    p = build(MpcParams, {})
+    mpc = LongitudinalMpc(p, VEH.mass_kg, VEH.damping_n_s_per_m)
+    mpc.reset(VEH.damping_n_s_per_m * 45.0)
+    res = mpc.step(np.array([0.0, 45.0]), REF.horizon(0.0, p.np_steps, p.tick_s), [])
     assert not res.ok and res.status == "infeasible"
     assert p.f_min_n <= res.force_n <= p.f_max_n
 
