@@ -167,7 +167,7 @@ class AccCore:
         self._lc_over = False
         self._gap_btn_prev = False
         self.blind: Blind | None = None          # since when the data is bad, and what the ego did then
-        self.last_odom: tuple[float, float] | None = None   # (t_s, v_mps) of the last step with odometry
+        self.last_speed: tuple[float, float] | None = None  # (t_s, v_mps): measured, or dead-reckoned without odometry
         self.resistance_n = 0.0                  # the observer's estimate (0 when it is off)
         self._applied: tuple[float, float, float] | None = None   # (t_s, v_mps, force_n) of the last command
 
@@ -305,7 +305,7 @@ class AccCore:
                 a = min(a, 0.0)  # blind: stop accelerating now; comfort (jerk) comes second
             force = self.force_of(a, v)
         self.a_prev = a
-        self.last_odom = (inp.t_s, v)
+        self.last_speed = (inp.t_s, v)
         self._applied = (inp.t_s, v, force)
         return AccOutput(state, event, a, force, source, lead, emergency, warnings)
 
@@ -331,9 +331,9 @@ class AccCore:
         until that estimate is down to ``degraded_speed_fraction`` of it; then the ego holds.  No odometry yet:
         no force."""
         p = self.p
-        if self.last_odom is None:
+        if self.last_speed is None:
             return 0.0
-        t_prev, v_prev = self.last_odom
+        t_prev, v_prev = self.last_speed
         if self.blind is None:
             self.blind = Blind(t_prev, v_prev, min(self.a_prev, 0.0))
         v = max(v_prev + self.a_prev * max(t_s - t_prev, 0.0), 0.0)
@@ -342,7 +342,7 @@ class AccCore:
             a = min(self.a_prev, max(p.degraded_a_mps2, self.a_prev - j), 0.0)
         else:
             a = min(self.a_prev + j, 0.0)
-        self.a_prev, self.last_odom, self._applied = a, (t_s, v), None
+        self.a_prev, self.last_speed, self._applied = a, (t_s, v), None
         return self.force_of(a, v)
 
 

@@ -19,12 +19,9 @@ class AccTick:
     status: AccStatus | None = None      # /acc/status: the state with the tick's stamp, the acceleration asked
 
 
-
-
 class AccSession:
     def __init__(self, p: AccParams, vehicle: VehicleParams, road: RoadParams, tick_s: float):
         self.core = AccCore(p, vehicle, tick_s, road)
-        self.last_force = 0.0
         self.last_driver: DriverInput | None = None
         self.transitions: list[dict] = []
 
@@ -39,10 +36,10 @@ class AccSession:
         diags = [Diag(f"missing:{k}", f"no valid {k} for the step at {t_ns * 1e-9:.3f} s")
                  for k, v in (("odom", odom), ("driver", driver)) if v is None]
         if odom is None:
-            self.last_force = self.core.without_odometry(t_ns * 1e-9)
+            force = self.core.without_odometry(t_ns * 1e-9)
             diags.append(Diag("degraded:odom", "no valid odometry: the last command decays to a gentle brake"))
             status = AccStatus(t_ns, self.core.fsm.state, "no_odometry", self.core.a_prev, self.core.h)
-            return AccTick(self.last_force, self.core.fsm.state, None, diags, status)
+            return AccTick(force, self.core.fsm.state, None, diags, status)
         blind = objects is None or objects.degraded or driver is None
         if driver is None:
             driver = self.last_driver or DriverInput(t_ns, 0.0, odom.v_mps, False, False)
@@ -64,7 +61,6 @@ class AccSession:
                                           f"gently"))
         if out.emergency:
             diags.append(Diag("emergency", "TTC below the emergency threshold: emergency deceleration allowed", 2))
-        self.last_force = out.force_n
         lead = out.lead
         status = AccStatus(t_ns, out.state, out.source, out.a_des_mps2, self.core.h, lead.id if lead else -1,
                            lead.gap_m if lead else float("inf"), odom.v_mps)
