@@ -5,8 +5,8 @@ Starts lc_perception, lc_maneuver, lc_planner, lc_mpc and lc_acc (no lc_sim) wit
 vehicle.yaml), says which topics it waits for and which it publishes, records a bag if asked, and stops
 cleanly on Ctrl-C (or SIGTERM).  A controller that dies fails the run loudly (exit 1, its name).
 
-Exit codes: 0 stopped by Ctrl-C / SIGTERM with every node clean, 1 a node died, 2 bad input (a file, a key,
-a value), 3 the nodes did not start.
+Exit codes: 0 stopped by Ctrl-C / SIGTERM (or after --duration-s) with every node clean, 1 a node died, 2 bad
+input (a file, a key, a value).
 """
 from __future__ import annotations
 
@@ -31,9 +31,8 @@ from .launch import Graph, check_envelope, claim_domain, write_shared
 
 #: what a vehicle publishes for the stack, and what the stack publishes for it
 VEHICLE_INPUTS = (c.ODOM, c.DRIVER, c.SENSING)
-STACK_OUTPUTS = (c.CONTROL_CMD, c.CONTROL_ACCEL, c.ACC_STATE, c.MANEUVER_STATE, c.ADVICE, c.REQUEST, c.TRAJECTORY,
-                 c.MPC_CMD, c.PERCEPTION, c.DIAGNOSTICS)
-READY_TIMEOUT_S = 60.0
+STACK_OUTPUTS = (c.CONTROL_CMD, c.CONTROL_ACCEL, c.ACC_STATE, c.ACC_STATUS, c.MANEUVER_STATE, c.ADVICE, c.REQUEST,
+                 c.TRAJECTORY, c.MPC_CMD, c.PERCEPTION, c.DIAGNOSTICS)
 
 
 class StackError(ValueError):

@@ -221,7 +221,9 @@ class LcNode(Node):
     def feed(self, key: str, t_ns: int, value) -> None:
         """Hand one input to ``self.sync`` (an InputSync); run ``self.step`` when a tick is complete."""
         now_ns = self.get_clock().now().nanoseconds
+        gave_up = getattr(self.sync, "gave_up", 0)
         res = self.sync.add(key, t_ns, value, now_ns)
+        self._report_gave_up(gave_up)
         late_s = getattr(self.params, "late_warn_s", 0.0)
         if late_s > 0 and now_ns > 0 and now_ns - t_ns > late_s * 1e9:
             self.warn(f"late:{key}", f"{key} arrived {(now_ns - t_ns) * 1e-6:.0f} ms after its stamp")
@@ -252,6 +254,11 @@ class LcNode(Node):
             lost_before = set(self.sync.exact.lost)
             self.step(t_ns, inputs)
 
+    def _report_gave_up(self, before: int) -> None:
+        if getattr(self.sync, "gave_up", 0) > before:
+            self.warn(f"late:{','.join(self.sync.wait_for)}", f"no {', '.join(self.sync.wait_for)} of the step's "
+                      f"stamp within {self.sync.wait_ns * 1e-9:g} s: the step goes without it")
+
     def watch_awaited_inputs(self) -> None:
         """latest mode with ``wait_for`` keys: a steady 5 ms timer runs the pending step once what it waits for
         came or its wait is over (reported ``late:<key>``)."""
@@ -260,9 +267,7 @@ class LcNode(Node):
         def check() -> None:
             gave_up = self.sync.gave_up
             res = self.sync.expire_waits(self.get_clock().now().nanoseconds)
-            if self.sync.gave_up > gave_up:
-                self.warn(f"late:{','.join(self.sync.wait_for)}", f"no {', '.join(self.sync.wait_for)} of the "
-                          f"step's stamp within {self.sync.wait_ns * 1e-9:g} s: the step goes without it")
+            self._report_gave_up(gave_up)
             if res is not None:
                 self.step(res[1], res[2])
         self._wait_timer = self.create_timer(0.005, self._guard(check, "wait"), clock=steady)
