@@ -78,14 +78,15 @@ def load_shared(road_file: Path, vehicle_file: Path) -> dict[str, dict]:
 def check_params_dir(params_dir: Path, vehicle: dict, tick_s: float) -> None:
     """Every controller's params file exists and is readable; lc_acc's values are valid and lc_mpc's bounds lie
     inside its envelope (each node checks the rest of its own at start: exit 2 and the reason)."""
+    read = {}
     for spec in graph.CONTROLLERS:
         f = params_dir / spec.params_file.name
         if not f.is_file():
             raise StackError(f"{f}: <file>: missing (--params-dir must hold every controller's params file)")
-        _ros_parameters(f)
+        read[spec.name] = _ros_parameters(f)
     f = params_dir / graph.ACC.params_file.name
     try:
-        acc = build(AccParams, _ros_parameters(f).get("acc", {}), owner=f"{f}: lc_acc.acc")
+        acc = build(AccParams, read[graph.ACC.name].get("acc", {}), owner=f"{f}: lc_acc.acc")
         check_envelope(acc, tick_s, vehicle, params_dir / graph.MPC.params_file.name)
     except ParamError as exc:
         raise _refusal(exc) from None

@@ -221,7 +221,7 @@ class LcNode(Node):
     def feed(self, key: str, t_ns: int, value) -> None:
         """Hand one input to ``self.sync`` (an InputSync); run ``self.step`` when a tick is complete."""
         now_ns = self.get_clock().now().nanoseconds
-        gave_up = getattr(self.sync, "gave_up", 0)
+        gave_up = self.sync.gave_up
         res = self.sync.add(key, t_ns, value, now_ns)
         self._report_gave_up(gave_up)
         late_s = getattr(self.params, "late_warn_s", 0.0)
@@ -255,7 +255,7 @@ class LcNode(Node):
             self.step(t_ns, inputs)
 
     def _report_gave_up(self, before: int) -> None:
-        if getattr(self.sync, "gave_up", 0) > before:
+        if self.sync.gave_up > before:
             self.warn(f"late:{','.join(self.sync.wait_for)}", f"no {', '.join(self.sync.wait_for)} of the step's "
                       f"stamp within {self.sync.wait_ns * 1e-9:g} s: the step goes without it")
 

@@ -82,9 +82,7 @@ class MpcSession:
             self.track = Tracking(PlanClock(ref, pace_min=self.lookup.pace_min), t_s, self.settle)
             self.gap_limited = False
             self.changes.append(self.track.record)
-            # bumpless: start from the force applied now, estimated from the last two speeds
-            a_now = 0.0 if v_prev is None else (odom.v_mps - v_prev) / self.p.tick_s
-            self.mpc.reset(self.vehicle.mass_kg * a_now + self.vehicle.damping_n_s_per_m * odom.v_mps)
+            self.restart_bumpless(v_prev, odom.v_mps)
         if self.track is None:
             return MpcTick(None)
         why, tau, x_ref = self.track.update(t_s, odom.x_m, odom.y_m, odom.v_mps, lc is not None and lc.kind == "end",
@@ -95,9 +93,7 @@ class MpcSession:
         r = self.track.horizon(t_s, tau, self.p.np_steps, self.p.tick_s)
         leads, follower = self.neighbours(None if objects is None else objects.objects, odom)
         if self.failed and v_prev is not None:
-            # the last tick lc_acc's law drove: start again from the force it applied (estimated, bumpless)
-            a_now = (odom.v_mps - v_prev) / self.p.tick_s
-            self.mpc.reset(self.vehicle.mass_kg * a_now + self.vehicle.damping_n_s_per_m * odom.v_mps)
+            self.restart_bumpless(v_prev, odom.v_mps)     # the last tick lc_acc's law drove
         res = self.mpc.step(np.array([odom.x_m, odom.v_mps]), r, leads, follower)
         self.gap_limited = res.gap_limited
         self.solves["ok" if res.ok else "failed"] += 1
@@ -107,6 +103,11 @@ class MpcSession:
             return MpcTick(None, diags=[c.Diag("solver", f"{self.p.solver} {res.status}: no command this tick "
                                                          "(lc_acc's law drives)", 2)])
         return MpcTick(res.force_n, res.predicted_p, c.MpcReference(t_ns, x_ref, odom.y_m, float(tau)))
+
+    def restart_bumpless(self, v_prev: float | None, v: float) -> None:
+        """Start the moves from the force applied now, estimated from the last two speeds (eq. 2.1.1)."""
+        a_now = 0.0 if v_prev is None else (v - v_prev) / self.p.tick_s
+        self.mpc.reset(self.vehicle.mass_kg * a_now + self.vehicle.damping_n_s_per_m * v)
 
     def neighbours(self, objs: np.ndarray | None, odom: c.Odom) -> tuple[list, tuple | None]:
         """The nearest vehicle ahead (centre ahead of the ego's centre) in the lane the change started from and in
