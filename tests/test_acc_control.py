@@ -285,3 +285,90 @@ def test_the_observer_keeps_a_platoon_string_stable_on_a_mismatched_plant():
     assert peaks[0] > 0.1 and np.all(np.diff(peaks) <= 1e-6), peaks
     assert np.abs(r["delta"][:100]).max() < 0.25
     assert r["gap"].min() > 10.0
+
+
+def _cut_in(p, state_lc, seconds=6.0, mpc_accel=0.5):
+    """A car cuts in 15 m ahead of the ego (25 m/s) at 20 m/s: a 0.6 s time gap, closing at 5 m/s (TTC 3 s,
+    so lc_acc's emergency TTC does not fire).  ``state_lc``: the ego is in a lane change whose lc_mpc keeps
+    asking for ``mpc_accel`` (its gap constraint is soft: issue 17 item 4); else the ACC's own law drives.
+    Returns per tick (time gap, acceleration applied, source)."""
+    core = AccCore(p, VEH, DT, RoadParams(lanes=3))
+    x, v, xl, vl = 0.0, 25.0, 15.0 + 4.8, 20.0
+    if state_lc:     # already in the change (the indicator's edge a tick before, the car not yet in the lane)
+        core.update(AccInput(-2 * DT, x - 2 * v * DT, 1.85, v, 30.0, objects()))
+        core.update(AccInput(-DT, x - v * DT, 1.85, v, 30.0, objects(), left=True,
+                             mpc_force_n=accel_to_force(VEH, mpc_accel, v), mpc_age_s=0.0))
+    gaps, accs, sources = [], [], []
+    for k in range(int(seconds / DT)):
+        y_lead = 5.55 if state_lc else 1.85     # into the target lane / into the ego's lane
+        out = core.update(AccInput(k * DT, x, 1.85 + (1.0 if state_lc else 0.0), v, 30.0,
+                                   objects((7, xl, y_lead, vl)), left=state_lc,
+                                   mpc_force_n=accel_to_force(VEH, mpc_accel, v) if state_lc else None,
+                                   mpc_age_s=0.0))
+        s = rk4_step(VEH, "point_mass", np.array([x, 0.0, 0.0, v, 0.0, 0.0]), out.force_n, 0.0, DT)
+        accs.append((s[V] - v) / DT)
+        x, v, xl = s[X], s[V], xl + vl * DT
+        gaps.append((xl - x - 4.8) / v)
+        sources.append(out.source)
+    return np.array(gaps), np.array(accs), sources
+
+
+@pytest.mark.parametrize("state_lc", [True, False], ids=["mpc_in_a_change", "own_law"])
+def test_the_time_gap_floor_keeps_0_5_s_where_physics_allows(state_lc):
+    """Issue 17 item 4 (D40): a car entering the ego's path 0.6 s ahead, 5 m/s slower.  Without the floor the
+    time gap fell below 0.5 s: lc_mpc's soft constraint (here: a command that keeps accelerating) or the
+    ACC's comfort-bounded approach law, with TTC (3 s) never below the emergency 1.5 s.  With it the time gap
+    stays above 0.5 s (eq. 2.2.7 at h = 0.5: delta' = -lambda delta, from delta < 0), braking beyond the
+    comfort bound where needed, never beyond the emergency bound."""
+    p = build(AccParams, {})
+    gaps, accs, sources = _cut_in(p, state_lc)
+    assert gaps.min() >= 0.5 - 0.01 and "floor" in sources
+    assert accs.min() >= p.emergency_a_min_mps2 - 1e-6
+    off, _, _ = _cut_in(build(AccParams, {"floor_time_gap_s": 0.0}), state_lc)
+    assert off.min() < 0.45                     # what it was: the floor is what keeps it
+
+
+def test_the_floor_is_eq_2_2_7_at_its_time_gap_and_binds_only_near_it():
+    p = build(AccParams, {})
+    core = AccCore(p, VEH, DT)
+    # far (3 s) and closing at 5 m/s: eq. 2.2.7 at h = 0.5 s, lambda 1 is +116 m/s^2: the ACC's law drives
+    out = core.update(AccInput(0.0, 0.0, 1.85, 25.0, 30.0, objects((1, 75.0 + 4.8, 1.85, 20.0))))
+    assert out.source != "floor"
+    gap, v, vl = 12.0, 25.0, 20.0                                       # 0.48 s: below the floor
+    core = AccCore(p, VEH, DT)
+    out = core.update(AccInput(0.0, 0.0, 1.85, v, 30.0, objects((1, gap + 4.8, 1.85, vl))))
+    expect = -(1 / 0.5) * ((v - vl) + 1.0 * (0.5 * v - gap))           # eq. 2.2.7, delta = h v - g
+    assert out.source == "floor" and expect < p.a_min_mps2
+    # from a = 0 the braking builds up at floor_jerk_mps3 (an emergency brake's), down to the emergency bound
+    assert out.a_des_mps2 == pytest.approx(max(expect, -p.floor_jerk_mps3 * DT))
+
+
+def test_the_mpc_never_takes_the_ego_above_the_set_speed():
+    """Issue 17 item 4 / D39 (D9 for every controller): lc_mpc asking 2 m/s^2 (a plan that overshoots v_des)
+    is bounded by gain (max(v_des, v_Ef) - v): the speed approaches the cap, never above it, and the bound
+    adds no jerk beyond gain * a (continuous in v)."""
+    p = build(AccParams, {})
+    core = AccCore(p, VEH, DT, RoadParams(lanes=3))
+    v, x, vs, accs, srcs = 27.0, 0.0, [], [], []
+    core.update(AccInput(0.0, x, 1.85, v, 30.0, objects()))
+    for k in range(1, 200):
+        out = core.update(AccInput(k * DT, x, 1.85 + min(k, 40) * 0.05, v, 30.0, objects(), left=True,
+                                   mpc_force_n=accel_to_force(VEH, min(2.0, 0.2 * k), v), mpc_age_s=0.0,
+                                   lc_speed_mps=29.0))
+        assert out.source in ("mpc", "governor")
+        srcs.append(out.source)
+        s = rk4_step(VEH, "point_mass", np.array([x, 0.0, 0.0, v, 0.0, 0.0]), out.force_n, 0.0, DT)
+        accs.append((s[V] - v) / DT)
+        x, v = s[X], s[V]
+        vs.append(v)
+    assert max(vs) <= 30.0 and max(vs) > 29.9          # the set speed (v_Ef 29 below it): reached, not passed
+    jerk = np.abs(np.diff(accs)) / DT                  # the MPC's own ramp: 4 m/s^3; the governor's: gain * a
+    gov = np.array([s == "governor" for s in srcs])
+    assert gov.sum() > 100 and jerk[gov[1:]].max() <= p.governor_gain_per_s * 2.0 + 0.05
+    # E3 (D24): v_Ef above v_des is the cap while the change is advised
+    core = AccCore(p, VEH, DT, RoadParams(lanes=3))
+    a0 = core.update(AccInput(0.0, 0.0, 1.85, 31.9, 30.0, objects())).a_des_mps2     # above v_des: cruise brakes
+    out = core.update(AccInput(DT, 1.5, 1.9, 31.9, 30.0, objects(), left=True,
+                               mpc_force_n=accel_to_force(VEH, a0 + 0.4, 31.9), mpc_age_s=0.0, lc_speed_mps=32.0))
+    assert a0 < 0 and a0 + 0.4 > 0.1
+    assert out.source == "governor" and out.a_des_mps2 == pytest.approx(1.0 * (32.0 - 31.9))

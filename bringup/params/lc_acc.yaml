@@ -26,6 +26,10 @@ lc_acc:
       lc_time_gap_s: 0.8           # time gap of the fallback during a lane change [s]
       envelope_a_max_mps2: 3.0     # safety envelope: no command of any source asks more [m/s^2] (lc_mpc: 2.94)
       envelope_jerk_mps3: 10.0     # a forwarded /mpc/cmd stepping more than this is refused [m/s^3] (lc_mpc: 5)
+      governor_gain_per_s: 1.0     # lc_mpc's acceleration <= this x (max(v_des, v_Ef) - v): never above the set speed (D39) [1/s]
+      floor_time_gap_s: 0.5        # time-gap floor below every source, eq. 2.2.7 at this h, down to the emergency bound (D40) [s]
+      floor_jerk_mps3: 25.0        # build-up of braking beyond the comfort bound when the floor needs it [m/s^3]
+      floor_lambda_per_s: 1.0      # lambda of the floor's law [1/s]
       degraded_hold_s: 1.0         # bad/missing objects or driver input: hold (never accelerate) this long [s]
       degraded_a_mps2: -1.0        # ... then brake this gently [m/s^2]; without odometry the command decays to it
       degraded_speed_fraction: 0.8 # ... down to this fraction of the speed when the data went bad, then hold

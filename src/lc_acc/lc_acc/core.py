@@ -60,6 +60,19 @@ class AccParams:
     degraded_speed_fraction: float = param(0.8, "", 0.0, 1.0, "the gentle braking ends at this fraction of the "
                                            "speed the ego had when its data went bad; then it holds")
 
+    governor_gain_per_s: float = param(1.0, "1/s", 0.1, 20.0,
+                                       "D9 for lc_mpc too (D39): its acceleration is at most this gain times the "
+                                       "speed left to the set speed (max(v_des, v_Ef): E3 may lead b above v_des)")
+    floor_time_gap_s: float = param(0.5, "s", 0.0, 2.0,
+                                    "time-gap floor below every source (D40): the constant-time-gap law (eq. "
+                                    "2.2.7) at this h bounds every command against each lead in the ego's path "
+                                    "(the lanes it covers, and the target lane in a change), down to the "
+                                    "emergency bound; 0 = off")
+    floor_jerk_mps3: float = param(25.0, "m/s^3", 1.0, 100.0, "how fast braking beyond the comfort bound builds up "
+                                   "when the floor needs it (an emergency brake's build-up, about 0.3 s to -8 m/s^2)")
+    floor_lambda_per_s: float = param(1.0, "1/s", 0.05, 10.0, "lambda of the floor's law: the spacing error to "
+                                      "the floor decays at this rate, so a time gap above the floor stays above it")
+
     resistance_observer_s: float = param(0.0, "s", 0.0, 10.0,
                                          "time constant of the resistance observer; 0 = off (the plant is eq. "
                                          "2.1.1 with vehicle.yaml, as lc_sim's). On: what eq. 2.1.1 does not "
@@ -145,7 +158,7 @@ class AccOutput:
     event: str | None
     a_des_mps2: float
     force_n: float
-    source: str                      # cruise | approach | follow | mpc | fallback | degraded
+    source: str                      # cruise | approach | follow | mpc | fallback | governor | floor | degraded
     lead: Lead | None
     emergency: bool
     warnings: list = field(default_factory=list)
@@ -170,6 +183,7 @@ class AccCore:
         self.last_speed: tuple[float, float] | None = None  # (t_s, v_mps): measured, or dead-reckoned without odometry
         self.resistance_n = 0.0                  # the observer's estimate (0 when it is off)
         self._applied: tuple[float, float, float] | None = None   # (t_s, v_mps, force_n) of the last command
+        self._mpc_a: float | None = None         # the acceleration of /mpc/cmd accepted last tick (None: not)
 
     def lane_of(self, y_m: float) -> int:
         return lane_index(y_m, self.road.lane_width_m, self.road.lanes)
@@ -244,6 +258,10 @@ class AccCore:
             v_ref = max(v_ref, inp.lc_speed_mps)
         a_cruise = self.pi.update(v_ref, v, self.dt, self.a_prev, lo, p.a_max_mps2)
         a, source = a_cruise, "cruise"
+        # the leads in the ego's path: its lane(s), and in a change the target lane
+        path = [lead]
+        if state is AccState.LANE_CHANGE and have_objects and self.target_lane is not None and self.target_lane != lane:
+            path.append(select_lead(objs, inp.x_m, ego_length, self.target_lane, road.lane_width_m))
         if state is AccState.APPROACH and lead:
             a, source = min(a_cruise, approach_accel(lead.gap_m, v, lead.v_mps, self.h, p.approach_omega)), "approach"
         elif state is AccState.FOLLOW and lead:
@@ -256,31 +274,48 @@ class AccCore:
                 fresh = False
             if fresh:
                 a_mpc = force_to_accel(self.vehicle, inp.mpc_force_n, v)
-                step = abs(a_mpc - self.a_prev)
+                # its step from lc_mpc's last accepted command (the governor or the floor may have applied less:
+                # the minimum of two continuous commands is continuous), else from what was applied
+                step = abs(a_mpc - (self.a_prev if self._mpc_a is None else self._mpc_a))
                 if not p.emergency_a_min_mps2 <= a_mpc <= p.envelope_a_max_mps2 or \
                         step > p.envelope_jerk_mps3 * self.dt + 1e-9:
                     # outside the envelope: a forged or broken command is not forwarded, and the limiter's memory
                     # (a_prev) never takes it; the fallback law goes on from the acceleration applied last
                     warnings.append(f"/mpc/cmd refused: {inp.mpc_force_n:.6g} N is {a_mpc:.3g} m/s^2, a step of "
-                                    f"{step:.3g} m/s^2 from {self.a_prev:.3g} (envelope "
+                                    f"{step:.3g} m/s^2 (envelope "
                                     f"[{p.emergency_a_min_mps2:g}, {p.envelope_a_max_mps2:g}] m/s^2, "
                                     f"{p.envelope_jerk_mps3:g} m/s^3)")
                     fresh = False
+            self._mpc_a = a_mpc if fresh else None
             if fresh:
                 a, source = a_mpc, "mpc"
             else:
                 # own laws, against the nearer lead of the current and the target lane
                 a, source = a_cruise, "fallback"
-                leads = [lead]
-                if have_objects and self.target_lane is not None and self.target_lane != lane:
-                    leads.append(select_lead(objs, inp.x_m, ego_length, self.target_lane, road.lane_width_m))
-                for ld in filter(None, leads):
+                for ld in filter(None, path):
                     # the short time gap lets the ego reach the planned v_Ef (e.g. to lead a faster b,
                     # E3) while never closing on a lead below 0.8 s; the driver's h returns after E14 (D28)
                     a = min(a, ctg_accel(ld.gap_m, v, ld.v_mps, min(self.h, p.lc_time_gap_s), p.ctg_lambda))
                     emergency = emergency or ttc_s(ld.gap_m, v, ld.v_mps) < p.emergency_ttc_s
                 if not any(w.startswith("/mpc/cmd refused") for w in warnings):
                     warnings.append("no fresh /mpc/cmd in LANE_CHANGE: own following/cruise law in charge")
+        if state is not AccState.LANE_CHANGE:
+            self._mpc_a = None
+        if source == "mpc" and p.governor_gain_per_s * (v_ref - v) < a:
+            # D39: no controller takes the ego above the set speed (max(v_des, v_Ef), as the cruise law's v_ref);
+            # the bound is continuous in v, so it adds no step: the speed approaches the cap as exp(-gain t)
+            a, source = p.governor_gain_per_s * (v_ref - v), "governor"
+        floor = math.inf
+        if p.floor_time_gap_s > 0:
+            for ld in filter(None, path):
+                a_floor = ctg_accel(ld.gap_m, v, ld.v_mps, p.floor_time_gap_s, p.floor_lambda_per_s)
+                floor = min(floor, a_floor)
+                if a_floor < a:
+                    # D40: eq. 2.2.7 at h_floor gives delta' = -lambda delta: a time gap above the floor stays
+                    # above it as long as the braking is physically there (down to the emergency bound)
+                    a, source = a_floor, "floor"
+            if source == "floor":
+                warnings.append(f"time-gap floor: braking at {a:.3g} m/s^2 to keep {p.floor_time_gap_s:g} s")
         blind = not have_objects or inp.degraded
         if blind:
             a, source = self._degraded_accel(inp.t_s, v, a), "degraded"
@@ -292,12 +327,16 @@ class AccCore:
             # (plus the observed resistance its model does not know: 0 with the observer off)
             force = inp.mpc_force_n + self.resistance_n / self.vehicle.transmission_c
         else:
-            lo = p.emergency_a_min_mps2 if emergency else p.a_min_mps2
+            # the floor needs more than the comfort bound: any law's braking may then go to the emergency bound
+            floored = floor < p.a_min_mps2 and a < p.a_min_mps2
+            lo = p.emergency_a_min_mps2 if emergency or floored else p.a_min_mps2
             a = min(max(a, lo), p.a_max_mps2)
             j = jerk_limit_mps3(v, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * self.dt
             if p.resistance_observer_s > 0:
                 j = max(j - p.resistance_rate_mps3 * self.dt, 0.5 * j)   # the observer may add its rate
-            if emergency and a < self.a_prev:
+            if floored and a < self.a_prev:
+                a = max(a, self.a_prev - p.floor_jerk_mps3 * self.dt)    # braking builds up as fast as brakes do
+            elif emergency and a < self.a_prev:
                 a = max(a, self.a_prev - 4.0 * j)  # braking may build up faster, but not as a step
             else:
                 a = rate_limit(a, self.a_prev, j)
