@@ -343,3 +343,76 @@ def test_an_overloaded_frame_tracks_the_nearest_and_reports_the_rest():
     assert sorted(np.round(out.objects["x"] - 3.0)) == [20.0 + 10 * i for i in range(8)]
     msg = [d.message for d in out.diags if d.key == "overload:objects"]
     assert msg == ["1000 detections: the nearest 8 tracked, 992 dropped"]
+
+
+def test_a_new_indicator_while_the_mpc_settles_starts_a_new_change_cleanly():
+    """Issue 17 item 7: the release ends at most settle.timeout_s (1 s) after the lateral end (D32), and a new
+    indicator inside that window ends the old change ("new_change") and tracks the new plan from its start."""
+    from lc_mpc.core import LookupParams, MpcParams, SettleParams
+    from lc_mpc.session import MpcSession
+    road = RoadParams(lanes=3)
+    s = MpcSession(build(MpcParams, {"jerk_max_mps3": 5.0}), VEH, road, LookupParams(), SettleParams())
+    assert s.settle.timeout_s == 1.0
+    drv = lambda t, left: c.DriverInput(t, 0.0, 25.0, left, False)       # noqa: E731
+    s.step(0, c.Odom(0, 0.0, 1.85, 0.0, 25.0), None, drv(0, False), c.Trajectory.empty(0))
+    assert s.step(TICK_NS, c.Odom(TICK_NS, 1.25, 1.85, 0.0, 25.0), None, drv(TICK_NS, True),
+                  plan_sample(TICK_NS, 1.25)).force_n is not None
+    # the driver is in lane 1 (its centre) 1 s later, 20 m off the plan: the MPC settles, it does not let go
+    t = 21 * TICK_NS
+    assert s.step(t, c.Odom(t, 5.0, 5.55, 0.0, 25.0), None, drv(t, True), None).force_n is not None
+    assert s.changes[0]["lateral_end_s"] == pytest.approx(1.05) and s.track is not None
+    t += TICK_NS
+    s.step(t, c.Odom(t, 6.25, 5.55, 0.0, 25.0), None, drv(t, False), None)            # indicator off
+    t += TICK_NS                                                                       # and on again: lane 2
+    second = s.step(t, c.Odom(t, 7.5, 5.55, 0.0, 25.0), None, drv(t, True), plan_sample_from(t, 7.5, 5.55))
+    assert second.force_n is not None and len(s.changes) == 2
+    assert s.changes[0]["how"] == "new_change" and s.changes[0]["release_s"] == pytest.approx(t * 1e-9)
+    assert s.changes[1]["start_s"] == pytest.approx(t * 1e-9) and s.changes[1].get("tracked", True)
+    assert second.reference.tau_s == pytest.approx(0.0, abs=0.06)
+    # without a new indicator the settle ends at the timeout: 1 s after the lateral end
+    s2 = MpcSession(build(MpcParams, {"jerk_max_mps3": 5.0}), VEH, road, LookupParams(), SettleParams())
+    s2.step(0, c.Odom(0, 0.0, 1.85, 0.0, 25.0), None, drv(0, False), c.Trajectory.empty(0))
+    s2.step(TICK_NS, c.Odom(TICK_NS, 1.25, 1.85, 0.0, 25.0), None, drv(TICK_NS, True), plan_sample(TICK_NS, 1.25))
+    forces = []
+    for k in range(21, 60):
+        tk = k * TICK_NS
+        forces.append(s2.step(tk, c.Odom(tk, 5.0 + 1.25 * (k - 21), 5.55, 0.0, 25.0), None, drv(tk, True),
+                              None).force_n)
+    released = next(k for k, f in zip(range(21, 60), forces) if f is None)
+    assert s2.changes[0]["how"] == "timeout" and (released - 21) * 0.05 == pytest.approx(1.0, abs=1e-9)
+
+
+def plan_sample_from(t_ns, x0, y0):
+    req = PlanRequest(25.0, 25.0, 3.576, 89.4, W, y0_m=y0)
+    tr = trajectory(req, 0.0, np.linspace(0.0, req.T_s, 51))
+    return c.Trajectory(t_ns, tr.t, x0 + tr.x[0], tr.y[0], tr.x[1], tr.y[1], tr.x[2], tr.y[2])
+
+
+@pytest.mark.parametrize("ahead_m, vx, aborts", [(8.0, 18.0, True), (60.0, 20.0, False)],
+                         ids=["cuts_in_close", "far_ahead"])
+def test_a_car_entering_the_target_lane_during_the_change_is_an_abort(ahead_m, vx, aborts):
+    """Issue 17 item 4 (D41): a car moves into lane 1 while the ego is changing into it, its centre still in
+    lane 0.  Closer than the start indicators allow (8 m at 20 m/s: TIV 0.4 s < 0.5 s) the driver is told to
+    abort: ERROR, event ``abort``, on every tick from then on, while the plan of the start stays the one driven
+    (phase hold) until the driver steers back.  Far ahead at the same speed (TIV 3 s) nothing changes."""
+    def rows(k, y):
+        ego_x = 20.0 * k * 0.05
+        out = [(40.0 + 18.0 * k * 0.05, 1.85, 18.0, c.Role.A if y < W else c.Role.RIGHT_AHEAD)]
+        if k >= 20:
+            out.append((ego_x + ahead_m + 4.8 + (vx - 20.0) * (k - 20) * 0.05, 5.55, vx, c.Role.LEFT_AHEAD))
+        return out
+
+    def y_of(k):           # the driver starts at tick 12; the centre crosses the line at tick 26
+        return 1.85 if k < 12 else min(1.85 + (k - 12) * (W / 28), 5.55)
+
+    s, out = maneuver(rows, y_of, lambda k: 12 <= k < 50, 40)
+    assert out[12].request.phase is c.Phase.START and s.planned_ids == frozenset()
+    assert all(o.advice.level is c.AdviceLevel.OK for o in out[12:20])
+    later = out[20:40]
+    assert all(o.request.phase is c.Phase.HOLD for o in later[:5])
+    if aborts:
+        assert all(o.advice.level is c.AdviceLevel.ERROR and o.advice.event == c.ABORT_EVENT for o in later[:5])
+        assert "vehicle 2 entered the target lane" in later[0].advice.reason
+        assert later[0].advice.tiv_front == pytest.approx(ahead_m / 20.0) and later[0].advice.side == 1
+    else:
+        assert all(o.advice.level is c.AdviceLevel.OK for o in later)

@@ -17,3 +17,4 @@ lc_maneuver:
       a_dec_mps2: -2.94
       allow_right: true
       check_plan: true
+      abort_tiv_s: 1.0           # during a change: a vehicle entering the target lane within this time gap -> abort (D41) [s]

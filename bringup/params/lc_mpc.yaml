@@ -27,4 +27,4 @@ lc_mpc:
     settle:                      # after the lateral end, keep control until on the plan's end state (D32)
       pos_tol_m: 0.5
       speed_tol_mps: 0.3
-      timeout_s: 5.0
+      timeout_s: 1.0

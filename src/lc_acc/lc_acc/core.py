@@ -158,7 +158,7 @@ class AccOutput:
     event: str | None
     a_des_mps2: float
     force_n: float
-    source: str                      # cruise | approach | follow | mpc | fallback | governor | floor | degraded
+    source: str                      # cruise | approach | follow | mpc | mpc_return | fallback | governor | floor | degraded
     lead: Lead | None
     emergency: bool
     warnings: list = field(default_factory=list)
@@ -184,6 +184,7 @@ class AccCore:
         self.resistance_n = 0.0                  # the observer's estimate (0 when it is off)
         self._applied: tuple[float, float, float] | None = None   # (t_s, v_mps, force_n) of the last command
         self._mpc_a: float | None = None         # the acceleration of /mpc/cmd accepted last tick (None: not)
+        self._last_source = ""
 
     def lane_of(self, y_m: float) -> int:
         return lane_index(y_m, self.road.lane_width_m, self.road.lanes)
@@ -316,6 +317,11 @@ class AccCore:
                     a, source = a_floor, "floor"
             if source == "floor":
                 warnings.append(f"time-gap floor: braking at {a:.3g} m/s^2 to keep {p.floor_time_gap_s:g} s")
+        if source == "mpc" and self._last_source in ("floor", "governor") and \
+                abs(a - self.a_prev) > p.envelope_jerk_mps3 * self.dt + 1e-9:
+            # back from the floor's (or the governor's) braking: lc_mpc's command is continuous with its own
+            # last one, not with what was applied; the ACC's jerk limiter takes the ego back to it
+            source = "mpc_return"
         blind = not have_objects or inp.degraded
         if blind:
             a, source = self._degraded_accel(inp.t_s, v, a), "degraded"
@@ -344,6 +350,7 @@ class AccCore:
                 a = min(a, 0.0)  # blind: stop accelerating now; comfort (jerk) comes second
             force = self.force_of(a, v)
         self.a_prev = a
+        self._last_source = source if source != "mpc_return" else "floor"
         self.last_speed = (inp.t_s, v)
         self._applied = (inp.t_s, v, force)
         return AccOutput(state, event, a, force, source, lead, emergency, warnings)

@@ -627,6 +627,9 @@ def decode_state(msg: String, enum_cls: type[enum.Enum]) -> enum.Enum:
 ADVICE_NAME = "lc_maneuver/advice"
 ADVICE_MESSAGES = {AdviceLevel.OK: "lane change possible", AdviceLevel.WARN: "wait",
                    AdviceLevel.ERROR: "unsafe gap on the signalled side"}
+#: /maneuver/advice ``event`` (level ERROR) while a change is being steered: a vehicle entered the target lane or
+#: its gap closed, going back to the original lane is safer (lc_maneuver.fsm.ManeuverCore.abort_check)
+ABORT_EVENT = "abort"
 _ADVICE_NUMBERS = ("v_ef", "d", "T", "ttc_front", "ttc_rear", "tiv_front", "tiv_rear", "wait_s")
 
 

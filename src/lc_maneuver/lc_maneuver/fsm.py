@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-from lc_common.contract import ManeuverState
+from lc_common.contract import ABORT_EVENT, ManeuverState
 from lc_common.road import RoadParams, lane_centre, lane_index
 from lc_common.vehicle import VehicleParams
 from lc_common.params import param
@@ -55,6 +55,8 @@ class ManeuverParams:
     a_dec_mps2: float = param(-2.94, "m/s^2", -10.0, -0.1, "longitudinal deceleration bound of the plan check")
     allow_right: bool = param(True, doc="consider changes to the right (passing on the left is preferred)")
     check_plan: bool = param(True, doc="a change is advised only if lc_planner finds an admissible a6")
+    abort_tiv_s: float = param(1.0, "s", 0.1, 5.0, "during a change, a vehicle that entered the target lane "
+                               "within this time gap (or TTC <= ttc_min) is a reason to go back (D41)")
 
 
 @dataclass(frozen=True)
@@ -251,6 +253,28 @@ class ManeuverCore:
         except PlannerError as exc:
             return f"no plan: {exc}"
         return "" if pl.a6 is not None else f"no plan: {pl.reason}"
+
+    def abort_check(self, s: Situation, side: int, planned_ids: frozenset) -> Decision | None:
+        """During a change, while the ego's centre is still in its lane (the roles of ``s`` are by that lane):
+        should the driver go back?  Yes (D41) when a vehicle that was not in the target lane when the change
+        began (its id is not in ``planned_ids``) breaks the start indicators there (TTC > ttc_min and TIV >
+        tiv_min, D23; alongside breaks them) or is within ``abort_tiv_s`` (1 s), or a vehicle the change was planned with closes to TTC <= ttc_min
+        (its TIV may dip below tiv_min on the way: the plan's end gaps were checked).  Current speeds (section
+        3.3), the tracks' estimates."""
+        ahead, behind = s.left if side > 0 else s.right
+        for c in (ahead, behind):
+            if c is None:
+                continue
+            ok, ind = self._start_ok(s, c)
+            new = c.id not in planned_ids
+            close = ind["pos"] == "alongside" or ind["tiv"] < self.p.abort_tiv_s
+            bad = (not ok or close) if new else (ind["pos"] != "alongside" and ind["ttc"] <= self.p.ttc_min_s)
+            if bad:
+                how = "entered the target lane" if new else "closes in the target lane"
+                return Decision(State.S2_WAIT, ABORT_EVENT, side, b=c,
+                                reason=f"abort: vehicle {c.id} {how} ({ind['pos']}, TTC {ind['ttc']:.2f} s, "
+                                       f"TIV {ind['tiv']:.2f} s): steer back", **self._indicators(s, ahead, behind))
+        return None
 
     def _indicators(self, s: Situation, ahead: Car | None, behind: Car | None) -> dict:
         out = {}

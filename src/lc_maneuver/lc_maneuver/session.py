@@ -23,7 +23,7 @@ import numpy as np
 from lc_common.contract import (Advice, AdviceLevel, Diag, DriverInput, ManeuverState, ObjectList, Odom, Phase,
                                 Request, Role)
 from lc_common.lanechange import LaneChangeWatch
-from lc_common.road import RoadParams
+from lc_common.road import RoadParams, lane_index
 from lc_common.vehicle import VehicleParams
 
 from .advice import AdviceFilter
@@ -101,9 +101,12 @@ class ManeuverSession:
                  withdraw_after_s: float):
         self.core = ManeuverCore(p, road, vehicle)
         self.filter = AdviceFilter(advise_after_s, withdraw_after_s)
+        self.road = road
         self.watch = LaneChangeWatch.of(road)
         self.commit = CommitMachine()
         self.committed: Decision | None = None      # the decision held while COMMITTED
+        self.planned_ids: frozenset = frozenset()   # the target lane's vehicles when the change began
+        self.aborting: Decision | None = None       # the abort advised during the committed change (sticky)
         self.last_state: ManeuverState | None = None
         self.transitions: list[dict] = []
 
@@ -127,7 +130,7 @@ class ManeuverSession:
         else:
             event = CommitEvent.TICK
         if self.commit.peek(event) is not Commitment.COMMITTED:
-            self.committed = None
+            self.committed, self.aborting = None, None
         if objects is None or objects.degraded or odom is None or driver is None:
             # degraded objects are predicted, not measured: no gap is advised on them (docs/interfaces.md)
             missing = [k for k, v in (("objects", objects), ("odom", odom), ("driver", driver)) if v is None]
@@ -146,6 +149,11 @@ class ManeuverSession:
                 if signalled_side else None
             if lc is not None and lc.kind == "start" and signalled is not None and signalled.advised:
                 event, self.committed = CommitEvent.STARTED, signalled   # the change the driver began
+                side_cars = sit.left if signalled.side > 0 else sit.right
+                self.planned_ids = frozenset(c.id for c in side_cars if c is not None)
+            elif (self.committed is not None and self.aborting is None and self.watch.active
+                  and lane_index(odom.y_m, self.road.lane_width_m, self.road.lanes) == self.watch.origin_lane):
+                self.aborting = self.core.abort_check(sit, self.committed.side, self.planned_ids)
         state = self.commit.update(event, t)
         if event is CommitEvent.STARTED:
             phase = Phase.START
@@ -155,25 +163,28 @@ class ManeuverSession:
             phase = Phase.ADVISE if dec.advised else Phase.NONE
         level = AdviceLevel(self.filter.update(t, dec, signalled_side, signalled))
         if self.committed is not None:
-            level = AdviceLevel.OK
+            level = AdviceLevel.ERROR if self.aborting is not None else AdviceLevel.OK
         transition = None
         if dec.state != self.last_state:
             transition = {"t_s": t, "event": dec.event, "state": dec.state.value, "reason": dec.reason}
             self.transitions.append({k: transition[k] for k in ("t_s", "event", "state")})
             self.last_state = dec.state
-        return self._tick(t_ns, self.committed or dec, level, phase, odom, [], transition)
+        # an abort is shown to the driver; the plan of the start is still the one driven until they steer back
+        return self._tick(t_ns, self.aborting or self.committed or dec, level, phase, odom, [], transition,
+                          plan=self.committed)
 
     def _tick(self, t_ns: int, shown: Decision, level: AdviceLevel, phase: Phase, odom: Odom | None,
-              diags: list, transition: dict | None = None) -> ManeuverTick:
+              diags: list, transition: dict | None = None, plan: Decision | None = None) -> ManeuverTick:
         side = self.filter.advised_side if level == AdviceLevel.OK else shown.side
         advice = Advice(t_ns, level, shown.state, shown.event, side, _inf(shown.v_ef), _inf(shown.d), _inf(shown.T),
                         _inf(shown.ttc_front), _inf(shown.ttc_rear), _inf(shown.tiv_front), _inf(shown.tiv_rear),
                         _inf(shown.wait_s), shown.reason)
         # every tick (lc_planner answers every tick, in lock-step); the plan's values only when one is wanted
         # (a tick without odometry in a change being driven still says `hold`: lc_planner keeps the plan)
-        if shown.advised and phase is not Phase.NONE and (odom is not None or phase is Phase.HOLD):
-            request = Request(t_ns, phase, shown.side, odom.v_mps if odom is not None else None, _inf(shown.v_ef),
-                              _inf(shown.T), _inf(shown.d), shown.b.id if shown.b is not None else -1)
+        plan = plan or shown
+        if plan.advised and phase is not Phase.NONE and (odom is not None or phase is Phase.HOLD):
+            request = Request(t_ns, phase, plan.side, odom.v_mps if odom is not None else None, _inf(plan.v_ef),
+                              _inf(plan.T), _inf(plan.d), plan.b.id if plan.b is not None else -1)
         else:
             request = Request(t_ns, Phase.NONE)
         return ManeuverTick(shown.state, advice, request, transition, diags)

@@ -223,7 +223,8 @@ class LookupParams:
 class SettleParams:
     pos_tol_m: float = param(0.5, "m", 0.01, 10.0, "released when |x - x_ref| is below this ...")
     speed_tol_mps: float = param(0.3, "m/s", 0.01, 5.0, "... and |v - v_ref| below this, after the lateral end")
-    timeout_s: float = param(5.0, "s", 0.0, 30.0, "released at the latest this long after the lateral end")
+    timeout_s: float = param(1.0, "s", 0.0, 30.0, "released at the latest this long after the lateral end "
+                                                             "(issue 17: LANE_CHANGE ends within 1 s of it, D32)")
 
 
 class Tracking:

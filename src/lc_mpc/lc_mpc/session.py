@@ -68,6 +68,9 @@ class MpcSession:
             self.track.record.update(release_s=t_s, how="abort")
             self.track = None
         if lc is not None and lc.kind == "start":
+            if self.track is not None:
+                # a new indicator while this change settles (D32): that one is over, the new one starts afresh
+                self.track.record.update(release_s=t_s, how="new_change")
             self.track = None
             try:
                 if trajectory is None:

@@ -15,7 +15,9 @@ a driver with g = 1 steers exactly the planned lateral motion, ``signal_s`` late
 The indicator goes on ``signal_s`` before steering and off once the car is settled
 in the target lane.  With ``abort_at_progress`` the driver gives up when that share of
 the lateral distance is covered: indicator off, a minimum-jerk path back to the
-original lane's centre from where they are, and no second attempt.
+original lane's centre from where they are, and no second attempt.  The same happens, with
+``abort_on_advice`` (the default), ``reaction_s`` after the system advises an abort (a
+vehicle entered the target lane: lc_maneuver's ``abort``), before the car is over the line.
 """
 from __future__ import annotations
 
@@ -70,9 +72,15 @@ class Driver:
         self.y_goal = 0.0
         self.changes = 0
         self.aborted = False
+        self.abort_since: float | None = None   # since when the system says abort
 
-    def on_advice(self, t: float, advised: bool, side: int, T_s: float = math.nan) -> None:
-        """The system's advice (side +1 left, -1 right, planned duration T); acted on after the reaction time."""
+    def on_advice(self, t: float, advised: bool, side: int, T_s: float = math.nan, abort: bool = False) -> None:
+        """The system's advice (side +1 left, -1 right, planned duration T, or abort the change being steered);
+        acted on after the reaction time."""
+        if not abort:
+            self.abort_since = None
+        elif self.abort_since is None:
+            self.abort_since = t
         if self.phase is Phase.KEEP and math.isfinite(T_s):
             self.advice_T = T_s
         if advised and side != 0:
@@ -118,13 +126,17 @@ class Driver:
                 advised_T = self.spec.duration_from_advice and math.isfinite(self.advice_T)
                 self.duration_s = self.advice_T if advised_T else self.spec.duration_s
         s = self.spec
+        if (self.phase is Phase.SIGNAL and s.abort_on_advice and self.abort_since is not None
+                and t - self.abort_since >= s.reaction_s):
+            self.aborted, self.target, self.phase = True, self.lane, Phase.KEEP   # told before steering: stays
         if self.phase is Phase.SIGNAL and t - self.t_phase >= s.signal_s:
             self.phase, self.t_phase = Phase.STEER, t
             self.y_start, self.y_goal = lane_centre(self.lane, self.w), lane_centre(self.target, self.w)
         if self.phase is Phase.STEER:
             tau = t - self.t_phase
             ab = s.abort_at_progress
-            if ab is not None and not self.aborted and s.steer_gain * tau / self.duration_s >= ab:
+            told = s.abort_on_advice and self.abort_since is not None and t - self.abort_since >= s.reaction_s
+            if not self.aborted and (told or ab is not None and s.steer_gain * tau / self.duration_s >= ab):
                 # give up: back to the original lane's centre from the reference reached
                 self.aborted, self.target, self.t_phase = True, self.lane, t
                 self.y_start, self.y_goal, tau = self._reference(tau)[0], lane_centre(self.lane, self.w), 0.0

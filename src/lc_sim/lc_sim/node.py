@@ -85,7 +85,8 @@ class SimNode(LcNode):
         return cb
 
     def _on_advice(self, advice: c.Advice) -> None:
-        self.world.driver.on_advice(self.world.t, advice.level == c.AdviceLevel.OK, advice.side, advice.T)
+        self.world.driver.on_advice(self.world.t, advice.level == c.AdviceLevel.OK, advice.side, advice.T,
+                                    advice.event == c.ABORT_EVENT)
         if ADVICE in self.answers.stamp:
             self.answers.on_advice(str(advice.t_ns))
 

@@ -131,6 +131,7 @@ SCHEMA: dict[str, Any] = {
         "steer_gain": (float, False, 0.3, 2.0), "duration_s": (float, False, 2.0, 12.0),
         "signal_s": (float, False, 0.0, 5.0), "duration_from_advice": (bool, False),
         "abort_at_progress": (float, False, 0.05, 0.95),
+        "abort_on_advice": (bool, False),
     }, False),
     "sensor": ({
         "noise_pos_m": (float, False, 0.0, 5.0), "noise_vel_mps": (float, False, 0.0, 5.0),
@@ -269,6 +270,7 @@ class DriverSpec:
     signal_s: float = 1.0
     duration_from_advice: bool = False   # steer the advised T (the HMI shows it) instead of duration_s
     abort_at_progress: float | None = None   # give up at this share of the lateral distance, steer back
+    abort_on_advice: bool = True   # steer back when the system says abort (/maneuver/advice), after reaction_s
 
 
 @dataclass(frozen=True)
