@@ -238,7 +238,8 @@ MANEUVER_STATE = _t("/maneuver/state", "std_msgs/msg/String", String, "lc_maneuv
                     ", ".join(f"`{s.value}`" for s in ManeuverState) + " (Table 3.1)", "every tick")
 ADVICE = _t("/maneuver/advice", "diagnostic_msgs/msg/DiagnosticStatus", DiagnosticStatus, "lc_maneuver", "-",
             "level OK = change advised (after 0.3 s of a stable decision, withdrawn after 0.3 s without), WARN = wait, "
-            "ERROR = the driver signals into an unsafe gap; values: `stamp_ns` (the tick, the lock-step answer), "
+            "ERROR = the driver signals into an unsafe gap, or (event `abort`) a car entered the target lane during "
+            "the change: steer back (D41); values: `stamp_ns` (the tick, the lock-step answer), "
             "`state`, `event`, `side` (`left`/`right`), `v_ef` [m/s], `d` [m], `T` [s], `ttc_front`, `ttc_rear`, "
             "`tiv_front`, `tiv_rear` [s] to the target-lane vehicles, `wait_s` (estimated time until the change "
             "opens, `inf` unknown), `reason`; numbers as Python's shortest round-trip repr (lossless). lc_sim's "
@@ -576,7 +577,8 @@ def decode_accel(msg: AccelStamped) -> AccelCommand:
 
 # -- /acc/status -------------------------------------------------------------------------
 ACC_STATUS_NAME = "lc_acc/status"
-ACC_SOURCES = ("cruise", "approach", "follow", "mpc", "fallback", "degraded", "no_odometry")
+ACC_SOURCES = ("cruise", "approach", "follow", "mpc", "mpc_return", "fallback", "governor", "floor", "degraded",
+               "no_odometry")
 
 
 @dataclass(frozen=True)
