@@ -22,7 +22,7 @@ expect:
   final_lane: 0
   first_maneuver_state: S1_NORMAL_LC
   min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
-  min_time_gap_s: 0.45        # the cut-in leaves 0.75 s; the transitional law's braking stops the shrinking (D37)
+  min_time_gap_s: 0.5         # the cut-in leaves 0.75 s; the time-gap floor keeps 0.5 s (D40; 0.49 s without it)
   max_accel_mps2: 2.0         # ISO 15622
   min_accel_mps2: -3.5        # ISO 15622
-  max_jerk_mps3: 5.0          # lc_acc's bound at low speed (ISO 15622: 2.5 above 20 m/s)
+  max_jerk_mps3: 25.0         # the floor's braking build-up (D40: acc.floor_jerk_mps3); else ISO 15622's 2.5

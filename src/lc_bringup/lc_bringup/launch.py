@@ -238,6 +238,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--executor", choices=("single", "events"), default="events",
                     help="rclpy executor of every node: the EventsExecutor (default: thesis_ch2 1.3-1.7x faster, "
                          "half the CPU, same results) or the SingleThreadedExecutor (see bench/bench_graph.py)")
+    ap.add_argument("--sumo-gui", action="store_true",
+                    help="a SUMO scenario's traffic in sumo-gui (needs a display; not needed for tests)")
     ap.add_argument("--no-mpc", action="store_true",
                     help="without lc_mpc: lc_acc's fallback law drives the lane changes (for comparison)")
     return ap.parse_args(argv)
@@ -264,6 +266,13 @@ def main(argv: list[str] | None = None) -> int:
     except ParamError as exc:
         print(f"run_highway: bad parameter: {exc}", file=sys.stderr)
         return 2
+    if sc.traffic.engine == "sumo":
+        from lc_sim.sumo import SumoError, sumo_home
+        try:
+            sumo_home()
+        except SumoError as exc:       # the optional extra is not installed: refused before anything starts
+            print(f"run_highway: bad scenario: {sc.path}: traffic.engine: {exc}", file=sys.stderr)
+            return 2
     if sc.faults.odom_delay_s > 0 and not args.realtime:
         # in lock-step the simulator waits for every answer: a wall-clock delay would only slow the run
         print(f"run_highway: bad scenario: {sc.path}: faults.odom_delay_s: a delay needs --realtime", file=sys.stderr)
@@ -316,9 +325,10 @@ def main(argv: list[str] | None = None) -> int:
              "shared": {k: str(v.relative_to(out)) for k, v in shared_files.items()}}, indent=1))
         for spec in controllers:
             g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **overrides.get(spec, {})}, shared_files)
+        sumo = {"work_dir": str(out / "sumo"), "sumo_gui": args.sumo_gui} if sc.traffic.engine == "sumo" else {}
         g.start(graph.SIM, {**ex, "scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),
-                            "seed": args.seed, "realtime": args.realtime, "expected_nodes": ",".join(expected)},
-                shared_files)
+                            "seed": args.seed, "realtime": args.realtime, "expected_nodes": ",".join(expected),
+                            **sumo}, shared_files)
         if not args.quiet:
             print(f"run_highway: {sc.name} ({sc.duration_s:g} s) on ROS domain {domain} -> {out}")
         optional = {c.name for c in controllers if c.optional}

@@ -64,12 +64,32 @@ def write_report(s: dict, png: Path, sc, summary: dict, time_gap_s: float = 1.5,
     ax.legend(loc="upper right")
 
     ax = axes[1, 1]
-    ax.plot(t, ego["x"], lw=2, label="ego")
-    for vid, o in s["others"].items():
-        ax.plot(t, o["x"], lw=1, label=f"vehicle {vid} (lane {int(np.nanmax(o['lane']))})")
-    ax.set_ylabel("x [m]")
-    ax.set_title("Longitudinal positions (cf. Fig. 2.11)")
-    ax.legend(loc="upper left", fontsize=8)
+    if len(s["others"]) <= 8:
+        ax.plot(t, ego["x"], lw=2, label="ego")
+        for vid, o in s["others"].items():
+            ax.plot(t, o["x"], lw=1, label=f"vehicle {vid} (lane {int(np.nanmax(o['lane']))})")
+        ax.set_ylabel("x [m]")
+        ax.set_title("Longitudinal positions (cf. Fig. 2.11)")
+        ax.legend(loc="upper left", fontsize=8)
+    else:
+        # dense (SUMO) traffic: everyone within 150 m of the ego, relative to it, coloured by the lane it is in,
+        # so a lane change (a cut-in, a merge) shows as a change of colour
+        lanes = sorted({int(v) for o in s["others"].values() for v in np.unique(o["lane"][np.isfinite(o["lane"])])})
+        colours = {ln: f"C{i % 10}" for i, ln in enumerate(lanes)}
+        for o in s["others"].values():
+            rel = o["x"] - ego["x"]
+            near = np.abs(rel) < 150.0
+            for ln in lanes:
+                m = near & (o["lane"] == ln)
+                if m.any():
+                    ax.scatter(t[m], rel[m], s=0.5, color=colours[ln])
+        for ln in lanes:
+            ax.scatter([], [], s=10, color=colours[ln], label=f"lane {ln}" + (" (off the road)" if ln < 0 else ""))
+        ax.plot(t, np.zeros_like(t), color="k", lw=2, label="ego")
+        ax.set_ylim(-150, 150)
+        ax.set_ylabel("x - x_ego [m]")
+        ax.set_title(f"Traffic within 150 m of the ego ({len(s['others'])} vehicles), colour = lane")
+        ax.legend(loc="upper left", fontsize=7, ncol=2)
 
     ax = axes[2, 0]
     ax.plot(t, ego["ax"], lw=1.5, label="ego acceleration")

@@ -247,6 +247,7 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
             "collision": collision, "late_answers": sim.get("late_answers"),
             "recorder_waits": sim.get("recorder_waits"),
             "faults_injected": sim.get("faults"), "latency_ms": sim.get("latency_ms"),
+            "traffic": sim.get("traffic"),
             "message_counts": counts, "lost_messages": lost, "metrics": m, "expectations": expectations,
             "acc_transitions": nodes.get("lc_acc", {}).get("transitions"),
             "diagnostics": {n: v.get("diagnostics", {}) for n, v in nodes.items()},

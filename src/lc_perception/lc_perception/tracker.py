@@ -134,8 +134,11 @@ class Tracker:
         w, hyst = self.road.lane_width_m, self.p.lane_hysteresis_m
         y = self.x[:, self.m.iy]
         raw = np.clip(np.floor(y / w), 0, self.road.lanes - 1).astype(np.int64)
+        # beyond the road's outer lines (an on-ramp's acceleration lane, a hard shoulder): lane -1, in no role
+        off = (y < -hyst) | (y > self.road.lanes * w + hyst)
+        raw = np.where(off, -1, raw)
         centre = lane_centre(self.lane, w)
-        stay = (self.lane >= 0) & (np.abs(y - centre) <= 0.5 * w + hyst)
+        stay = (self.lane >= 0) & (np.abs(y - centre) <= 0.5 * w + hyst) & ~off
         self.lane = np.where(stay, self.lane, raw)
 
     # -- outputs ------------------------------------------------------------------------
@@ -172,6 +175,8 @@ def assign_roles(x: np.ndarray, lane: np.ndarray, ego_x: float, ego_lane: int) -
     for target, ahead_role, behind_role in ((ego_lane, Role.A, None),
                                             (ego_lane + 1, Role.LEFT_AHEAD, Role.LEFT_BEHIND),
                                             (ego_lane - 1, Role.RIGHT_AHEAD, Role.RIGHT_BEHIND)):
+        if target < 0:
+            continue           # lane -1 is off the road (the tracker's lane of a vehicle beyond the outer line)
         in_lane = lane == target
         ahead = in_lane & (x >= ego_x)
         if ahead.any():

@@ -45,7 +45,7 @@ class SimNode(LcNode):
         self.load_shared(vehicle=True)
         self.sc = scn.load(p.scenario)
         seed = self.sc.seed if p.seed < 0 else p.seed
-        self.world = World(self.sc, self.vehicle, p.lateral_model, seed, p.tick_s)
+        self.world = World(self.sc, self.vehicle, p.lateral_model, seed, p.tick_s, p.work_dir, p.sumo_gui)
         self.faults = FaultInjector(self.sc.faults, seed)
         self.skip_answers = False
         ratio = p.tick_s / self.sc.dt_s
@@ -142,7 +142,8 @@ class SimNode(LcNode):
                 "late_answers": dict(self.answers.late),
                 "steps": w.k, "tick_s": self.params.tick_s, "failure": w.failure,
                 "recorder_waits": ls.recorder_waits if ls else 0,
-                "faults": dict(self.faults.counts), "latency_ms": self.answers.latency_ms()}
+                "faults": dict(self.faults.counts), "latency_ms": self.answers.latency_ms(),
+                "traffic": w.traffic_stats()}
 
 
 def loop(node: SimNode) -> int:
@@ -156,6 +157,7 @@ def loop(node: SimNode) -> int:
         return 3
     print(f"lc_sim: graph connected ({', '.join(sorted(node.ready_nodes))} ready), t = 0", flush=True)
     ls.run()
+    node.world.close()          # SUMO writes its SSM output
     node.pub_result.publish(String(data=json.dumps(node.stats_extra())))
     executor.remove_node(node)
     w = node.world
@@ -171,6 +173,12 @@ def main() -> None:
         sys.exit(run(SimNode, loop))
     except scn.ScenarioError as exc:
         print(f"lc_sim: bad scenario: {exc}", file=sys.stderr)
+        sys.exit(2)
+    except RuntimeError as exc:
+        from .sumo import SumoError
+        if not isinstance(exc, SumoError):
+            raise
+        print(f"lc_sim: SUMO: {exc}", file=sys.stderr)
         sys.exit(2)
 
 

@@ -20,5 +20,8 @@ class SimParams:
     answer_topics: str = param(c.CONTROL_CMD.name, doc="comma-separated topics awaited every tick: WrenchStamped "
                                                  "force commands (summed) and /maneuver/advice")
     viz_period_s: float = param(0.1, "s", 0.01, 10.0, "period of /viz/scene")
+    work_dir: str = param("", doc="where a SUMO scenario's network, SUMO's logs and its SSM output go "
+                                  "(run_highway: <run>/sumo); empty: a temporary directory")
+    sumo_gui: bool = param(False, doc="SUMO traffic in sumo-gui (needs a display) instead of libsumo")
     recorder_max_lag_s: float = param(2.0, "s", 0.1, 60.0,
                                       "sim time the recorder may lag behind before lc_sim waits for it")

@@ -121,7 +121,7 @@ SCHEMA: dict[str, Any] = {
         "accel_mps2": (float, False, -10.0, 5.0), "speed_profile": ("profile", False),
         "length_m": (float, False, 2.0, 25.0), "width_m": (float, False, 1.0, 3.5),
         "to_lane": (int, False, 0, 5), "lane_change_at_s": (float, False, 0.0, 3600.0),
-        "lane_change_s": (float, False, 1.0, 12.0),
+        "lane_change_s": (float, False, 1.0, 12.0), "driven_by": ("choice:script|sumo", False),
         "acc": ({"time_gap_s": _TIME_GAP[:1] + (True,) + _TIME_GAP[2:], "set_speed_mps": (float, True, 0.0, 60.0),
                  "following": (bool, False)}, False),
     }], False),
@@ -132,6 +132,22 @@ SCHEMA: dict[str, Any] = {
         "signal_s": (float, False, 0.0, 5.0), "duration_from_advice": (bool, False),
         "abort_at_progress": (float, False, 0.05, 0.95),
         "abort_on_advice": (bool, False),
+    }, False),
+    "traffic": ({
+        "engine": ("choice:scripted|sumo", True),
+        "density_veh_per_km_lane": (float, False, 0.5, 120.0), "ahead_m": (float, False, 0.0, 5000.0),
+        "behind_m": (float, False, 0.0, 5000.0), "car_following": ("choice:IDM|Krauss", False),
+        "lane_change_model": ("choice:LC2013|SL2015", False), "lc_assertive": (float, False, 0.1, 10.0),
+        "lc_speed_gain": (float, False, 0.0, 100.0), "lc_cooperative": (float, False, 0.0, 1.0),
+        "desired_speed_mps": (float, False, 1.0, 60.0), "speed_dev": (float, False, 0.0, 0.3),
+        "length_m": (float, False, 2.0, 25.0), "width_m": (float, False, 1.0, 3.5),
+        "accel_mps2": (float, False, 0.1, 10.0), "decel_mps2": (float, False, 0.1, 10.0),
+        "tau_s": (float, False, 0.1, 5.0), "min_gap_m": (float, False, 0.0, 20.0),
+        "onramp": ({
+            "x_m": (float, True, -1e4, 1e5), "accel_lane_m": (float, False, 50.0, 1000.0),
+            "vehicles": (int, False, 1, 50), "gap_m": (float, False, 10.0, 500.0),
+            "speed_mps": (float, False, 1.0, 40.0),
+        }, False),
     }, False),
     "sensor": ({
         "noise_pos_m": (float, False, 0.0, 5.0), "noise_vel_mps": (float, False, 0.0, 5.0),
@@ -257,6 +273,7 @@ class VehicleSpec:
     acc_time_gap_s: float | None = None  # driven by its own ACC (lc_acc's core) with this time gap ...
     acc_set_speed_mps: float = 0.0       # ... and set speed, instead of a profile ...
     acc_following: bool = False          # ... starting in FOLLOW (a formed platoon), not CRUISE
+    sumo: bool = False                   # driven by SUMO from where it starts (traffic.engine sumo)
 
 
 @dataclass(frozen=True)
@@ -280,6 +297,30 @@ class SensorSpec:
     dropout_p: float = 0.0
     nan_p: float = 0.0          # fault injection: probability that a detection's x is NaN
     range_m: float = 200.0
+
+
+@dataclass(frozen=True)
+class TrafficSpec:
+    """Who drives the traffic: the scripts of ``vehicles`` alone (``scripted``), or SUMO (``sumo``: lc_sim.sumo;
+    the scripted vehicles are then pushed into SUMO, its own vehicles react to everyone)."""
+    engine: str = "scripted"
+    density_veh_per_km_lane: float = 15.0   # SUMO vehicles placed at t = 0, per lane
+    ahead_m: float = 800.0                  # ... from behind_m behind the ego's start to ahead_m ahead of it
+    behind_m: float = 300.0
+    car_following: str = "IDM"              # SUMO carFollowModel
+    lane_change_model: str = "SL2015"       # SL2015: sublane, lateral motion continuous (a cut-in looks like one)
+    lc_assertive: float = 1.0               # SUMO lcAssertive: > 1 accepts smaller gaps
+    lc_speed_gain: float = 1.0              # SUMO lcSpeedGain: eagerness to change for speed
+    lc_cooperative: float = 1.0             # SUMO lcCooperative: 0 never makes room
+    desired_speed_mps: float = 25.0         # the types' desired speed (desiredMaxSpeed) ...
+    speed_dev: float = 0.1                  # ... times a speed factor ~ N(1, speed_dev), clipped to [0.5, 1.5]
+    length_m: float = 4.8
+    width_m: float = 1.8
+    accel_mps2: float = 2.6
+    decel_mps2: float = 4.5
+    tau_s: float = 1.0
+    min_gap_m: float = 2.5
+    onramp: dict | None = None              # {x_m, accel_lane_m, vehicles, gap_m, speed_mps}: lc_sim.sumo
 
 
 @dataclass(frozen=True)
@@ -308,6 +349,7 @@ class Scenario:
     time_gap_s: float | None = None
     expect: dict = field(default_factory=dict)
     faults: FaultSpec = field(default_factory=FaultSpec)
+    traffic: TrafficSpec = field(default_factory=TrafficSpec)
 
     def lane_center_m(self, lane: int) -> float:
         """Lane k (0 = rightmost) is centred at y = (k + 0.5) * lane_width."""
@@ -343,7 +385,7 @@ def parse(doc: Any, path: str) -> Scenario:
                                     v.get("lane_change_at_s", 0.0), v.get("lane_change_s", 4.0),
                                     v["acc"]["time_gap_s"] if "acc" in v else None,
                                     v["acc"]["set_speed_mps"] if "acc" in v else 0.0,
-                                    v.get("acc", {}).get("following", False)))
+                                    v.get("acc", {}).get("following", False), v.get("driven_by") == "sumo"))
     targets = [(f"vehicles[{i}].to_lane", v.to_lane) for i, v in enumerate(vehicles) if v.to_lane is not None]
     for key, lane in targets:
         if lane >= lanes:
@@ -366,6 +408,24 @@ def parse(doc: Any, path: str) -> Scenario:
     target = ego.lane + (1 if drv.direction == "left" else -1)
     if drv.lane_change == "at_time" and not 0 <= target < lanes:
         raise ScenarioError(path, "driver.direction", f"no lane to the {drv.direction} of lane {ego.lane}")
+    traffic = TrafficSpec(**d.get("traffic", {}))
+    for i, v in enumerate(d.get("vehicles", [])):
+        if v.get("driven_by") == "sumo":
+            if traffic.engine != "sumo":
+                raise ScenarioError(path, f"vehicles[{i}].driven_by", "sumo needs traffic.engine sumo")
+            if {"accel_mps2", "speed_profile", "to_lane", "acc"} & set(v):
+                raise ScenarioError(path, f"vehicles[{i}].driven_by", "a SUMO-driven vehicle has no accel_mps2, "
+                                                                      "speed_profile, to_lane or acc: SUMO drives it")
+    if traffic.onramp is not None:
+        if traffic.engine != "sumo":
+            raise ScenarioError(path, "traffic.onramp", "an on-ramp needs traffic.engine sumo")
+        if traffic.onramp["x_m"] < ego.x_m - traffic.behind_m:
+            raise ScenarioError(path, "traffic.onramp.x_m", "the merge must lie on the road (ahead of behind_m)")
+    if traffic.engine == "sumo":
+        if any(v.acc_time_gap_s is not None for v in vehicles):
+            raise ScenarioError(path, "traffic.engine", "ACC-driven vehicles (vehicles[].acc) need engine scripted")
+        if any(v.to_lane is not None for v in vehicles):
+            raise ScenarioError(path, "traffic.engine", "with SUMO, cut-ins come from SUMO's drivers, not to_lane")
     dt = d.get("dt_s", 0.01)
     if d["duration_s"] < dt:
         raise ScenarioError(path, "duration_s", "shorter than one step dt_s")
@@ -373,7 +433,7 @@ def parse(doc: Any, path: str) -> Scenario:
                     lane_width_m=width, ego=ego, set_speed_mps=e["set_speed_mps"], vehicles=tuple(vehicles),
                     driver=drv, sensor=SensorSpec(**d.get("sensor", {})), description=d.get("description", ""),
                     seed=d.get("seed", 0), lateral_model=e.get("lateral_model"), time_gap_s=e.get("time_gap_s"),
-                    expect=d.get("expect", {}), faults=FaultSpec(**d.get("faults", {})))
+                    expect=d.get("expect", {}), faults=FaultSpec(**d.get("faults", {})), traffic=traffic)
 
 
 def scenario_dir() -> Path:

@@ -78,7 +78,17 @@ def lateral(spec: VehicleSpec, t: np.ndarray, lane_width_m: float) -> tuple[np.n
 class Traffic:
     """All traffic vehicles' motion on the step grid ``k * dt``, k = 0..n_steps.
 
-    Rows of ACC-driven vehicles beyond the current step are filled by ``advance``."""
+    Rows of ACC-driven vehicles beyond the current step are filled by ``advance`` (``reactive``)."""
+
+    @property
+    def reactive(self) -> bool:
+        return bool(self.acc)
+
+    def close(self) -> None:
+        pass
+
+    def stats(self) -> dict:
+        return {"engine": "scripted"}
 
     def __init__(self, specs: tuple, dt: float, n_steps: int, lane_width_m: float,
                  vehicle: VehicleParams | None = None, lanes: int = 2, tick_s: float = 0.05):

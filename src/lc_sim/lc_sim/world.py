@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -57,7 +58,8 @@ def rects_overlap(ca: np.ndarray, cb: np.ndarray) -> bool:
 
 
 class World:
-    def __init__(self, sc: Scenario, vehicle: VehicleParams, lateral_model: str, seed: int, tick_s: float = 0.05):
+    def __init__(self, sc: Scenario, vehicle: VehicleParams, lateral_model: str, seed: int, tick_s: float = 0.05,
+                 work_dir: str = "", sumo_gui: bool = False):
         self.sc, self.p = sc, vehicle
         self.model = sc.lateral_model or lateral_model
         self.dt = sc.dt_s
@@ -66,13 +68,31 @@ class World:
         self.s = np.zeros(6)
         self.s[X], self.s[Y], self.s[V] = sc.ego.x_m, sc.lane_center_m(sc.ego.lane), sc.ego.v_mps
         self.a_ego = 0.0
-        self.traffic = Traffic(sc.vehicles, sc.dt_s, self.n_steps, sc.lane_width_m, vehicle, sc.lanes, tick_s)
+        if sc.traffic.engine == "sumo":
+            import tempfile
+            from .sumo import SumoTraffic
+            work = Path(work_dir) if work_dir else Path(tempfile.mkdtemp(prefix="lc_sim_sumo_"))
+            self.traffic = SumoTraffic(sc, sc.dt_s, self.n_steps, tick_s, work, seed, sumo_gui)
+        else:
+            self.traffic = Traffic(sc.vehicles, sc.dt_s, self.n_steps, sc.lane_width_m, vehicle, sc.lanes, tick_s)
         self.driver = Driver(sc.driver, vehicle, self.model, sc.ego.lane, sc.lane_width_m, sc.lanes,
                              sc.set_speed_mps)
         self.drv = self.driver.update(0.0, self.s[Y], 0.0, self.s[V], 0.0)
         self.rng = np.random.default_rng(seed)
         self.collision: Collision | None = None
         self.failure: str | None = None
+
+    def close(self) -> None:
+        """End the traffic engine (SUMO writes its SSM output then)."""
+        self.traffic.close()
+
+    def traffic_stats(self) -> dict:
+        """The engine, and with SUMO its step time and SSM figures (after ``close``)."""
+        st = self.traffic.stats()
+        if st["engine"] == "sumo":
+            from .sumo import ssm_summary
+            st["ssm"] = ssm_summary(Path(st["work_dir"]) / "ssm.xml")
+        return st
 
     @property
     def t(self) -> float:
@@ -101,7 +121,7 @@ class World:
             # never integrate on with NaN: end the run and say where (the input is in the bag)
             self.failure = f"ego state became non-finite at t = {self.t:.2f} s (force {force_n} N)"
             return
-        if self.traffic.acc:   # ACC-driven traffic reacts to everyone's state at this step, the ego's too
+        if self.traffic.reactive:   # ACC-driven or SUMO traffic reacts to everyone's state at this step, the ego's too
             vx, vy = self.ego_velocity_map()
             self.traffic.advance(self.k, np.array((0, self.s[X], self.s[Y], vx, vy, self.sc.ego.length_m,
                                                    self.sc.ego.width_m), dtype=SENSING_DTYPE))
