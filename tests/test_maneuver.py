@@ -172,3 +172,51 @@ def test_advice_hysteresis_and_error_when_signalling_into_an_unsafe_gap():
     seq = [flicker.update(k * 0.05, go if k % 2 else wait, 0, None) for k in range(40)]
     assert set(seq) == {WARN}                                    # a flickering decision is never advised
     assert f.update(3.0, wait, 1, wait) == ERROR                 # signalling left into an unsafe gap
+
+
+# -- the neighbours' predicted motion over the change (issue 18) -------------------------------------------
+def test_predict_is_the_thesis_constant_speed_or_the_tracked_constant_acceleration():
+    const = ManeuverCore(build(ManeuverParams, {"prediction": "constant_speed"}))
+    b = Car(-30.0, 24.0, y_m=5.55, id=2, a_mps2=1.0, var_x=0.25, var_vx=0.04)
+    assert const.predict(b, 4.0) == (96.0, 24.0, 0.0)                       # section 3.3: v_b T
+    moved, v, sigma = CORE.predict(b, 4.0)                                   # tracked is shipped
+    assert (moved, v) == pytest.approx((24.0 * 4 + 0.5 * 16, 28.0)) and sigma == pytest.approx(math.sqrt(0.89))
+    braking = Car(30.0, 10.0, y_m=5.55, id=3, a_mps2=-5.0)                  # a_pred_max 4: stops after 2.5 s
+    assert CORE.predict(braking, 4.0) == pytest.approx((10.0 * 2.5 - 0.5 * 4.0 * 2.5 ** 2, 0.0, 0.0))
+
+
+def test_the_d_window_keeps_the_end_gaps_to_the_predicted_neighbours():
+    """Eq. 3.3.2 / 3.3.5 with b's predicted motion: behind, d >= moved + k sigma - d_i + need + margin; ahead,
+    d <= d_i + moved - k sigma - need - margin; with constant speed exactly the thesis's v_b T."""
+    s = Situation(0.0, 1.85, 20.0, 25.0, A)
+    behind = Car(-30.0, 24.0, y_m=5.55, id=2, a_mps2=1.0, var_x=0.25, var_vx=0.04)
+    ahead = Car(60.0, 22.0, y_m=5.55, id=3, a_mps2=-1.0, var_x=0.25, var_vx=0.04)
+    T, v_ef = 4.0, 24.0
+    gap_b, gap_a = 30.0 - L, 60.0 - L
+    for core in (ManeuverCore(build(ManeuverParams, {"prediction": "constant_speed"})), CORE):
+        lo, hi = core._window(s, [behind, ahead], v_ef, T)
+        mb, vb, sb = core.predict(behind, T)
+        ma, va, sa = core.predict(ahead, T)
+        need_b = max(P.tiv_min_s * vb, P.ttc_min_s * max(vb - v_ef, 0.0))
+        need_a = max(P.tiv_min_s * v_ef, P.ttc_min_s * max(v_ef - va, 0.0))
+        assert lo == pytest.approx(mb + P.sigma_k * sb - gap_b + need_b + P.margin_m)
+        assert hi == pytest.approx(gap_a + ma - P.sigma_k * sa - need_a - P.margin_m)
+    const_lo, _ = ManeuverCore(build(ManeuverParams, {"prediction": "constant_speed"}))._window(s, [behind], v_ef, T)
+    assert const_lo == pytest.approx(24.0 * T - gap_b + max(0.5 * 24.0, 0.0) + P.margin_m)
+
+
+def test_a_neighbour_that_accelerates_behind_closes_the_window_the_constant_speed_thesis_would_open():
+    """b 20 m behind in the left lane at 21 m/s (E7: lead b at v_des) is accelerating at 2 m/s^2.  At constant
+    speed the thesis advises S5, and with b's real motion that change ends at a TIV of 0.33 s (< 0.5 s); tracked,
+    the window closes: wait."""
+    b = Car(-20.0, 21.0, y_m=5.55, id=2, a_mps2=2.0, var_x=0.01, var_vx=0.01)
+    s = Situation(0.0, 1.85, 20.0, 25.0, A, left=(None, b))
+    const = ManeuverCore(build(ManeuverParams, {"prediction": "constant_speed"})).decide(s)
+    assert const.state is State.S5_ACCEL_LEAD_B_VDES
+    moved, v_b, _ = CORE.predict(b, const.T)
+    end_gap = const.d + (20.0 - L) - moved                     # eq. 3.3.2 with b's real (accelerating) motion
+    assert end_gap / v_b == pytest.approx(0.33, abs=0.01)
+    assert CORE.decide(s).state is State.S2_WAIT
+    # at constant speed the two agree
+    still = Car(-20.0, 21.0, y_m=5.55, id=2)
+    assert CORE.decide(Situation(0.0, 1.85, 20.0, 25.0, A, left=(None, still))).state is State.S5_ACCEL_LEAD_B_VDES

@@ -18,3 +18,6 @@ lc_maneuver:
       allow_right: true
       check_plan: true
       abort_tiv_s: 1.0           # during a change: a vehicle entering the target lane within this time gap -> abort (D41) [s]
+      prediction: tracked        # neighbours over the change: tracked (constant acceleration + covariance) | constant_speed (section 3.3)
+      sigma_k: 1.0               # tracked: end gaps keep this many predicted position standard deviations
+      a_pred_max_mps2: 4.0       # tracked: |acceleration| predicted at most this [m/s^2]

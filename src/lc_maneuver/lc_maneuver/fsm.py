@@ -55,6 +55,13 @@ class ManeuverParams:
     a_dec_mps2: float = param(-2.94, "m/s^2", -10.0, -0.1, "longitudinal deceleration bound of the plan check")
     allow_right: bool = param(True, doc="consider changes to the right (passing on the left is preferred)")
     check_plan: bool = param(True, doc="a change is advised only if lc_planner finds an admissible a6")
+    prediction: str = param("tracked", choices=("tracked", "constant_speed"),
+                            doc="the neighbours' motion over the change in the d window and the plan check: the "
+                                "tracker's (constant acceleration where observed, its covariance) or section "
+                                "3.3's constant speed (the thesis, for comparison)")
+    sigma_k: float = param(1.0, "", 0.0, 5.0, "tracked: the end gaps keep this many predicted standard "
+                           "deviations of the neighbour's position, sqrt(var_x + var_vx T^2)")
+    a_pred_max_mps2: float = param(4.0, "m/s^2", 0.0, 10.0, "tracked: |acceleration| predicted at most this")
     abort_tiv_s: float = param(1.0, "s", 0.1, 5.0, "during a change, a vehicle that entered the target lane "
                                "within this time gap (or TTC <= ttc_min) is a reason to go back (D41)")
 
@@ -67,6 +74,9 @@ class Car:
     width_m: float = 1.8
     y_m: float = 0.0
     id: int = -1
+    a_mps2: float = 0.0      # the tracker's estimate (constant-acceleration model), and its variances:
+    var_x: float = 0.0       # position [m^2] ...
+    var_vx: float = 0.0      # ... and speed [m^2/s^2]
 
 
 @dataclass(frozen=True)
@@ -154,17 +164,32 @@ class ManeuverCore:
             ttc, tiv = ttc_s(gap, b.v_mps, s.v_mps), tiv_s(gap, b.v_mps)
         return ttc > self.p.ttc_min_s and tiv > self.p.tiv_min_s, {"ttc": ttc, "tiv": tiv, "pos": pos, "gap": gap}
 
+    def predict(self, b: Car, T: float) -> tuple[float, float, float]:
+        """b over the change of duration T: (distance travelled, speed at T, standard deviation of its position
+        at T).  ``constant_speed``: (v T, v, 0), section 3.3.  ``tracked``: the tracker's constant acceleration
+        (bounded by a_pred_max), stopping at standstill, and sqrt(var_x + var_vx T^2) (its covariance, the
+        linear growth lc_planner predicts b with, section 4.2)."""
+        if self.p.prediction == "constant_speed":
+            return b.v_mps * T, b.v_mps, 0.0
+        a = min(max(b.a_mps2 if math.isfinite(b.a_mps2) else 0.0, -self.p.a_pred_max_mps2), self.p.a_pred_max_mps2)
+        t = T if a >= 0 or b.v_mps + a * T >= 0 else b.v_mps / -a
+        sigma = math.sqrt(max(b.var_x, 0.0) + max(b.var_vx, 0.0) * T * T)
+        return b.v_mps * t + 0.5 * a * t * t, b.v_mps + a * t, sigma
+
     def _window(self, s: Situation, cands: list[Car], v_ef: float, T: float) -> tuple[float, float]:
-        """d keeping TTC > ttc_min and TIV > tiv_min at the end to every candidate (eq. 3.3.3-3.3.8)."""
+        """d keeping TTC > ttc_min and TIV > tiv_min at the end to every candidate (eq. 3.3.3-3.3.8), b's motion
+        as ``predict`` says (constant speed: exactly the thesis's v_b T; tracked: the pessimistic side of its
+        predicted position by sigma_k standard deviations)."""
         p, lo, hi = self.p, -math.inf, math.inf
         for b in cands:
             pos, gap = position(s.x_m, self.vehicle.length_m, b)
+            moved, v_b, sigma = self.predict(b, T)
             if pos == "behind":   # end gap = d + d_i - v_b T   (eq. 3.3.2)
-                need = max(p.tiv_min_s * b.v_mps, p.ttc_min_s * max(b.v_mps - v_ef, 0.0))
-                lo = max(lo, b.v_mps * T - gap + need + p.margin_m)
+                need = max(p.tiv_min_s * v_b, p.ttc_min_s * max(v_b - v_ef, 0.0))
+                lo = max(lo, moved + p.sigma_k * sigma - gap + need + p.margin_m)
             else:                 # end gap = d_i + v_b T - d   (eq. 3.3.5)
-                need = max(p.tiv_min_s * v_ef, p.ttc_min_s * max(v_ef - b.v_mps, 0.0))
-                hi = min(hi, gap + b.v_mps * T - need - p.margin_m)
+                need = max(p.tiv_min_s * v_ef, p.ttc_min_s * max(v_ef - v_b, 0.0))
+                hi = min(hi, gap + moved - p.sigma_k * sigma - need - p.margin_m)
         return lo, hi
 
     def _wait_s(self, s: Situation, b: Car, pos: str) -> float | None:
@@ -247,7 +272,11 @@ class ManeuverCore:
         obs = None
         if dec.b is not None:
             b = dec.b
-            obs = Obstacle(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, w), 0.0, b.length_m, b.width_m)
+            if p.prediction == "tracked":     # b as lc_planner will predict it (lc_planner.session)
+                obs = Obstacle(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, w), b.a_mps2, b.length_m, b.width_m,
+                               math.sqrt(max(b.var_x, 0.0)), math.sqrt(max(b.var_vx, 0.0)))
+            else:
+                obs = Obstacle(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, w), 0.0, b.length_m, b.width_m)
         try:
             pl = plan(req, obs)
         except PlannerError as exc:
@@ -287,16 +316,17 @@ class ManeuverCore:
         return out
 
     def end_indicators(self, s: Situation, dec: Decision, cands: list[Car]) -> dict:
-        """TTC/TIV at the end of the change, at constant speeds, for each candidate."""
+        """TTC/TIV at the end of the change for each candidate, its motion as ``predict`` says (the mean)."""
         out = {}
         for c in cands:
             pos, gap = position(s.x_m, self.vehicle.length_m, c)
+            moved, v_c, _ = self.predict(c, dec.T)
             if pos == "behind":
-                g = dec.d + gap - c.v_mps * dec.T
-                out["rear"] = (g, ttc_s(g, c.v_mps, dec.v_ef), tiv_s(g, c.v_mps))
+                g = dec.d + gap - moved
+                out["rear"] = (g, ttc_s(g, v_c, dec.v_ef), tiv_s(g, v_c))
             else:
-                g = gap + c.v_mps * dec.T - dec.d
-                out["front"] = (g, ttc_s(g, dec.v_ef, c.v_mps), tiv_s(g, dec.v_ef))
+                g = gap + moved - dec.d
+                out["front"] = (g, ttc_s(g, dec.v_ef, v_c), tiv_s(g, dec.v_ef))
         return out
 
     # -- the whole machine ------------------------------------------------------------------

@@ -74,7 +74,8 @@ def _car(objs: np.ndarray, role: Role) -> Car | None:
     if r.size == 0:
         return None
     r = r[0]
-    return Car(float(r["x"]), float(r["vx"]), float(r["length"]), float(r["width"]), float(r["y"]), int(r["id"]))
+    return Car(float(r["x"]), float(r["vx"]), float(r["length"]), float(r["width"]), float(r["y"]), int(r["id"]),
+               float(r["ax"]), float(r["var_x"]), float(r["var_vx"]))
 
 
 def situation(objs: np.ndarray, odom: Odom, v_des: float) -> Situation:
