@@ -334,13 +334,19 @@ def test_the_floor_is_eq_2_2_7_at_its_time_gap_and_binds_only_near_it():
     # far (3 s) and closing at 5 m/s: eq. 2.2.7 at h = 0.5 s, lambda 1 is +116 m/s^2: the ACC's law drives
     out = core.update(AccInput(0.0, 0.0, 1.85, 25.0, 30.0, objects((1, 75.0 + 4.8, 1.85, 20.0))))
     assert out.source != "floor"
-    gap, v, vl = 12.0, 25.0, 20.0                                       # 0.48 s: below the floor
+    gap, v, vl = 13.0, 25.0, 20.0                                       # 0.52 s, closing at 5 m/s
     core = AccCore(p, VEH, DT)
     out = core.update(AccInput(0.0, 0.0, 1.85, v, 30.0, objects((1, gap + 4.8, 1.85, vl))))
     expect = -(1 / 0.5) * ((v - vl) + 1.0 * (0.5 * v - gap))           # eq. 2.2.7, delta = h v - g
     assert out.source == "floor" and expect < p.a_min_mps2
     # from a = 0 the braking builds up at floor_jerk_mps3 (an emergency brake's), down to the emergency bound
     assert out.a_des_mps2 == pytest.approx(max(expect, -p.floor_jerk_mps3 * DT))
+    # already below the floor (0.48 s: a driver who changed into a short gap): opened within the comfort bounds
+    core = AccCore(p, VEH, DT)
+    accs = [core.update(AccInput(k * DT, 0.0, 1.85, v, 30.0, objects((1, 12.0 + 4.8, 1.85, vl)))).a_des_mps2
+            for k in range(40)]
+    j = jerk_limit_mps3(v, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * DT
+    assert min(accs) == pytest.approx(p.a_min_mps2) and np.abs(np.diff([0.0] + accs)).max() <= j + 1e-9
 
 
 def test_the_mpc_never_takes_the_ego_above_the_set_speed():
@@ -371,4 +377,22 @@ def test_the_mpc_never_takes_the_ego_above_the_set_speed():
     out = core.update(AccInput(DT, 1.5, 1.9, 31.9, 30.0, objects(), left=True,
                                mpc_force_n=accel_to_force(VEH, a0 + 0.4, 31.9), mpc_age_s=0.0, lc_speed_mps=32.0))
     assert a0 < 0 and a0 + 0.4 > 0.1
-    assert out.source == "governor" and out.a_des_mps2 == pytest.approx(1.0 * (32.0 - 31.9))
+    assert out.source == "governor" and out.a_des_mps2 == pytest.approx(p.governor_gain_per_s * (32.0 - 31.9))
+
+
+@pytest.mark.parametrize("follower, source", [(None, "governor"), ((10.0, 31.0), "mpc"), ((60.0, 31.0), "governor")],
+                         ids=["none", "closing_within_4s", "far_behind"])
+def test_the_governor_never_holds_the_ego_in_front_of_a_faster_follower(follower, source):
+    """D39: lc_mpc keeps the ego ahead of the vehicle behind in the target lane (D33); the set-speed cap rises to
+    the speed of a faster vehicle closing from behind within 4 s TTC (10 m at 3.1 m/s: 3.2 s), not to one 60 m
+    back (19 s)."""
+    p = build(AccParams, {})
+    core = AccCore(p, VEH, DT, RoadParams(lanes=3))
+    v = 27.9
+    rows = [] if follower is None else [(5, -(4.8 + follower[0]), 5.55, follower[1])]
+    a0 = core.update(AccInput(0.0, 0.0, 1.85, v, 28.0, objects(*rows))).a_des_mps2
+    out = core.update(AccInput(DT, 1.4, 1.95, v, 28.0, objects(*rows), left=True,
+                               mpc_force_n=accel_to_force(VEH, a0 + 0.4, v), mpc_age_s=0.0))
+    assert out.state is AccState.LANE_CHANGE and out.source == source
+    if source == "governor":
+        assert out.a_des_mps2 == pytest.approx(p.governor_gain_per_s * (28.0 - v))

@@ -154,7 +154,9 @@ def test_thesis_ch2_default_scenario(tmp_path):
     # ISO 15622's jerk bound binds lc_acc's own laws; while lc_mpc drives the change its
     # force-rate bound does (m * 5 m/s^3 * dT per step, bringup/params/lc_mpc.yaml, D31)
     mpc = json.loads((out / "stats" / "lc_mpc.json").read_text())["changes"]
-    assert len(mpc) == 1 and mpc[0]["how"] == "settled" and abs(mpc[0]["final_error_m"]) < 1.0
+    # D32: lc_mpc lets go on the plan's end state or 1 s after the lateral end, whichever comes first
+    assert len(mpc) == 1 and mpc[0]["how"] in ("settled", "timeout") and abs(mpc[0]["final_error_m"]) < 1.0
+    assert mpc[0]["release_s"] - mpc[0]["lateral_end_s"] <= 1.0 + 1e-6
     by_mpc = (t[1:] > mpc[0]["start_s"]) & (t[1:] <= mpc[0]["release_s"] + 0.05)
     assert by_mpc.sum() > 40
     assert np.all(jerk[~by_mpc] <= limit[~by_mpc] + 0.05)

@@ -340,7 +340,7 @@ def test_planner_and_mpc_sessions_answer_every_tick_within_the_contract(run, dat
         phase = data.draw(st.sampled_from(list(c.Phase)))
         req = None if not data.draw(st.integers(0, 6)) else c.Request(
             t, phase, data.draw(st.sampled_from([-1, 1])), None, data.draw(st.floats(0.0, 45.0)),
-            data.draw(st.floats(0.0, c.PLAN_T_MAX_S)), data.draw(st.floats(-500.0, 500.0)),
+            data.draw(st.floats(c.PLAN_T_MIN_S, c.PLAN_T_MAX_S)), data.draw(st.floats(-500.0, 500.0)),
             data.draw(st.integers(-1, 40))) if phase is not c.Phase.NONE else c.Request(t, phase)
         plan = planner.step(t, req, odom, objs)
         msg, _ = c.encode_trajectory(plan.trajectory)

@@ -62,15 +62,22 @@ def run(tmp_path, name: str, gain: float):
 
 
 @pytest.mark.parametrize("name", ["thesis_event3", "thesis_event11"])
-def test_over_steering_driver_ends_on_the_plan(name, tmp_path):
-    """Shipped files (gain 1.2): at the hand-back the ego is within 1 m of the look-up
-    reference and within 0.5 m/s of v_Ef; no collision; eq. 5.2.1 on every command."""
+def test_over_steering_driver_is_handed_back_within_a_second_and_stays_safe(name, tmp_path):
+    """Shipped files (gain 1.2): the driver reaches the target lane 0.8 T into the plan, with the ego behind the
+    look-up reference (thesis_event3: 9.8 m).  Catching up would take the ego above v_Ef, which the set-speed
+    governor forbids (D39), so lc_mpc does not wait for the plan's end state: it hands back 1 s after the
+    lateral end (D32, issue 17 item 7), at v_Ef (thesis_event3) or faster (thesis_event11, the driver's pace
+    ahead of the plan).  Safe all the same: no collision, a time gap of 0.5 s or more to the plan's neighbours,
+    eq. 5.2.1 on every command, the driver never told "unsafe"."""
     proc, s, out = run(tmp_path, name, 1.2)
     assert proc.returncode == 0, s["headline"]
     assert s["late_answers"] == {"/control/cmd": 0, "/maneuver/advice": 0}
+    (lc,) = s["metrics"]["lane_changes"]
+    assert lc["mpc"]["how"] in ("settled", "timeout")
+    assert lc["mpc"]["release_s"] - lc["mpc"]["lateral_end_s"] <= 1.0 + 1e-6
     c = change_of(out / "bag")
-    assert abs(c["err_end"]) < 1.0
-    assert abs(c["v_end"] - c["v_ef"]) < 0.5
+    assert c["v_end"] >= c["v_ef"] - 0.5
+    assert all(n["min_time_gap_s"] is None or n["min_time_gap_s"] >= 0.5 for n in lc["neighbours"].values())
     assert np.abs(c["force"]).max() <= 10000.0 + 1e-6
     assert np.abs(np.diff(c["force"])).max() <= 3000.0 + 1e-6
     assert c["v"].max() <= 40.0
@@ -85,8 +92,8 @@ def test_under_steering_driver_ends_on_the_plan_and_stays_safe(name, tmp_path):
     thesis_event3 that let the faster b close in and the ego ended 8.9 m off the reference.
     With lc_mpc's pace bound (D35: x_ref never slower than the plan's pace) the ego ends, at
     the hand-back on the plan's end state, within 1 m of the reference lc_mpc tracks and
-    within 0.5 m/s of v_Ef.  Also: no collision, the MPC in charge through the change, its
-    bounds on every command, the time gap to every lead above the MPC's h_min."""
+    within 0.5 m/s of v_Ef (settled, within the 1 s D32 allows).  Also: no collision, the MPC in charge through
+    the change, its bounds on every command, the time gap to every lead above the MPC's h_min."""
     proc, s, out = run(tmp_path, name, 0.8)
     assert proc.returncode == 0, s["headline"]
     assert s["collision"] is None

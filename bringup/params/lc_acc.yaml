@@ -26,7 +26,10 @@ lc_acc:
       lc_time_gap_s: 0.8           # time gap of the fallback during a lane change [s]
       envelope_a_max_mps2: 3.0     # safety envelope: no command of any source asks more [m/s^2] (lc_mpc: 2.94)
       envelope_jerk_mps3: 10.0     # a forwarded /mpc/cmd stepping more than this is refused [m/s^3] (lc_mpc: 5)
-      governor_gain_per_s: 1.0     # lc_mpc's acceleration <= this x (max(v_des, v_Ef) - v): never above the set speed (D39) [1/s]
+      governor_gain_per_s: 1.7     # lc_mpc's acceleration <= this x (max(v_des, v_Ef) - v): never above the set speed (D39) [1/s]
+      governor_follower_ttc_s: 4.0 # ... the cap rises to a faster follower's speed closing within this TTC [s]
+      governor_cap_rate_mps2: 2.0  # ... and moves at most this fast [m/s^2]
+      governor_jerk_mps3: 5.0      # the governor's bound falls at most this fast (lc_mpc's jerk bound) [m/s^3]
       floor_time_gap_s: 0.5        # time-gap floor below every source, eq. 2.2.7 at this h, down to the emergency bound (D40) [s]
       floor_jerk_mps3: 25.0        # build-up of braking beyond the comfort bound when the floor needs it [m/s^3]
       floor_lambda_per_s: 1.0      # lambda of the floor's law [1/s]

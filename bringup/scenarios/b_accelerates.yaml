@@ -4,8 +4,11 @@ description: >
   28 to 33 m/s at 2 m/s^2 while the ego changes lane - the constant-speed assumption of
   the maneuver module (section 3.3) and of the plan no longer holds. lc_mpc predicts b
   at its measured speed every tick, so its follower constraint (D33) sees b coming;
-  the ego must stay collision-free.
-duration_s: 10.0
+  the ego must stay collision-free. Traffic does not react: b, at 33 m/s, keeps accelerating at nobody's
+  command into a lane whose set speed is 26 m/s; lc_mpc keeps the ego ahead of it (the set-speed cap rises to a
+  faster follower's speed, D39) until it hands back 1 s after the lateral end (D32); then lc_acc cruises at v_des
+  and b would run into the ego at 9.4 s, so the run ends at 8 s (SUMO's reacting traffic: sumo_* scenarios).
+duration_s: 8.0
 dt_s: 0.01
 seed: 43
 road: {lanes: 2, lane_width_m: 3.7}

@@ -60,9 +60,19 @@ class AccParams:
     degraded_speed_fraction: float = param(0.8, "", 0.0, 1.0, "the gentle braking ends at this fraction of the "
                                            "speed the ego had when its data went bad; then it holds")
 
-    governor_gain_per_s: float = param(1.0, "1/s", 0.1, 20.0,
+    governor_gain_per_s: float = param(1.7, "1/s", 0.1, 20.0,
                                        "D9 for lc_mpc too (D39): its acceleration is at most this gain times the "
-                                       "speed left to the set speed (max(v_des, v_Ef): E3 may lead b above v_des)")
+                                       "speed left to the set speed (max(v_des, v_Ef): E3 may lead b above v_des); "
+                                       "1.7 = lc_mpc's jerk bound / its acceleration bound, so the bound's own "
+                                       "jerk (gain x a) stays within lc_mpc's")
+    governor_jerk_mps3: float = param(5.0, "m/s^3", 0.1, 50.0, "the governor's bound falls at most this fast "
+                                      "(lc_mpc's jerk bound)")
+    governor_cap_rate_mps2: float = param(2.0, "m/s^2", 0.1, 10.0,
+                                          "the governor's cap moves at most this fast (when the follower that raised "
+                                          "it is gone, it comes down at this rate, not as a step)")
+    governor_follower_ttc_s: float = param(4.0, "s", 0.0, 20.0,
+                                           "... or the speed of a faster vehicle closing from behind in the ego's "
+                                           "lanes or the target lane within this TTC (never held in its way)")
     floor_time_gap_s: float = param(0.5, "s", 0.0, 2.0,
                                     "time-gap floor below every source (D40): the constant-time-gap law (eq. "
                                     "2.2.7) at this h bounds every command against each lead in the ego's path "
@@ -113,6 +123,20 @@ def select_lead(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: in
         return None
     j = np.flatnonzero(ahead)[np.argmin(gap[ahead])]
     return Lead(int(objects["id"][j]), float(max(gap[j], 0.0)), float(objects["vx"][j]))
+
+
+def select_follower(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int,
+                    lane_width_m: float) -> Lead | None:
+    """The nearest vehicle behind (front bumper behind the ego's rear bumper) in ``lane``: gap, speed."""
+    if objects.size == 0:
+        return None
+    lanes = np.floor(objects["y"] / lane_width_m).astype(int)
+    gap = (x_ego - 0.5 * ego_length_m) - (objects["x"] + 0.5 * objects["length"])
+    behind = (lanes == lane) & (gap >= 0.0)
+    if not behind.any():
+        return None
+    j = np.flatnonzero(behind)[np.argmin(gap[behind])]
+    return Lead(int(objects["id"][j]), float(gap[j]), float(objects["vx"][j]))
 
 
 def covered_lanes(y_m: float, width_m: float, lane_width_m: float, lanes: int) -> range:
@@ -185,6 +209,9 @@ class AccCore:
         self._applied: tuple[float, float, float] | None = None   # (t_s, v_mps, force_n) of the last command
         self._mpc_a: float | None = None         # the acceleration of /mpc/cmd accepted last tick (None: not)
         self._last_source = ""
+        self._lc_v_ef: float | None = None       # the advised v_Ef of the change in progress
+        self._cap: float | None = None           # the governor's speed cap (D39), moving at a bounded rate
+        self._follower_cap = False               # ... raised to a faster follower's speed
 
     def lane_of(self, y_m: float) -> int:
         return lane_index(y_m, self.road.lane_width_m, self.road.lanes)
@@ -254,9 +281,16 @@ class AccCore:
         emergency = ttc < p.emergency_ttc_s
         lo = p.emergency_a_min_mps2 if emergency else p.a_min_mps2
         v_ref = inp.set_speed_mps
-        if state is AccState.LANE_CHANGE and inp.lc_speed_mps is not None:
-            # the change was planned to end at v_Ef (Table 3.3); E3 lets it exceed v_des by up to v_T (D28)
-            v_ref = max(v_ref, inp.lc_speed_mps)
+        if state is AccState.LANE_CHANGE:
+            # the change was planned to end at v_Ef (Table 3.3); E3 lets it exceed v_des by up to v_T (D28). The
+            # advice of the change holds it until E14 (lc_maneuver's advice ends with the lateral end, lc_mpc
+            # settles the ego on v_Ef after it: D32)
+            if inp.lc_speed_mps is not None:
+                self._lc_v_ef = inp.lc_speed_mps
+            if self._lc_v_ef is not None:
+                v_ref = max(v_ref, self._lc_v_ef)
+        else:
+            self._lc_v_ef = None
         a_cruise = self.pi.update(v_ref, v, self.dt, self.a_prev, lo, p.a_max_mps2)
         a, source = a_cruise, "cruise"
         # the leads in the ego's path: its lane(s), and in a change the target lane
@@ -301,25 +335,46 @@ class AccCore:
                 if not any(w.startswith("/mpc/cmd refused") for w in warnings):
                     warnings.append("no fresh /mpc/cmd in LANE_CHANGE: own following/cruise law in charge")
         if state is not AccState.LANE_CHANGE:
-            self._mpc_a = None
-        if source == "mpc" and p.governor_gain_per_s * (v_ref - v) < a:
-            # D39: no controller takes the ego above the set speed (max(v_des, v_Ef), as the cruise law's v_ref);
-            # the bound is continuous in v, so it adds no step: the speed approaches the cap as exp(-gain t)
-            a, source = p.governor_gain_per_s * (v_ref - v), "governor"
-        floor = math.inf
+            self._mpc_a, self._cap, self._follower_cap = None, None, False
+        if source == "mpc":
+            # D39: no controller takes the ego above the set speed (max(v_des, v_Ef), as the cruise law's v_ref),
+            # nor holds it below a faster vehicle closing from behind in its path (lc_mpc's D33 keeps it ahead)
+            target = v_ref
+            lanes = set(covered_lanes(inp.y_m, self.vehicle.width_m, road.lane_width_m, road.lanes))
+            if self.target_lane is not None:
+                lanes.add(self.target_lane)
+            closing = False
+            for ln in sorted(lanes) if have_objects else ():
+                f = select_follower(objs, inp.x_m, ego_length, ln, road.lane_width_m)
+                # a faster follower closing within the TTC (out again at 1.5 times it: no chattering)
+                limit = p.governor_follower_ttc_s * (1.5 if self._follower_cap else 1.0)
+                if f is not None and f.v_mps > v and ttc_s(f.gap_m, f.v_mps, v) < limit:
+                    target, closing = max(target, f.v_mps), True
+            self._follower_cap = closing
+            # the cap moves at most governor_cap_rate_mps2 (it starts at the speed: no braking step at the start)
+            prev = max(target, v) if self._cap is None else self._cap
+            step = p.governor_cap_rate_mps2 * self.dt
+            cap = self._cap = min(max(target, prev - step), prev + step)
+            # continuous in v, so it adds no step: the speed approaches the cap as exp(-gain t), the bound's jerk
+            # gain x a <= lc_mpc's 5 m/s^3; a falling cap (a follower gone) is followed at most that fast too
+            bound = max(p.governor_gain_per_s * (cap - v), self.a_prev - p.governor_jerk_mps3 * self.dt)
+            if bound < a:
+                a, source = bound, "governor"
+        floor, below = math.inf, False
         if p.floor_time_gap_s > 0:
             for ld in filter(None, path):
                 a_floor = ctg_accel(ld.gap_m, v, ld.v_mps, p.floor_time_gap_s, p.floor_lambda_per_s)
                 floor = min(floor, a_floor)
+                below = below or ld.gap_m < p.floor_time_gap_s * v
                 if a_floor < a:
                     # D40: eq. 2.2.7 at h_floor gives delta' = -lambda delta: a time gap above the floor stays
                     # above it as long as the braking is physically there (down to the emergency bound)
                     a, source = a_floor, "floor"
             if source == "floor":
                 warnings.append(f"time-gap floor: braking at {a:.3g} m/s^2 to keep {p.floor_time_gap_s:g} s")
-        if source == "mpc" and self._last_source in ("floor", "governor") and \
+        if source == "mpc" and self._last_source == "floor" and \
                 abs(a - self.a_prev) > p.envelope_jerk_mps3 * self.dt + 1e-9:
-            # back from the floor's (or the governor's) braking: lc_mpc's command is continuous with its own
+            # back from the floor's braking: lc_mpc's command is continuous with its own
             # last one, not with what was applied; the ACC's jerk limiter takes the ego back to it
             source = "mpc_return"
         blind = not have_objects or inp.degraded
@@ -332,9 +387,14 @@ class AccCore:
             # constraints (eq. 5.1.14-5.1.15); the arbiter only chooses who is in charge
             # (plus the observed resistance its model does not know: 0 with the observer off)
             force = inp.mpc_force_n + self.resistance_n / self.vehicle.transmission_c
+        elif source == "governor":
+            # the lower of lc_mpc's command and a bound continuous in v: continuous itself, jerk <= max of theirs
+            force = self.force_of(a, v)
         else:
-            # the floor needs more than the comfort bound: any law's braking may then go to the emergency bound
-            floored = floor < p.a_min_mps2 and a < p.a_min_mps2
+            # the floor needs more than the comfort bound to keep the time gap from falling below it: braking may
+            # then go to the emergency bound.  A gap already below it (a driver who changed into one) is opened
+            # within the comfort bound (and the emergency TTC's): the floor is kept, not restored by force
+            floored = floor < p.a_min_mps2 and a < p.a_min_mps2 and not below
             lo = p.emergency_a_min_mps2 if emergency or floored else p.a_min_mps2
             a = min(max(a, lo), p.a_max_mps2)
             j = jerk_limit_mps3(v, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * self.dt

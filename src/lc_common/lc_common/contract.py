@@ -396,6 +396,7 @@ FORCE_MAX_N = 1.0e6      # |force| of a command (a 40 t truck at 2.5 g)
 OBJECTS_MAX = 4096       # points per object cloud; more is refused (lc_perception tracks the nearest `max_objects`)
 PLAN_POINTS_MAX = 10000  # points per trajectory
 PLAN_T_MAX_S = 120.0     # a plan's duration and a request's T
+PLAN_T_MIN_S = 0.1       # ... a request's T at least (a shorter lane change is no request)
 
 
 def _within(reason: str, value: float, lo: float, hi: float, t_ns: int | None) -> None:
@@ -730,7 +731,7 @@ def decode_request(msg: DiagnosticStatus) -> Request:
     v_ef, T, d = (_num_of(v, k, t_ns) for k in ("v_ef", "T", "d"))
     _finite("request", v_ef, T, d, *(() if v0 is None else (v0,)), t_ns=t_ns)
     _within("request v_ef [m/s]", v_ef, 0.0, V_MAX_MPS, t_ns)
-    _within("request T [s]", T, 0.0, PLAN_T_MAX_S, t_ns)
+    _within("request T [s]", T, PLAN_T_MIN_S, PLAN_T_MAX_S, t_ns)
     _within("request d [m]", d, -POS_MAX_M, POS_MAX_M, t_ns)
     if v0 is not None:
         _within("request v0 [m/s]", v0, V_MIN_MPS, V_MAX_MPS, t_ns)

@@ -62,7 +62,7 @@ class PlannerSession:
             p = plan(req, obs)
             if p.a6 is None:
                 raise PlannerError(p.reason)
-        except (PlannerError, ValueError) as exc:
+        except (PlannerError, ValueError, ArithmeticError) as exc:    # ArithmeticError: e.g. T near 0 underflows
             return PlannerTick(c.Trajectory.empty(t_ns), [c.Diag("no_plan", f"request not planned: {exc}", 2)])
         self.plans += 1
         tr = trajectory(req, p.a6, np.linspace(0.0, req.T_s, self.p.publish_points))
