@@ -15,7 +15,8 @@ driver: {lane_change: on_advice, reaction_s: 1.0, signal_s: 0.5, duration_s: 4.0
 expect:
   no_collision: true
   first_maneuver_state: S2_WAIT
-  acc_states: [CRUISE, APPROACH, FOLLOW, LANE_CHANGE, FOLLOW]   # the change completes within the 12 s, behind b at v_b (E14 with E3, D36)
+  acc_states: [CRUISE, APPROACH, FOLLOW, LANE_CHANGE, APPROACH, FOLLOW]   # handed back 1 s after the lateral end (D32)
+                              # 0.7 m/s faster than b: E14 with E1 (D36), then E3 behind b 0.5 s later
   min_ttc_s: 1.5              # lc_acc's emergency TTC: no emergency braking needed
   min_time_gap_s: 0.5         # the TIV lc_maneuver plans with (lc_mpc's h_min, D31)
   max_accel_mps2: 2.943       # 0.3 g: lc_mpc's bound in a lane change (D31)
