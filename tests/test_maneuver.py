@@ -197,6 +197,8 @@ def test_the_d_window_keeps_the_end_gaps_to_the_predicted_neighbours():
         lo, hi = core._window(s, [behind, ahead], v_ef, T)
         mb, vb, sb = core.predict(behind, T)
         ma, va, sa = core.predict(ahead, T)
+        mb, vb = max(mb, 24.0 * T), max(vb, 24.0)             # the worse of the prediction and constant speed
+        ma, va = min(ma, 22.0 * T), min(va, 22.0)
         need_b = max(P.tiv_min_s * vb, P.ttc_min_s * max(vb - v_ef, 0.0))
         need_a = max(P.tiv_min_s * v_ef, P.ttc_min_s * max(v_ef - va, 0.0))
         assert lo == pytest.approx(mb + P.sigma_k * sb - gap_b + need_b + P.margin_m)
@@ -220,3 +222,13 @@ def test_a_neighbour_that_accelerates_behind_closes_the_window_the_constant_spee
     # at constant speed the two agree
     still = Car(-20.0, 21.0, y_m=5.55, id=2)
     assert CORE.decide(Situation(0.0, 1.85, 20.0, 25.0, A, left=(None, still))).state is State.S5_ACCEL_LEAD_B_VDES
+
+
+def test_the_tracked_window_is_never_more_optimistic_than_constant_speed():
+    """A follower braking at 2 m/s^2 (a SUMO driver reacting for a moment) or a leader accelerating may stop doing
+    so: the tracked window takes the worse of that motion and constant speed, so it is never wider than section
+    3.3's (here: the same, no covariance)."""
+    s = Situation(0.0, 1.85, 20.0, 25.0, A)
+    const = ManeuverCore(build(ManeuverParams, {"prediction": "constant_speed"}))
+    for b in (Car(-30.0, 24.0, y_m=5.55, id=2, a_mps2=-2.0), Car(60.0, 22.0, y_m=5.55, id=3, a_mps2=2.0)):
+        assert CORE._window(s, [b], 24.0, 4.0) == pytest.approx(const._window(s, [b], 24.0, 4.0))

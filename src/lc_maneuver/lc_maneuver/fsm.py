@@ -178,12 +178,16 @@ class ManeuverCore:
 
     def _window(self, s: Situation, cands: list[Car], v_ef: float, T: float) -> tuple[float, float]:
         """d keeping TTC > ttc_min and TIV > tiv_min at the end to every candidate (eq. 3.3.3-3.3.8), b's motion
-        as ``predict`` says (constant speed: exactly the thesis's v_b T; tracked: the pessimistic side of its
-        predicted position by sigma_k standard deviations)."""
+        as ``predict`` says (constant speed: exactly the thesis's v_b T; tracked: the worse of that and its
+        predicted motion, and the pessimistic side of its position by sigma_k standard deviations)."""
         p, lo, hi = self.p, -math.inf, math.inf
         for b in cands:
             pos, gap = position(s.x_m, self.vehicle.length_m, b)
             moved, v_b, sigma = self.predict(b, T)
+            # never more optimistic than section 3.3: a braking follower or an accelerating leader may stop doing
+            # so (a SUMO driver reacting for a moment), so the worse of the two motions counts
+            worse = max if pos == "behind" else min
+            moved, v_b = worse(moved, b.v_mps * T), worse(v_b, b.v_mps)
             if pos == "behind":   # end gap = d + d_i - v_b T   (eq. 3.3.2)
                 need = max(p.tiv_min_s * v_b, p.ttc_min_s * max(v_b - v_ef, 0.0))
                 lo = max(lo, moved + p.sigma_k * sigma - gap + need + p.margin_m)
