@@ -198,3 +198,17 @@ def test_sumo_dense_traffic_the_ego_changes_lanes_among_reacting_drivers(tmp_pat
     assert len(m["lane_changes"]) >= 1 and m["min_time_gap_s"] >= 0.5
     speeds = np.array([o["vx"] for o in series["others"].values()])
     assert np.nanstd(speeds[:, -1]) > 0.5 and np.nanmin(np.diff(speeds, axis=1)) < -0.02   # they brake, not a script
+
+
+def test_a_sumo_scenario_without_sumo_installed_is_refused_before_anything_starts(tmp_path):
+    """README line 1 installs no SUMO: a SUMO scenario is refused with exit 2 and the install command, before a
+    node starts (here SUMO's package is hidden from the launcher's interpreter)."""
+    import subprocess
+    import sys
+    code = ("import sys; sys.modules['sumo'] = None\n"
+            "from lc_bringup.launch import main\n"
+            f"sys.exit(main(['--scenario', 'sumo_cutins', '--out', {str(tmp_path / 'run')!r}]))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert "sumo_cutins.yaml: traffic.engine: " in proc.stderr and "pip install -e '.[sumo]'" in proc.stderr
+    assert "Traceback" not in proc.stderr and not (tmp_path / "run").exists()
