@@ -164,7 +164,7 @@ def test_advice_round_trips_losslessly(t_ns, level, state, side, v_ef, nums, rea
 
 
 @given(stamps, st.sampled_from([c.Phase.ADVISE, c.Phase.START, c.Phase.HOLD]), st.sampled_from([-1, 1]),
-       st.one_of(st.none(), speeds), st.floats(0.0, c.V_MAX_MPS), st.floats(0.0, c.PLAN_T_MAX_S), positions,
+       st.one_of(st.none(), speeds), st.floats(0.0, c.V_MAX_MPS), st.floats(c.PLAN_T_MIN_S, c.PLAN_T_MAX_S), positions,
        st.integers(-1, 2 ** 31))
 @settings(max_examples=200, deadline=None)
 def test_request_round_trips_losslessly(t_ns, phase, side, v0, v_ef, T, d, b):
@@ -327,3 +327,11 @@ def test_acceleration_command_and_acc_status_round_trip_and_refuse():
     msg.values[2].value = "warp"
     with pytest.raises(c.Refused, match="source 'warp'"):
         c.decode_acc_status(msg)
+
+
+@pytest.mark.parametrize("T", [0.0, 0.05, 1e-274])
+def test_a_request_for_a_lane_change_shorter_than_0_1_s_is_refused(T):
+    """No lane change lasts under 0.1 s; T = 1e-274 made lc_planner's quintic divide by zero (hypothesis)."""
+    msg = c.encode_request(c.Request(1, c.Phase.START, 1, 25.0, 26.0, T, 100.0, -1))
+    with pytest.raises(c.Refused, match=r"request T \[s\]"):
+        c.decode_request(msg)
