@@ -277,8 +277,8 @@ class ManeuverCore:
         if dec.b is not None:
             b = dec.b
             if p.prediction == "tracked":     # b as lc_planner will predict it (lc_planner.session)
-                obs = Obstacle(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, w), b.a_mps2, b.length_m, b.width_m,
-                               math.sqrt(max(b.var_x, 0.0)), math.sqrt(max(b.var_vx, 0.0)))
+                obs = Obstacle.tracked(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, w), b.a_mps2, b.length_m,
+                                       b.width_m, b.var_x, b.var_vx)
             else:
                 obs = Obstacle(b.x_m - s.x_m, b.v_mps, lane_centre(lane + side, w), 0.0, b.length_m, b.width_m)
         try:
@@ -291,8 +291,9 @@ class ManeuverCore:
         """During a change, while the ego's centre is still in its lane (the roles of ``s`` are by that lane):
         should the driver go back?  Yes (D41) when a vehicle that was not in the target lane when the change
         began (its id is not in ``planned_ids``) breaks the start indicators there (TTC > ttc_min and TIV >
-        tiv_min, D23; alongside breaks them) or is within ``abort_tiv_s`` (1 s), or a vehicle the change was planned with closes to TTC <= ttc_min
-        (its TIV may dip below tiv_min on the way: the plan's end gaps were checked).  Current speeds (section
+        tiv_min, D23; alongside breaks them) or is within ``abort_tiv_s`` (1 s), or a vehicle the change was
+        planned with closes to TTC <= ttc_min (its TIV may dip below tiv_min on the way: the plan's end gaps
+        were checked).  Current speeds (section
         3.3), the tracks' estimates."""
         ahead, behind = s.left if side > 0 else s.right
         for c in (ahead, behind):

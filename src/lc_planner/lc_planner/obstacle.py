@@ -46,6 +46,14 @@ class Obstacle:
     sigma_x0_m: float = 0.0          # predicted position standard deviation ...
     sigma_growth_mps: float = 0.0    # ... sigma(t) = sigma_x0 + growth * t (from lc_perception)
 
+    @classmethod
+    def tracked(cls, x_m: float, v_mps: float, y_m: float, a_mps2: float, length_m: float, width_m: float,
+                var_x: float, var_vx: float) -> "Obstacle":
+        """b as a track predicts it: its acceleration, and sigma(t) ~ sigma_x + sigma_vx t, the linear growth of
+        the predicted position spread (lc_planner's session and lc_maneuver's plan check alike)."""
+        return cls(float(x_m), float(v_mps), float(y_m), float(a_mps2), float(length_m), float(width_m),
+                   math.sqrt(max(float(var_x), 0.0)), math.sqrt(max(float(var_vx), 0.0)))
+
     def x(self, t: np.ndarray) -> np.ndarray:
         return self.x_m + self.v_mps * t + 0.5 * self.a_mps2 * t * t
 

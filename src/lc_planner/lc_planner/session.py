@@ -6,7 +6,6 @@ A request that cannot be planned gives no trajectory and a ``no_plan`` diagnosti
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -86,7 +85,6 @@ class PlannerSession:
         if row.size == 0:
             raise PlannerError(f"vehicle b (track {r.obstacle_id}) is not in /perception/objects")
         b = row[0]
-        # sigma(t) ~ sigma_x + sigma_vx * t: the linear growth of the predicted position spread
-        obs = Obstacle(float(b["x"] - odom.x_m), float(b["vx"]), float(b["y"]), float(b["ax"]), float(b["length"]),
-                       float(b["width"]), math.sqrt(max(b["var_x"], 0.0)), math.sqrt(max(b["var_vx"], 0.0)))
+        obs = Obstacle.tracked(b["x"] - odom.x_m, b["vx"], b["y"], b["ax"], b["length"], b["width"], b["var_x"],
+                               b["var_vx"])
         return req, obs
