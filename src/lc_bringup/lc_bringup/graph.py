@@ -38,6 +38,12 @@ class NodeSpec:
     def params_file(self) -> Path:
         return PARAMS_DIR / f"{self.name}.yaml"
 
+    @property
+    def wiring(self) -> str:
+        """The ROS-free module that puts a controller together (``wire(load)``, lc_common.wiring): the node runs
+        it, and so does the headless engine."""
+        return self.module.rsplit(".", 1)[0] + ".wiring"
+
 
 SIM = NodeSpec("lc_sim", "lc_sim.node", ("vehicle",),
                names(c.CLOCK, c.ODOM, c.DRIVER, c.SENSING, c.TRUTH, c.VIZ, c.SIM_RESULT))

@@ -226,6 +226,61 @@ def _seed(text: str) -> int:
     return value
 
 
+class BadInput(Exception):
+    """A scenario, parameter or argument refused before anything starts (exit 2)."""
+
+
+def prepare(scenario: str, realtime: bool = False):
+    """The scenario and the parameters of a run, validated before anything starts: (scenario, SimParams,
+    AccParams, shared road and vehicle); BadInput with the file, the key and the reason."""
+    from lc_sim.params import SimParams
+    try:
+        sc = scn.load(scenario)
+        sim = build(SimParams, load_yaml(str(graph.SIM.params_file), graph.SIM.name), owner=str(graph.SIM.params_file))
+        acc = acc_params(sc)
+        shared = shared_params(sc)
+        check_envelope(acc, sim.tick_s, shared["vehicle"])
+        ratio = sim.tick_s / sc.dt_s
+        if abs(ratio - round(ratio)) > 1e-6:
+            raise scn.ScenarioError(sc.path, "dt_s", f"{sc.dt_s} s does not divide lc_sim's tick_s {sim.tick_s} s")
+    except scn.ScenarioError as exc:
+        raise BadInput(f"bad scenario: {exc}") from None
+    except ParamError as exc:
+        raise BadInput(f"bad parameter: {exc}") from None
+    if sc.traffic.engine == "sumo":
+        from lc_sim.sumo import SumoError, sumo_home
+        try:
+            sumo_home()
+        except SumoError as exc:       # the optional extra is not installed: refused before anything starts
+            raise BadInput(f"bad scenario: {sc.path}: traffic.engine: {exc}") from None
+    if sc.faults.odom_delay_s > 0 and not realtime:
+        # in lock-step the simulator waits for every answer: a wall-clock delay would only slow the run
+        raise BadInput(f"bad scenario: {sc.path}: faults.odom_delay_s: a delay needs --realtime")
+    return sc, sim, acc, shared
+
+
+def check_out(out: Path) -> str | None:
+    """Why ``out`` cannot be a run directory, or None."""
+    if out.exists() and not out.is_dir():
+        return f"--out {out}: exists and is not a directory"
+    if out.exists() and any(out.iterdir()):
+        return f"--out {out}: directory exists and is not empty"
+    return None
+
+
+def write_results(out: Path, sc, acc: AccParams, series: dict | None, summary: dict, prog: str,
+                  report: bool = True) -> int:
+    """summary.json and, with a series and ``report``, report.png; prints the headline; the exit code."""
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    if report and summary["series_ok"]:
+        from .report import write_report
+        write_report(series, out / "report.png", sc, summary, time_gap_s=acc.time_gap_s,
+                     accel_bounds_mps2=(acc.a_max_mps2, acc.a_min_mps2))
+    code = summary["exit_code"]
+    print(f"{prog}: {summary['headline']} (exit {code}); {out}")
+    return code
+
+
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(prog="run_highway.py", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -250,39 +305,15 @@ def main(argv: list[str] | None = None) -> int:
     # with SIGINT ignored, and Python then leaves it ignored (seen: a test suite run with `&`)
     signal.signal(signal.SIGINT, signal.default_int_handler)
     args = parse_args(argv)
-    from lc_sim.params import SimParams
     try:
-        sc = scn.load(args.scenario)
-        sim = build(SimParams, load_yaml(str(graph.SIM.params_file), graph.SIM.name), owner=str(graph.SIM.params_file))
-        acc = acc_params(sc)
-        shared = shared_params(sc)
-        check_envelope(acc, sim.tick_s, shared["vehicle"])
-        ratio = sim.tick_s / sc.dt_s
-        if abs(ratio - round(ratio)) > 1e-6:
-            raise scn.ScenarioError(sc.path, "dt_s", f"{sc.dt_s} s does not divide lc_sim's tick_s {sim.tick_s} s")
-    except scn.ScenarioError as exc:
-        print(f"run_highway: bad scenario: {exc}", file=sys.stderr)
-        return 2
-    except ParamError as exc:
-        print(f"run_highway: bad parameter: {exc}", file=sys.stderr)
-        return 2
-    if sc.traffic.engine == "sumo":
-        from lc_sim.sumo import SumoError, sumo_home
-        try:
-            sumo_home()
-        except SumoError as exc:       # the optional extra is not installed: refused before anything starts
-            print(f"run_highway: bad scenario: {sc.path}: traffic.engine: {exc}", file=sys.stderr)
-            return 2
-    if sc.faults.odom_delay_s > 0 and not args.realtime:
-        # in lock-step the simulator waits for every answer: a wall-clock delay would only slow the run
-        print(f"run_highway: bad scenario: {sc.path}: faults.odom_delay_s: a delay needs --realtime", file=sys.stderr)
+        sc, sim, acc, shared = prepare(args.scenario, args.realtime)
+    except BadInput as exc:
+        print(f"run_highway: {exc}", file=sys.stderr)
         return 2
     out = Path(args.out) if args.out else default_out(sc.name)
-    if out.exists() and not out.is_dir():
-        print(f"run_highway: --out {out}: exists and is not a directory", file=sys.stderr)
-        return 2
-    if out.exists() and any(out.iterdir()):
-        print(f"run_highway: --out {out}: directory exists and is not empty", file=sys.stderr)
+    bad = check_out(out)
+    if bad:
+        print(f"run_highway: {bad}", file=sys.stderr)
         return 2
     try:
         domain, lock = claim_domain()
@@ -384,14 +415,7 @@ def main(argv: list[str] | None = None) -> int:
     summary = build_summary(sc, series, stats, wall_s=wall, sim_code=sim_code, interrupted=interrupted,
                             recorded=not args.no_record, domain=domain, proc_codes=codes,
                             bag_error=bag_error, node_failures=failures, died=died, bag_salvaged=salvaged)
-    (out / "summary.json").write_text(json.dumps(summary, indent=1))
-    if summary["series_ok"]:
-        from .report import write_report
-        write_report(series, out / "report.png", sc, summary, time_gap_s=acc.time_gap_s,
-                     accel_bounds_mps2=(acc.a_max_mps2, acc.a_min_mps2))
-    code = summary["exit_code"]
-    print(f"run_highway: {summary['headline']} (exit {code}); {out}")
-    return code
+    return write_results(out, sc, acc, series, summary, "run_highway")
 
 
 if __name__ == "__main__":

@@ -23,9 +23,15 @@ def plan_arrays(tr: c.Trajectory) -> dict:
 def load_series(bag_dir: Path) -> dict:
     """Ego and traffic states per tick, ACC states, commands and driver inputs from a bag (decoded by the
     contract; a recorded message the contract refuses is left out)."""
+    return series_of(read_bag(str(bag_dir), SERIES_TOPICS))
+
+
+def series_of(messages) -> dict:
+    """The series of ``load_series`` from (topic, log time [ns], message) triples (a bag's, or the headless
+    engine's, which keeps them in memory)."""
     truth_t, rows, states, cmds, driver, track_a, mstates = [], [], [], [], [], {}, []
     advice, mpc_ref, starts, trajs = [], [], set(), {}
-    for topic, t_log, msg in read_bag(str(bag_dir), SERIES_TOPICS):
+    for topic, t_log, msg in messages:
         try:
             if topic == c.TRUTH.name:
                 truth = c.decode_objects(msg, c.TRUTH_FIELDS)

@@ -348,6 +348,19 @@ class Diag:
     level: int = 1
 
 
+def encode_diagnostic(node: str, key: str, message: str, level: int, t_ns: int, count: int,
+                      values: dict | None = None):
+    """One /diagnostics event (a DiagnosticArray): status ``<node>: <key>`` with the running ``count`` among its
+    values."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    arr = DiagnosticArray()
+    arr.header.stamp = to_stamp(min(max(t_ns, 0), STAMP_MAX_NS))
+    kv = {"count": str(count)} | {k: str(v) for k, v in (values or {}).items()}
+    arr.status = [DiagnosticStatus(level=bytes([level]), name=f"{node}: {key}", message=message, hardware_id=node,
+                                   values=[KeyValue(key=k, value=v) for k, v in kv.items()])]
+    return arr
+
+
 # -- numbers in DiagnosticStatus values --------------------------------------------------
 def num(x: float | None) -> str:
     """A number as a KeyValue string, losslessly (the shortest round-trip repr: float(num(x)) == x); None as inf."""

@@ -25,8 +25,8 @@ from rclpy.qos import QoSProfile
 from . import contract
 from .contract import QOS_LATCHED, QOS_LATCHED_SUB, QOS_PUB, QOS_SUB, Refused, Topic, stamp_ns  # noqa: F401
 from .params import ParamError, _check_scalar, _field_kind, build
+from .wiring import DiagBook, Input, InputFeed, Wiring
 
-DIAG_PERIOD_S = 1.0  # one diagnostic per key per simulated second at most
 
 
 def dds_profile_path() -> str:
@@ -102,11 +102,9 @@ class LcNode(Node):
         self._pubs: list[CountedPublisher] = []
         self._ready_inputs: list = []
         self._ready_sent = False
-        self._diag_last: dict[str, int] = {}
-        self.diag_counts: dict[str, int] = {}
+        self.diags = DiagBook()
+        self.diag_counts = self.diags.counts
         self.now_ns = 0  # latest simulation time seen in inputs
-        self._sync_dropped = 0
-        self._sync_resets = 0
         self.declare_parameter("stats_dir", "")
         self.executor_kind = self.declare_parameter("executor", "events").value
         if self.executor_kind not in EXECUTORS:
@@ -171,21 +169,38 @@ class LcNode(Node):
             self._ready_inputs.append(sub)
         return sub
 
-    def input(self, key: str, topic: Topic, decode: Callable, required: bool = True):
-        """Subscribe to a contract topic as input ``key`` of ``self.sync``: each message is decoded by the
-        contract (``decode``); a refused one is reported on /diagnostics (``bad_<key>``) and, when its tick is
-        known, that tick goes on without it (the session sees None)."""
+    def wire(self, w: Wiring) -> None:
+        """Put the node together from its package's ``wire()`` (lc_common.wiring): the session, the synchroniser,
+        a subscription per input and a publisher per output.  ``step`` then runs the session on each complete
+        tick and publishes ``w.encode``'s messages, exactly as the headless engine does without ROS."""
+        self.wiring, self.params, self.session, self.sync = w, w.params, w.session, w.sync
+        self._feed = InputFeed(w.sync, self.warn, getattr(w.params, "late_warn_s", 0.0))
+        self._outputs = {t.name: self.output(t) for t in w.outputs}
+        mode = getattr(w.params, "input_sync", "exact")
+        for inp in w.inputs:
+            self.subscription(inp.topic.msg, inp.topic.name, self._input_cb(inp), inp.topic.input_qos(mode))
+        if w.optional:
+            self.watch_optional_inputs()
+        if w.awaited and self.sync.wait_for:
+            self.watch_awaited_inputs()
+
+    def _input_cb(self, inp: Input) -> Callable:
         def cb(msg) -> None:
-            try:
-                sample = decode(msg)
-            except Refused as exc:
-                self.warn(f"bad_{key}", f"{topic.name} refused: {exc.reason}")
-                if exc.t_ns is not None:
-                    self.feed(key, exc.t_ns, None)
-                return
-            self.feed(key, sample.t_ns, sample)
-        mode = getattr(self.params, "input_sync", "exact")
-        return self.subscription(topic.msg, topic.name, cb, topic.input_qos(mode), required=required)
+            tick = self._feed.message(inp, msg, self.get_clock().now().nanoseconds)
+            if tick is not None:
+                self.step(*tick)
+        return cb
+
+    def step(self, t_ns: int, inputs: dict) -> None:
+        """One complete tick: the session's step, its diagnostics, its messages."""
+        self.now_ns = t_ns
+        out = self.session.step(t_ns, **inputs)
+        line = self.wiring.describe(out)
+        if line:
+            self.get_logger().info(line)
+        self.report(out.diags)
+        for topic, msg in self.wiring.encode(t_ns, out):
+            self._outputs[topic.name].publish(msg)
 
     def listen(self, topic: Topic, decode: Callable, callback: Callable, key: str | None = None,
                required: bool = False):
@@ -218,30 +233,6 @@ class LcNode(Node):
         return wrapped
 
     # -- inputs -----------------------------------------------------------------------
-    def feed(self, key: str, t_ns: int, value) -> None:
-        """Hand one input to ``self.sync`` (an InputSync); run ``self.step`` when a tick is complete."""
-        now_ns = self.get_clock().now().nanoseconds
-        gave_up = self.sync.gave_up
-        res = self.sync.add(key, t_ns, value, now_ns)
-        self._report_gave_up(gave_up)
-        late_s = getattr(self.params, "late_warn_s", 0.0)
-        if late_s > 0 and now_ns > 0 and now_ns - t_ns > late_s * 1e9:
-            self.warn(f"late:{key}", f"{key} arrived {(now_ns - t_ns) * 1e-6:.0f} ms after its stamp")
-        if self._sync_resets < self.sync.resets:
-            self._sync_resets = self.sync.resets
-            self.warn("clock_jump", f"inputs held from {self.sync.future_ns * 1e-9:g} s or more ahead of the node "
-                                    "clock (it jumped back): the input synchroniser starts afresh", level=2)
-        while self._sync_dropped < self.sync.dropped:   # a tick that never completed (a lost input): count each
-            self._sync_dropped += 1
-            self.warn("skipped_tick", f"an incomplete tick given up ({self.sync.dropped} in all): an input of "
-                                      "that tick never came")
-        if res is None:
-            return
-        if res[0] == "refused":
-            self.warn(res[1], res[2])
-            return
-        self.step(res[1], res[2])
-
     def expire_optional_inputs(self) -> None:
         """Run ticks whose optional inputs (``self.sync``'s) stopped arriving: checked on a
         steady 50 ms timer, so a dead optional source (lc_mpc) delays one tick, once."""
@@ -254,11 +245,6 @@ class LcNode(Node):
             lost_before = set(self.sync.exact.lost)
             self.step(t_ns, inputs)
 
-    def _report_gave_up(self, before: int) -> None:
-        if self.sync.gave_up > before:
-            self.warn(f"late:{','.join(self.sync.wait_for)}", f"no {', '.join(self.sync.wait_for)} of the step's "
-                      f"stamp within {self.sync.wait_ns * 1e-9:g} s: the step goes without it")
-
     def watch_awaited_inputs(self) -> None:
         """latest mode with ``wait_for`` keys: a steady 5 ms timer runs the pending step once what it waits for
         came or its wait is over (reported ``late:<key>``)."""
@@ -267,7 +253,7 @@ class LcNode(Node):
         def check() -> None:
             gave_up = self.sync.gave_up
             res = self.sync.expire_waits(self.get_clock().now().nanoseconds)
-            self._report_gave_up(gave_up)
+            self._feed.report_gave_up(gave_up)
             if res is not None:
                 self.step(res[1], res[2])
         self._wait_timer = self.create_timer(0.005, self._guard(check, "wait"), clock=steady)
@@ -280,24 +266,10 @@ class LcNode(Node):
     # -- diagnostics ------------------------------------------------------------------
     def warn(self, key: str, message: str, level: int = 1, values: dict | None = None) -> None:
         """Count a problem and publish it on /diagnostics (at most once per key per sim second)."""
-        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-        self.diag_counts[key] = self.diag_counts.get(key, 0) + 1
-        last = self._diag_last.get(key)
-        if last is not None and self.now_ns - last < DIAG_PERIOD_S * 1e9 and self.now_ns >= last:
+        if not self.diags.add(key, self.now_ns):
             return
-        self._diag_last[key] = self.now_ns
-        arr = DiagnosticArray()
-        arr.header.stamp = contract.to_stamp(min(max(self.now_ns, 0), contract.STAMP_MAX_NS))
-        st = DiagnosticStatus()
-        st.level = bytes([level])
-        st.name = f"{self.get_name()}: {key}"
-        st.message = message
-        st.hardware_id = self.get_name()
-        kv = {"count": str(self.diag_counts[key])}
-        kv.update({k: str(v) for k, v in (values or {}).items()})
-        st.values = [KeyValue(key=k, value=v) for k, v in kv.items()]
-        arr.status = [st]
-        self._diag_pub.publish(arr)
+        self._diag_pub.publish(contract.encode_diagnostic(self.get_name(), key, message, level, self.now_ns,
+                                                          self.diags.counts[key], values))
         # one call site per severity: rclpy's throttled logging raises ValueError when the
         # same line logs at two severities (an emergency after an arbiter warning did)
         if level >= 2:
@@ -317,8 +289,9 @@ class LcNode(Node):
 
     # -- shutdown ---------------------------------------------------------------------
     def stats_extra(self) -> dict:
-        """Node-specific figures for the run summary (overridden by nodes that have some)."""
-        return {}
+        """Node-specific figures for the run summary (its wiring's, or overridden by the node)."""
+        w = getattr(self, "wiring", None)
+        return w.stats() if w is not None else {}
 
     def finish(self) -> None:
         """Wait (2 s at most in all) until every sample was acknowledged, then write the counts.

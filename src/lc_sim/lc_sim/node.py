@@ -20,7 +20,6 @@ import sys
 import time
 from dataclasses import replace
 
-from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
 from lc_common import contract as c
@@ -29,10 +28,8 @@ from lc_common.rosnode import LcNode, make_executor, run
 from . import scenario as scn
 from .faults import FaultInjector
 from .lockstep import AnswerBook, LockStep
-from .messages import driver_input, odometry
-from .models import PSI
 from .params import SimParams
-from .viz import scene_markers
+from .tick import advise_driver, run_stats, tick_messages, viz_due
 from .world import World
 
 ADVICE = c.ADVICE.name  # a DiagnosticStatus answer: its stamp is the value stamp_ns
@@ -52,12 +49,7 @@ class SimNode(LcNode):
         if abs(ratio - round(ratio)) > 1e-6:
             raise scn.ScenarioError(self.sc.path, "dt_s", f"tick_s {p.tick_s} is not a multiple of dt_s {self.sc.dt_s}")
         self.steps_per_tick = int(round(ratio))
-        self.pub_clock = self.output(c.CLOCK)
-        self.pub_odom = self.output(c.ODOM)
-        self.pub_joy = self.output(c.DRIVER)
-        self.pub_obj = self.output(c.SENSING)
-        self.pub_truth = self.output(c.TRUTH)
-        self.pub_viz = self.output(c.VIZ)
+        self.pubs = {t.name: self.output(t) for t in (c.CLOCK, c.ODOM, c.DRIVER, c.SENSING, c.TRUTH, c.VIZ)}
         self.pub_result = self.output(c.SIM_RESULT)
         self.ready_nodes: dict[str, list[str]] = {}
         self.listen(c.READY, c.decode_ready, self._on_ready, "ready")
@@ -85,65 +77,41 @@ class SimNode(LcNode):
         return cb
 
     def _on_advice(self, advice: c.Advice) -> None:
-        self.world.driver.on_advice(self.world.t, advice.level == c.AdviceLevel.OK, advice.side, advice.T,
-                                    advice.event == c.ABORT_EVENT)
+        advise_driver(self.world, advice)
         if ADVICE in self.answers.stamp:
             self.answers.on_advice(str(advice.t_ns))
 
     # -- outputs ------------------------------------------------------------------------
     def publish_tick(self) -> None:
-        w = self.world
-        t_ns = int(round(w.t * 1e9))
-        self.now_ns = t_ns
-        stamp = c.to_stamp(t_ns)
-        self.pub_clock.publish(Clock(clock=stamp))
-        odom = odometry(t_ns, w.s)
-        if not w.done and self.faults.delay_odom(odom, time.perf_counter()):
-            self.warn("fault:odom_delayed", f"/vehicle/odom sent {self.sc.faults.odom_delay_s * 1e3:g} ms after "
-                      "its tick (injected)")
-        else:
-            self.publish_odom(odom)
-        d = w.drv
-        self.pub_joy.publish(driver_input(t_ns, d))
-        dets = w.detections(self.sc.sensor)
-        self.skip_answers = not w.done and self.faults.drop_objects()
-        if self.skip_answers:
-            self.warn("fault:objects_dropped", "/sensing/objects not sent this tick (injected): no controller "
-                      "answers it, the last force is held")
-        else:
-            self.pub_obj.publish(c.encode_objects(t_ns, dets))
-        self.answers.sent(t_ns, time.perf_counter())
-        truth = w.ground_truth()
-        self.pub_truth.publish(c.encode_objects(t_ns, truth))
-        viz_every = max(1, int(round(self.params.viz_period_s / self.params.tick_s)))
-        if (w.k // self.steps_per_tick) % viz_every == 0:
-            self.pub_viz.publish(scene_markers(stamp, self.sc, truth, w.s[PSI]))
+        w, p = self.world, self.params
+        tick = tick_messages(w, self.sc, self.faults, time.perf_counter(),
+                             viz_due(w, self.steps_per_tick, p.tick_s, p.viz_period_s))
+        self.now_ns = tick.t_ns
+        self.skip_answers = tick.skip_answers
+        self.report(tick.diags)
+        for topic, msg in tick.messages:
+            self.pubs[topic.name].publish(msg)
+            if topic is c.SENSING:
+                self.answers.sent(tick.t_ns, time.perf_counter())
 
     def publish_odom(self, odom) -> None:
-        self.pub_odom.publish(odom)
+        self.pubs[c.ODOM.name].publish(odom)
 
     # -- lock-step (lc_sim.lockstep drives it) ------------------------------------------
     def graph_ready(self) -> bool:
         expected = [n for n in self.params.expected_nodes.split(",") if n.strip()]
         if any(n.strip() not in self.ready_nodes for n in expected):
             return False
-        for pub in (self.pub_clock, self.pub_odom, self.pub_joy, self.pub_obj, self.pub_truth, self.pub_viz):
+        for pub in self.pubs.values():
             wanted = sum(pub.topic in inputs for inputs in self.ready_nodes.values())
             if pub.pub.get_subscription_count() < wanted:
                 return False
         return all(s.get_publisher_count() > 0 for s in self.answer_subs)
 
     def stats_extra(self) -> dict:
-        w, ls = self.world, self.lockstep
-        wall = ls.wall_total if ls else 0.0
-        return {"scenario": self.sc.name, "sim_duration_s": w.t, "wall_time_s": wall,
-                "real_time_factor": (w.t / wall) if wall > 0 else None,
-                "collision": None if w.collision is None else vars(w.collision),
-                "late_answers": dict(self.answers.late),
-                "steps": w.k, "tick_s": self.params.tick_s, "failure": w.failure,
-                "recorder_waits": ls.recorder_waits if ls else 0,
-                "faults": dict(self.faults.counts), "latency_ms": self.answers.latency_ms(),
-                "traffic": w.traffic_stats()}
+        ls = self.lockstep
+        return run_stats(self.world, self.sc, self.params.tick_s, ls.wall_total if ls else 0.0, self.answers.late,
+                         ls.recorder_waits if ls else 0, self.faults, self.answers.latency_ms())
 
 
 def loop(node: SimNode) -> int:

@@ -1,0 +1,279 @@
+"""The headless engine: one scenario in one process, without DDS, the same system as the node graph.
+
+lc_sim's world and every controller's wiring (``<package>.wiring.wire``: the session, the synchroniser, the
+contract's decoders and encoders, the parameters read from the same params files) are stepped in the
+lock-step order of docs/interfaces.md: each tick's messages go to their subscribers in publish order (lc_sim ->
+lc_perception -> lc_maneuver -> lc_planner -> lc_mpc -> lc_acc), each node steps when its synchroniser has the
+tick complete, and the plant is integrated with /control/cmd's force held, as lc_sim's lock-step does.  Every
+message crosses the contract's encode and decode as it does between processes, so the numbers are the graph's
+bit for bit (tests/test_headless.py compares the two on the catalogue).  It writes the same summary.json and,
+with ``record``, the same kind of bag (MCAP, CDR) and report as run_highway, so ``replay_bag --through`` and the
+report work on it.
+
+What it does not have is what only processes have: a node that dies, a late answer, a wall-clock pace
+(``--realtime``), a delayed odometry fault (which needs the wall clock; refused as run_highway refuses it
+without --realtime).
+"""
+from __future__ import annotations
+
+import importlib
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from lc_common import contract as c
+from lc_common.params import build
+from lc_common.vehicle import VehicleParams
+from lc_common.wiring import Counted, DiagBook, InputFeed, ParamFiles
+from lc_sim.faults import FaultInjector
+from lc_sim.lockstep import AnswerBook
+from lc_sim.tick import advise_driver, run_stats, tick_messages, viz_due
+from lc_sim.world import World
+
+from . import graph
+from .launch import BadInput, node_overrides, prepare, write_shared
+from .summary import SERIES_TOPICS, build_summary, series_of
+
+
+@dataclass
+class _Node:
+    """One controller in the engine: its wiring, input path, diagnostics and published counts."""
+    name: str
+    wiring: object
+    feed: InputFeed = None
+    diags: DiagBook = field(default_factory=DiagBook)
+    published: Counted = field(default_factory=Counted)
+    now_ns: int = 0
+    cpu_s: float = 0.0
+
+
+def controller_params(spec: graph.NodeSpec, shared: dict[str, dict], overrides: dict,
+                      params_dir: Path | None = None) -> ParamFiles:
+    """A controller's parameters as run_highway starts it: its params file, the run's road and vehicle, the
+    launcher's overrides."""
+    f = spec.params_file if params_dir is None else Path(params_dir) / spec.params_file.name
+    return ParamFiles(spec.name, [f] if f.exists() else [], overrides,
+                      sections={k: shared[k] for k in spec.shared})
+
+
+class Engine:
+    """One run of ``scenario`` (a name or a path).  ``record``: a bag directory to write; ``no_mpc``: without
+    lc_mpc (run_highway --no-mpc).  ``run()`` returns the summary (and writes nothing but the bag); the
+    series, the stats of every node and the recorded messages' counts are kept on the engine."""
+
+    def __init__(self, scenario: str, seed: int = -1, record: Path | None = None, no_mpc: bool = False,
+                 work_dir: Path | None = None, params_dir: Path | None = None):
+        self.sc, self.sim, self.acc, self.shared = prepare(scenario)
+        sc, sim = self.sc, self.sim
+        self.seed = sc.seed if seed < 0 else seed
+        self.tick_s = sim.tick_s
+        self.steps_per_tick = int(round(sim.tick_s / sc.dt_s))
+        vehicle = build(VehicleParams, self.shared["vehicle"])
+        self.controllers = [s for s in graph.CONTROLLERS if not (no_mpc and s is graph.MPC)]
+        overrides = node_overrides(sc, sim.tick_s)
+        if no_mpc:
+            overrides[graph.ACC]["use_mpc"] = False
+        self.overrides = {s.name: overrides.get(s, {}) for s in self.controllers}
+        self.nodes: list[_Node] = []
+        for spec in self.controllers:
+            pf = controller_params(spec, self.shared, self.overrides[spec.name], params_dir)
+            w = importlib.import_module(spec.wiring).wire(pf.load)
+            pf.check_unknown()
+            node = _Node(spec.name, w)
+            node.feed = InputFeed(w.sync, self._warner(node))
+            self.nodes.append(node)
+        self.subscribers: dict[str, list] = {}
+        for node in self.nodes:
+            for inp in node.wiring.inputs:
+                self.subscribers.setdefault(inp.topic.name, []).append((node, inp))
+        if sc.traffic.engine == "sumo" and work_dir is None and record is not None:
+            work_dir = Path(record).parent / "sumo"
+        self.world = World(sc, vehicle, sim.lateral_model, self.seed, sim.tick_s, str(work_dir or ""), False)
+        self.faults = FaultInjector(sc.faults, self.seed)
+        self.answers = AnswerBook([t for t in (s.strip() for s in sim.answer_topics.split(",")) if t], c.ADVICE.name)
+        self.sim_node = _Node(graph.SIM.name, None)
+        self.bag = None
+        if record is not None:
+            from .bag import BagWriter
+            from rclpy.serialization import serialize_message
+            self.bag, self._serialize = BagWriter(str(record)), serialize_message
+        self.kept: list = []        # (topic, log time, message) of the series topics
+        self.t_ns = 0
+        self.wall_s = 0.0
+
+    # -- diagnostics ----------------------------------------------------------------------
+    def _warner(self, node: _Node):
+        def warn(key: str, message: str, level: int = 1) -> None:
+            if node.diags.add(key, node.now_ns) and self.bag is not None:
+                self._publish(node, c.DIAGNOSTICS, c.encode_diagnostic(node.name, key, message, level, node.now_ns,
+                                                                       node.diags.counts[key]), deliver=False)
+        return warn
+
+    # -- messages -------------------------------------------------------------------------
+    def _publish(self, node: _Node, topic: c.Topic, msg, deliver: bool = True) -> None:
+        node.published.add(topic.name)
+        if self.bag is not None:
+            if topic.name not in self.bag.topics:
+                self.bag.add_topic(topic.name, topic.type, True)
+            stamp = msg.header.stamp if hasattr(msg, "header") else getattr(msg, "clock", None)
+            self.bag.write(topic.name, self.t_ns if stamp is None else c.stamp_ns(stamp), self._serialize(msg))
+        if topic.name in SERIES_TOPICS:
+            self.kept.append((topic.name, self.t_ns, msg))
+        if deliver:
+            self.queue.append((topic, msg))
+
+    def _deliver(self, messages: list) -> None:
+        """Hand messages to their subscribers, and what they publish in turn, until nothing is left."""
+        self.queue = list(messages)
+        i = 0
+        while i < len(self.queue):
+            topic, msg = self.queue[i]
+            i += 1
+            for node, inp in self.subscribers.get(topic.name, ()):
+                tick = node.feed.message(inp, msg, self.t_ns)
+                if tick is not None:
+                    self._step(node, *tick)
+            if topic.name == c.ADVICE.name:
+                self._sim_advice(msg)
+            elif topic.name in self.answers.force:
+                try:
+                    cmd = c.decode_command(msg)
+                except c.Refused:
+                    continue
+                self.answers.on_force(topic.name, cmd.t_ns, 0.0 if cmd.force_n is None else cmd.force_n, 0.0)
+
+    def _sim_advice(self, msg) -> None:
+        try:
+            advice = c.decode_advice(msg)
+        except c.Refused:
+            return
+        advise_driver(self.world, advice)
+        if c.ADVICE.name in self.answers.stamp:
+            self.answers.on_advice(str(advice.t_ns))
+
+    def _step(self, node: _Node, t_ns: int, inputs: dict) -> None:
+        t0 = time.process_time()
+        node.now_ns = t_ns
+        w = node.wiring
+        out = w.session.step(t_ns, **inputs)
+        for d in out.diags:
+            node.feed.warn(d.key, d.message, d.level)
+        msgs = w.encode(t_ns, out)
+        node.cpu_s += time.process_time() - t0
+        for topic, msg in msgs:
+            self._publish(node, topic, msg)
+
+    def _tick(self) -> bool:
+        """Send the world's tick through the controllers; False when nobody answers it (a dropped frame)."""
+        w, sim = self.world, self.sim_node
+        tick = tick_messages(w, self.sc, self.faults, 0.0,
+                             self.bag is not None and viz_due(w, self.steps_per_tick, self.tick_s,
+                                                              self.sim.viz_period_s))
+        self.t_ns = sim.now_ns = tick.t_ns
+        warn = self._warner(sim)
+        for d in tick.diags:
+            warn(d.key, d.message, d.level)
+        for topic, msg in tick.messages:
+            self._publish(sim, topic, msg, deliver=False)
+        self._deliver(tick.messages)
+        return not tick.skip_answers
+
+    # -- the run --------------------------------------------------------------------------
+    def run(self) -> dict:
+        w = self.world
+        force = 0.0
+        t0 = time.perf_counter()
+        while not w.done:
+            if self._tick():
+                force = self.answers.close(self.answers.pending(self.t_ns))
+            for _ in range(self.steps_per_tick):
+                w.step(force)
+                if w.done:
+                    break
+        self.wall_s = time.perf_counter() - t0
+        self._tick()                    # the final state, as lc_sim publishes it
+        w.close()
+        result = run_stats(w, self.sc, self.tick_s, self.wall_s, self.answers.late, 0, self.faults, {"n": 0})
+        self._publish(self.sim_node, c.SIM_RESULT, c.SIM_RESULT.msg(data=json.dumps(result)), deliver=False)
+        self.result = result
+        if self.bag is not None:
+            self.bag.close()
+        return result
+
+    @property
+    def code(self) -> int:
+        """lc_sim's exit code: 1 on a collision or a failed integration, else 0."""
+        w = self.world
+        return 1 if (w.collision is not None or w.failure is not None) else 0
+
+    def stats(self) -> dict[str, dict]:
+        """Every node's stats file (what LcNode.finish writes), by node name."""
+        out = {}
+        for node in self.nodes:
+            out[node.name] = {"node": node.name, "published": dict(node.published.counts),
+                              "diagnostics": dict(node.diags.counts), "cpu_s": node.cpu_s, **node.wiring.stats()}
+        sim = self.sim_node
+        out[sim.name] = {"node": sim.name, "published": dict(sim.published.counts),
+                         "diagnostics": dict(sim.diags.counts), "cpu_s": None, **self.result}
+        if self.bag is not None:
+            out[graph.RECORDER.name] = {"node": graph.RECORDER.name, "published": {}, "diagnostics": {},
+                                        "recorded": self.bag.counts(), "bag_dir": str(self.bag.dir)}
+        return out
+
+    def series(self) -> dict:
+        return series_of(self.kept)
+
+    def summary(self, stats_dir: Path, wall_s: float) -> dict:
+        """summary.json of the run, from the stats written into ``stats_dir``."""
+        stats_dir.mkdir(parents=True, exist_ok=True)
+        for name, st in self.stats().items():
+            (stats_dir / f"{name}.json").write_text(json.dumps(st, indent=1))
+        s = build_summary(self.sc, self.series(), stats_dir, wall_s=wall_s, sim_code=self.code, interrupted=False,
+                          recorded=self.bag is not None, domain=None,
+                          proc_codes={n.name: 0 for n in self.nodes})
+        s["engine"] = "headless"
+        return s
+
+
+def run_headless(scenario: str, out: Path, seed: int = -1, record: bool = False, no_mpc: bool = False,
+                 prog: str = "run_headless") -> int:
+    """One scenario headless into run directory ``out`` (summary.json; with ``record`` the bag, launch.json,
+    the run's params and report.png, as run_highway writes them).  Raises BadInput before anything starts."""
+    from .launch import write_results
+    t0 = time.perf_counter()
+    out.mkdir(parents=True, exist_ok=True)
+    eng = Engine(scenario, seed, record=out / "bag" if record else None, no_mpc=no_mpc,
+                 work_dir=out / "sumo" if record else None)
+    if record:
+        files = write_shared(out / "params", eng.shared)
+        (out / "launch.json").write_text(json.dumps(
+            {"scenario": eng.sc.name, "nodes": eng.overrides, "engine": "headless",
+             "shared": {k: str(v.relative_to(out)) for k, v in files.items()}}, indent=1))
+    eng.run()
+    summary = eng.summary(out / "stats", time.perf_counter() - t0)
+    return write_results(out, eng.sc, eng.acc, eng.series(), summary, prog, report=record)
+
+
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+    import sys
+    from .launch import _seed, check_out, default_out
+    ap = argparse.ArgumentParser(prog="run_headless.py", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--scenario", default="thesis_ch2", help="scenario NAME (bringup/scenarios) or PATH")
+    ap.add_argument("--out", help="run directory (default runs/<scenario>-<timestamp>-headless/)")
+    ap.add_argument("--seed", type=_seed, default=-1, help="random seed 0..2^31-1 (default -1: the scenario's)")
+    ap.add_argument("--record", action="store_true", help="write the bag and the report, as run_highway does")
+    ap.add_argument("--no-mpc", action="store_true", help="without lc_mpc (as run_highway --no-mpc)")
+    args = ap.parse_args(argv)
+    try:
+        name = prepare(args.scenario)[0].name
+    except BadInput as exc:
+        print(f"run_headless: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.out) if args.out else default_out(name + "-headless")
+    bad = check_out(out)
+    if bad:
+        print(f"run_headless: {bad}", file=sys.stderr)
+        return 2
+    return run_headless(args.scenario, out, args.seed, args.record, args.no_mpc)
