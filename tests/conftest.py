@@ -51,3 +51,38 @@ def scenario_file(tmp_path):
         p.write_text(yaml.safe_dump(doc, sort_keys=False))
         return p
     return write
+
+
+def commands_and_truth(pairs) -> tuple[dict, dict]:
+    """/control/cmd force by tick and the ground-truth rows' bytes by tick, from (topic, message) pairs (a bag's
+    messages, or the headless engine's, whose object lists may be in-process samples)."""
+    from lc_common import contract as c
+    forces, truth = {}, {}
+    for topic, msg in pairs:
+        if topic == c.CONTROL_CMD.name:
+            cmd = c.decode_command(msg)
+            forces[cmd.t_ns] = cmd.force_n
+        elif topic == c.TRUTH.name:
+            rows = msg.value if isinstance(msg, c.Passed) else c.decode_truth(msg)
+            truth[rows.t_ns] = rows.objects.tobytes()
+    return forces, truth
+
+
+def assert_headless_equals_graph(scenario: str, run_dir: Path) -> int:
+    """Issue 16's proof that the headless engine is the same system: its /control/cmd force sequence and its
+    ground truth equal the graph's run (``run_dir``'s bag) bit for bit.  Returns the number of ticks compared."""
+    from lc_bringup.bag import read_bag
+    from lc_bringup.headless import Engine
+    eng = Engine(scenario)
+    eng.run()
+    h_force, h_truth = commands_and_truth((t, m) for t, _, m in eng.kept)
+    g_force, g_truth = commands_and_truth((t, m) for t, _, m in read_bag(str(run_dir / "bag"),
+                                                                        {"/control/cmd", "/sim/ground_truth"}))
+    assert sorted(h_force) == sorted(g_force), "the two answered different ticks"
+    diff = [t for t in sorted(g_force) if g_force[t] != h_force[t]]
+    assert not diff, f"force differs from t = {diff[0] * 1e-9:.2f} s: graph {g_force[diff[0]]!r}, " \
+                     f"headless {h_force[diff[0]]!r} ({len(diff)} ticks)"
+    assert sorted(h_truth) == sorted(g_truth)
+    diff = [t for t in sorted(g_truth) if g_truth[t] != h_truth[t]]
+    assert not diff, f"ground truth differs from t = {diff[0] * 1e-9:.2f} s ({len(diff)} ticks)"
+    return len(g_force)

@@ -2,7 +2,7 @@
 (exit 0), plus what each scenario is about, read from summary.json and the bag."""
 import pytest
 
-from conftest import run_highway, summary_of
+from conftest import assert_headless_equals_graph, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 
@@ -13,6 +13,8 @@ def run(tmp_path, name):
     s = summary_of(out)
     assert proc.returncode == 0, (s["headline"], s["expectations"])
     assert set(s["late_answers"].values()) == {0} and s["lost_messages"] == {}
+    # issue 16: the headless engine is the same system (forces and ground truth bit for bit)
+    assert assert_headless_equals_graph(name, out) > 20
     return s
 
 

@@ -14,7 +14,7 @@ import yaml
 from lc_bringup.bag import read_bag
 from lc_bringup.summary import load_series
 
-from conftest import REPO, RUN_HIGHWAY, pids_with, run_highway, summary_of
+from conftest import assert_headless_equals_graph, REPO, RUN_HIGHWAY, pids_with, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 
@@ -144,6 +144,8 @@ def test_thesis_ch2_default_scenario(tmp_path):
     s = summary_of(out)
     m = s["metrics"]
     assert m["acc_states"] == ["CRUISE", "APPROACH", "FOLLOW", "LANE_CHANGE", "CRUISE"]
+    # issue 16: the headless engine is the same system (2001 ticks of forces and ground truth bit for bit)
+    assert assert_headless_equals_graph("thesis_ch2", out) == 2001
     assert m["max_speed_mps"] <= 25.2 and m["final_speed_mps"] == pytest.approx(25.0, abs=0.05)
     assert m["max_accel_mps2"] <= 2.0 + 1e-6 and m["min_accel_mps2"] >= -3.5 - 1e-6
     ser = load_series(out / "bag")

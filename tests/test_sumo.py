@@ -14,7 +14,7 @@ from lc_sim import scenario as scn
 from lc_sim.sumo import netconvert, ssm_summary
 from lc_sim.world import World
 
-from conftest import REPO, run_highway, summary_of
+from conftest import REPO, assert_headless_equals_graph, run_highway, summary_of
 
 VEH = VehicleParams()
 
@@ -157,6 +157,8 @@ def _run_shipped(tmp_path, name):
     assert proc.returncode == 0, (s["headline"], s["expectations"])
     assert s["traffic"]["engine"] == "sumo" and s["traffic"]["steps"] > 100
     assert set(s["late_answers"].values()) == {0} and s["lost_messages"] == {}
+    # issue 16/18: the headless engine runs the same SUMO traffic (forces and ground truth bit for bit)
+    assert assert_headless_equals_graph(name, out) > 100
     return s, load_series(out / "bag")
 
 

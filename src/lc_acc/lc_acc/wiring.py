@@ -9,7 +9,7 @@ from lc_common.params import param
 from lc_common.road import RoadParams
 from lc_common.sync import SyncParams
 from lc_common.vehicle import VehicleParams
-from lc_common.wiring import Input, Wiring
+from lc_common.wiring import EVERY, Input, Outputs, Wiring
 
 from .core import AccParams
 from .session import AccSession
@@ -42,18 +42,20 @@ def wire(load) -> Wiring:
     mpc = ("mpc",) if n.use_mpc else ()
     sync = n.input_sync_for(keys, "objects", optional=mpc, wait_for=mpc, wait_s=n.mpc_wait_s)
     objects = c.BY_NAME[n.objects_topic]
-    inputs = (Input("odom", c.ODOM, c.decode_odom),
-              Input("objects", objects, lambda m: c.decode_objects(m, c.LAYOUTS[objects.name])),
-              Input("driver", c.DRIVER, c.decode_driver))
+    inputs = (Input("odom", c.ODOM), Input("objects", objects), Input("driver", c.DRIVER))
     if n.use_maneuver:
-        inputs += (Input("advice", c.ADVICE, c.decode_advice),)
+        inputs += (Input("advice", c.ADVICE),)
     if n.use_mpc:
-        inputs += (Input("mpc", c.MPC_CMD, c.decode_command),)
+        inputs += (Input("mpc", c.MPC_CMD),)
 
-    def encode(t_ns: int, out) -> list:
-        return [(c.CONTROL_CMD, c.encode_command(c.Command(t_ns, out.force_n))),
-                (c.CONTROL_ACCEL, c.encode_accel(c.AccelCommand(t_ns, out.status.accel_mps2))),
-                (c.ACC_STATE, c.encode_state(out.state)), (c.ACC_STATUS, c.encode_acc_status(out.status))]
+    def encode(t_ns: int, out, how: Outputs = EVERY) -> list:
+        msgs = [(c.CONTROL_CMD, c.encode_command(c.Command(t_ns, out.force_n)))]
+        if how.wanted(c.CONTROL_ACCEL):
+            msgs.append((c.CONTROL_ACCEL, c.encode_accel(c.AccelCommand(t_ns, out.status.accel_mps2))))
+        msgs.append((c.ACC_STATE, c.encode_state(out.state)))
+        if how.wanted(c.ACC_STATUS):
+            msgs.append((c.ACC_STATUS, c.encode_acc_status(out.status)))
+        return msgs
 
     def describe(out) -> str | None:
         tr = out.transition

@@ -19,13 +19,15 @@ from __future__ import annotations
 import importlib
 import json
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
+
+import numpy as np
 
 from lc_common import contract as c
 from lc_common.params import build
 from lc_common.vehicle import VehicleParams
-from lc_common.wiring import Counted, DiagBook, InputFeed, ParamFiles
+from lc_common.wiring import EVERY, Counted, DiagBook, InputFeed, Outputs, ParamFiles
 from lc_sim.faults import FaultInjector
 from lc_sim.lockstep import AnswerBook
 from lc_sim.tick import advise_driver, run_stats, tick_messages, viz_due
@@ -34,6 +36,25 @@ from lc_sim.world import World
 from . import graph
 from .launch import BadInput, node_overrides, prepare, write_shared
 from .summary import SERIES_TOPICS, build_summary, series_of
+
+
+def _decoded(inp, msg):
+    """The contract's sample of ``msg`` (or its Refused), its arrays read-only: every subscriber gets the same
+    one, so a session that wrote into its input would fail here instead of changing another's."""
+    if isinstance(msg, c.Passed):
+        sample = msg.value
+    else:
+        try:
+            sample = inp.decode(msg)
+        except c.Refused as exc:
+            return exc
+    if isinstance(sample, c.Refused):
+        return sample
+    for f in fields(sample):
+        v = getattr(sample, f.name)
+        if isinstance(v, np.ndarray):
+            v.flags.writeable = False
+    return sample
 
 
 @dataclass
@@ -99,6 +120,10 @@ class Engine:
             from rclpy.serialization import serialize_message
             self.bag, self._serialize = BagWriter(str(record)), serialize_message
         self.kept: list = []        # (topic, log time, message) of the series topics
+        # outputs encoded: all of them for the bag, else what a node reads, the summary needs or lc_sim awaits
+        # and the object lists and plans handed on as samples (contract.pass_sample), unless they are recorded
+        self.how = EVERY if self.bag is not None else Outputs(
+            frozenset(set(self.subscribers) | SERIES_TOPICS | set(self.answers.stamp)), frozenset(c.PASSABLE))
         self.t_ns = 0
         self.wall_s = 0.0
 
@@ -130,10 +155,13 @@ class Engine:
         while i < len(self.queue):
             topic, msg = self.queue[i]
             i += 1
-            for node, inp in self.subscribers.get(topic.name, ()):
-                tick = node.feed.message(inp, msg, self.t_ns)
-                if tick is not None:
-                    self._step(node, *tick)
+            subs = self.subscribers.get(topic.name, ())
+            if subs:
+                sample = _decoded(subs[0][1], msg)      # decoded once, read-only, for every subscriber
+                for node, inp in subs:
+                    tick = node.feed.sample(inp, sample, self.t_ns)
+                    if tick is not None:
+                        self._step(node, *tick)
             if topic.name == c.ADVICE.name:
                 self._sim_advice(msg)
             elif topic.name in self.answers.force:
@@ -159,7 +187,7 @@ class Engine:
         out = w.session.step(t_ns, **inputs)
         for d in out.diags:
             node.feed.warn(d.key, d.message, d.level)
-        msgs = w.encode(t_ns, out)
+        msgs = w.encode(t_ns, out, self.how)
         node.cpu_s += time.process_time() - t0
         for topic, msg in msgs:
             self._publish(node, topic, msg)
@@ -169,7 +197,7 @@ class Engine:
         w, sim = self.world, self.sim_node
         tick = tick_messages(w, self.sc, self.faults, 0.0,
                              self.bag is not None and viz_due(w, self.steps_per_tick, self.tick_s,
-                                                              self.sim.viz_period_s))
+                                                              self.sim.viz_period_s), self.how)
         self.t_ns = sim.now_ns = tick.t_ns
         warn = self._warner(sim)
         for d in tick.diags:
@@ -223,6 +251,44 @@ class Engine:
 
     def series(self) -> dict:
         return series_of(self.kept)
+
+    def outcome(self) -> dict:
+        """The run's figures for a sweep row (summary.json's metrics, without writing anything)."""
+        from .lanechanges import lane_change_metrics
+        from .summary import metrics
+        s = self.series()
+        m = metrics(s)
+        stats = {n.name: n.wiring.stats() for n in self.nodes}
+        lcs = lane_change_metrics(s, stats[graph.ACC.name].get("transitions"),
+                                  stats.get(graph.MPC.name, {}).get("changes"), self.sc.lane_width_m)
+        done = [c for c in lcs if c["end_s"] is not None and c["to_lane"] != c["from_lane"]]
+        advised = [t for t, level, _ in s["advice"] if level == "OK"]
+        w = self.world
+        col = w.collision
+        traffic_col = col is not None and col.a != 0      # two traffic vehicles (scripted) ran into each other
+        if traffic_col:
+            col = None
+        where = None
+        if col is not None:
+            other = int(col.b if col.a == 0 else col.a)
+            tr, k = w.traffic, w.k
+            j = int(np.flatnonzero(tr.ids == other)[0])
+            dx = tr.x[k][j] - w.s[0]
+            where = "behind" if dx < -0.5 * self.sc.ego.length_m else "ahead" if dx > 0.5 * self.sc.ego.length_m \
+                else "side"
+        return {"collision": col is not None, "traffic_collision": bool(traffic_col),
+                "collision_t_s": None if col is None else col.t_s,
+                "collision_with": None if col is None else int(col.b), "collision_from": where,
+                "min_gap_m": m.get("min_gap_m"), "min_ttc_s": m.get("min_ttc_s"),
+                "min_time_gap_s": m.get("min_time_gap_s"), "max_accel_mps2": m.get("max_accel_mps2"),
+                "min_accel_mps2": m.get("min_accel_mps2"), "max_jerk_mps3": m.get("max_jerk_mps3"),
+                "advised": bool(advised), "first_advice_s": advised[0] if advised else None,
+                "lc_started": len(lcs), "lc_completed": len(done),
+                "lc_aborted": sum(1 for c in lcs if c["end_s"] is not None and c["to_lane"] == c["from_lane"]),
+                "lc_time_s": done[0]["duration_s"] if done else None,
+                "first_maneuver_state": m.get("first_maneuver_state"),
+                "maneuver_states": "|".join(m.get("maneuver_states", [])), "final_lane": m.get("final_lane"),
+                "sim_s": w.t, "error": None if w.failure is None else w.failure}
 
     def summary(self, stats_dir: Path, wall_s: float) -> dict:
         """summary.json of the run, from the stats written into ``stats_dir``."""

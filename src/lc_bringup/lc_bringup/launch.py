@@ -230,12 +230,13 @@ class BadInput(Exception):
     """A scenario, parameter or argument refused before anything starts (exit 2)."""
 
 
-def prepare(scenario: str, realtime: bool = False):
-    """The scenario and the parameters of a run, validated before anything starts: (scenario, SimParams,
-    AccParams, shared road and vehicle); BadInput with the file, the key and the reason."""
+def prepare(scenario, realtime: bool = False):
+    """The scenario (a NAME, a PATH or a parsed Scenario) and the parameters of a run, validated before anything
+    starts: (scenario, SimParams, AccParams, shared road and vehicle); BadInput with the file, the key and the
+    reason."""
     from lc_sim.params import SimParams
     try:
-        sc = scn.load(scenario)
+        sc = scenario if isinstance(scenario, scn.Scenario) else scn.load(scenario)
         sim = build(SimParams, load_yaml(str(graph.SIM.params_file), graph.SIM.name), owner=str(graph.SIM.params_file))
         acc = acc_params(sc)
         shared = shared_params(sc)

@@ -20,6 +20,15 @@ def plan_arrays(tr: c.Trajectory) -> dict:
     return {k: getattr(tr, k) for k in ("t", "x", "y", "vx", "vy", "ax", "ay")}
 
 
+def _sample(msg, decode):
+    """A message's sample, or the headless engine's in-process sample (contract.Passed)."""
+    if isinstance(msg, c.Passed):
+        if isinstance(msg.value, c.Refused):
+            raise msg.value
+        return msg.value
+    return decode(msg)
+
+
 def load_series(bag_dir: Path) -> dict:
     """Ego and traffic states per tick, ACC states, commands and driver inputs from a bag (decoded by the
     contract; a recorded message the contract refuses is left out)."""
@@ -34,7 +43,7 @@ def series_of(messages) -> dict:
     for topic, t_log, msg in messages:
         try:
             if topic == c.TRUTH.name:
-                truth = c.decode_objects(msg, c.TRUTH_FIELDS)
+                truth = _sample(msg, c.decode_truth)
                 truth_t.append(truth.t_ns * 1e-9)
                 rows.append(truth.objects)
             elif topic in (c.ACC_STATE.name, c.MANEUVER_STATE.name):
@@ -47,7 +56,7 @@ def series_of(messages) -> dict:
                 if r.phase is c.Phase.START:
                     starts.add(r.t_ns)
             elif topic == c.TRAJECTORY.name:
-                tr = c.decode_trajectory(msg)
+                tr = _sample(msg, c.decode_trajectory)
                 if len(tr):
                     trajs[tr.t_ns] = tr
             elif topic == c.MPC_REFERENCE.name:
@@ -57,7 +66,7 @@ def series_of(messages) -> dict:
                 cmd = c.decode_command(msg)
                 cmds.append((cmd.t_ns * 1e-9, cmd.force_n))
             elif topic == c.PERCEPTION.name:
-                o = c.decode_objects(msg, c.PERCEPTION_FIELDS)
+                o = _sample(msg, c.decode_perception)
                 a = o.objects[o.objects["role"] == c.Role.A]
                 if a.size:
                     track_a[o.t_ns] = (int(a["id"][0]), float(a["x"][0]), float(a["vx"][0]))

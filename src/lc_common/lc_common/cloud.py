@@ -78,6 +78,12 @@ def decode(msg, required) -> np.ndarray:
     out = np.empty(n, dtype=dtype_of(required))
     for name in names:
         out[name] = raw[name]
+    check_finite(out)
+    return out
+
+
+def check_finite(out: np.ndarray) -> None:
+    """CloudError naming the first float field (in layout order) that holds a NaN or an infinity."""
+    for name in out.dtype.names:
         if out[name].dtype.kind == "f" and not np.all(np.isfinite(out[name])):
             raise CloudError(f"field '{name}' holds a non-finite value")
-    return out

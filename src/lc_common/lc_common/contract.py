@@ -26,7 +26,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from builtin_interfaces.msg import Duration, Time
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
-from geometry_msgs.msg import AccelStamped, PointStamped, PoseStamped, Transform, Twist, WrenchStamped
+from geometry_msgs.msg import (AccelStamped, Point, PointStamped, Pose, PoseStamped, Quaternion, Transform, Twist,
+                               Vector3, WrenchStamped)
 from nav_msgs.msg import Odometry, Path
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Joy, PointCloud2, PointField
@@ -524,6 +525,28 @@ def decode_objects(msg: PointCloud2, layout) -> ObjectList:
         objs = cloud.decode(msg, layout)
     except CloudError as exc:
         raise Refused(f"object list: {exc}", t_ns) from None
+    _check_objects(objs, layout, t_ns)
+    return ObjectList(t_ns, objs, layout is PERCEPTION_FIELDS and not msg.is_dense)
+
+
+def objects_through(ol: ObjectList, layout) -> ObjectList:
+    """``decode_objects(encode_objects(ol.t_ns, ol.objects, ol.degraded), layout)`` without the message: the same
+    rows, the same refusals (tests/test_contract.py checks the two agree).  The headless engine's transport."""
+    objs = ol.objects
+    if objs.dtype != cloud.dtype_of(layout):
+        return decode_objects(encode_objects(ol.t_ns, objs, ol.degraded), layout)
+    if objs.shape[0] > OBJECTS_MAX:
+        raise Refused(f"object list: {objs.shape[0]} points, more than {OBJECTS_MAX}", ol.t_ns)
+    objs = objs.copy()
+    try:
+        cloud.check_finite(objs)
+    except CloudError as exc:
+        raise Refused(f"object list: {exc}", ol.t_ns) from None
+    _check_objects(objs, layout, ol.t_ns)
+    return ObjectList(ol.t_ns, objs, layout is PERCEPTION_FIELDS and ol.degraded)
+
+
+def _check_objects(objs: np.ndarray, layout, t_ns: int) -> None:
     if objs.size:
         for name in ("x", "y"):
             _in_range(objs, name, -POS_MAX_M, POS_MAX_M, t_ns)
@@ -540,7 +563,6 @@ def decode_objects(msg: PointCloud2, layout) -> ObjectList:
         for name in ("var_x", "var_y", "var_vx", "var_vy"):
             _in_range(objs, name, 0.0, math.inf, t_ns)
         _in_range(objs, "role", 0, max(Role), t_ns)
-    return ObjectList(t_ns, objs, layout is PERCEPTION_FIELDS and not msg.is_dense)
 
 
 # -- /control/cmd, /mpc/cmd --------------------------------------------------------------
@@ -781,30 +803,40 @@ class Trajectory:
         return Trajectory(t_ns, self.t, self.x, self.y, self.vx, self.vy, self.ax, self.ay)
 
 
-def encode_trajectory(tr: Trajectory) -> tuple[MultiDOFJointTrajectory, Path]:
-    """The trajectory and its poses for display (/planner/path); heading = atan2(vy, vx)."""
+def _yaw_quaternion(vx: float, vy: float) -> Quaternion:
+    yaw = math.atan2(vy, vx)
+    return Quaternion(z=math.sin(yaw / 2), w=math.cos(yaw / 2))
+
+
+def encode_plan(tr: Trajectory) -> MultiDOFJointTrajectory:
+    """/planner/trajectory: per point the position and heading = atan2(vy, vx), velocity, acceleration and
+    time from the start (Duration, to the nanosecond)."""
+    msg = MultiDOFJointTrajectory(header=header(tr.t_ns, MAP), joint_names=["ego"])
+    t, x, y, vx, vy, ax, ay = (a.tolist() for a in (tr.t, tr.x, tr.y, tr.vx, tr.vy, tr.ax, tr.ay))
+    pts = []
+    for k in range(len(t)):
+        sec = int(t[k])
+        pts.append(MultiDOFJointTrajectoryPoint(
+            transforms=[Transform(translation=Vector3(x=x[k], y=y[k]), rotation=_yaw_quaternion(vx[k], vy[k]))],
+            velocities=[Twist(linear=Vector3(x=vx[k], y=vy[k]))],
+            accelerations=[Twist(linear=Vector3(x=ax[k], y=ay[k]))],
+            time_from_start=Duration(sec=sec, nanosec=int(round((t[k] - sec) * 1e9)))))
+    msg.points = pts
+    return msg
+
+
+def encode_path(tr: Trajectory) -> Path:
+    """/planner/path: the trajectory's poses, for display."""
     hdr = header(tr.t_ns, MAP)
-    msg = MultiDOFJointTrajectory(header=hdr, joint_names=["ego"])
-    path = Path(header=hdr)
-    for k in range(len(tr)):
-        t = float(tr.t[k])
-        pt = MultiDOFJointTrajectoryPoint()
-        tf = Transform()
-        tf.translation.x, tf.translation.y = float(tr.x[k]), float(tr.y[k])
-        yaw = math.atan2(tr.vy[k], tr.vx[k])
-        tf.rotation.z, tf.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-        vel, acc = Twist(), Twist()
-        vel.linear.x, vel.linear.y = float(tr.vx[k]), float(tr.vy[k])
-        acc.linear.x, acc.linear.y = float(tr.ax[k]), float(tr.ay[k])
-        pt.transforms, pt.velocities, pt.accelerations = [tf], [vel], [acc]
-        sec = int(t)
-        pt.time_from_start = Duration(sec=sec, nanosec=int(round((t - sec) * 1e9)))
-        msg.points.append(pt)
-        ps = PoseStamped(header=hdr)
-        ps.pose.position.x, ps.pose.position.y = tf.translation.x, tf.translation.y
-        ps.pose.orientation = tf.rotation
-        path.poses.append(ps)
-    return msg, path
+    x, y, vx, vy = (a.tolist() for a in (tr.x, tr.y, tr.vx, tr.vy))
+    return Path(header=hdr, poses=[PoseStamped(header=hdr, pose=Pose(position=Point(x=x[k], y=y[k]),
+                                                                      orientation=_yaw_quaternion(vx[k], vy[k])))
+                                   for k in range(len(x))])
+
+
+def encode_trajectory(tr: Trajectory) -> tuple[MultiDOFJointTrajectory, Path]:
+    """The trajectory and its poses for display (/planner/path)."""
+    return encode_plan(tr), encode_path(tr)
 
 
 def decode_trajectory(msg: MultiDOFJointTrajectory) -> Trajectory:
@@ -822,6 +854,28 @@ def decode_trajectory(msg: MultiDOFJointTrajectory) -> Trajectory:
     cols = np.array([(p.transforms[0].translation.x, p.transforms[0].translation.y,
                       p.velocities[0].linear.x, p.velocities[0].linear.y,
                       p.accelerations[0].linear.x, p.accelerations[0].linear.y) for p in pts])
+    return _checked_plan(t_ns, t, cols)
+
+
+def plan_through(tr: Trajectory) -> Trajectory:
+    """``decode_trajectory(encode_plan(tr))`` without the message: the times to the nanosecond of the Duration,
+    the same values, the same refusals (tests/test_contract.py checks the two agree).  The headless engine's
+    transport."""
+    n = len(tr)
+    if n == 0:
+        return Trajectory.empty(tr.t_ns)
+    if n > PLAN_POINTS_MAX:
+        raise Refused(f"trajectory of {n} points, more than {PLAN_POINTS_MAX}", tr.t_ns)
+    t = tr.t.tolist()
+    if not all(math.isfinite(v) and v >= 0 for v in t):     # encode_plan cannot write these (Duration)
+        return decode_trajectory(encode_plan(tr))
+    secs = [int(v) for v in t]
+    t = np.array([sec + int(round((v - sec) * 1e9)) * 1e-9 for v, sec in zip(t, secs)])
+    cols = np.column_stack([np.asarray(a, dtype=float) for a in (tr.x, tr.y, tr.vx, tr.vy, tr.ax, tr.ay)])
+    return _checked_plan(tr.t_ns, t, cols)
+
+
+def _checked_plan(t_ns: int, t: np.ndarray, cols: np.ndarray) -> Trajectory:
     if not (np.all(np.isfinite(cols)) and np.all(np.isfinite(t))):
         raise Refused("the trajectory holds a non-finite value", t_ns)
     if t[0] < 0 or t[-1] > PLAN_T_MAX_S or (np.diff(t) < 0).any():
@@ -838,13 +892,10 @@ def decode_trajectory(msg: MultiDOFJointTrajectory) -> Trajectory:
 # -- /mpc/prediction, /mpc/reference -----------------------------------------------------
 def encode_prediction(t_ns: int, x_m, y_m: float) -> Path:
     hdr = header(t_ns, MAP)
-    path = Path(header=hdr)
-    for x in x_m:
-        ps = PoseStamped(header=hdr)
-        ps.pose.position.x, ps.pose.position.y = float(x), float(y_m)
-        ps.pose.orientation.w = 1.0
-        path.poses.append(ps)
-    return path
+    y = float(y_m)
+    return Path(header=hdr, poses=[PoseStamped(header=hdr, pose=Pose(position=Point(x=x, y=y),
+                                                                      orientation=Quaternion(w=1.0)))
+                                   for x in np.asarray(x_m, dtype=float).tolist()])
 
 
 @dataclass(frozen=True)
@@ -899,6 +950,53 @@ def encode_progress(t_ns: int) -> Header:
 def decode_progress(msg: Header) -> int:
     """The newest /clock time the recorder has written [ns]."""
     return stamp_ns(msg.stamp)
+
+
+# -- in-process transport (the headless engine) --------------------------------------------
+@dataclass(frozen=True)
+class Passed:
+    """A sample handed on in-process instead of its message: what every subscriber's decode of the encoded
+    message returns (the sample, or the contract's Refused).  Only for the topics of ``pass_sample``."""
+    value: object
+
+
+def pass_sample(topic: Topic, sample) -> Passed:
+    """``decoder(topic)(encode(sample))`` for a /planner/trajectory (a Trajectory) or an object list (an
+    ObjectList), computed without building the message."""
+    try:
+        if topic.name == TRAJECTORY.name:
+            return Passed(plan_through(sample))
+        return Passed(objects_through(sample, LAYOUTS[topic.name]))
+    except Refused as exc:
+        return Passed(exc)
+
+
+PASSABLE = (TRAJECTORY.name, SENSING.name, PERCEPTION.name, TRUTH.name)
+
+
+# -- one decoder per input topic ----------------------------------------------------------
+def decode_sensing(msg: PointCloud2) -> ObjectList:
+    return decode_objects(msg, SENSING_FIELDS)
+
+
+def decode_perception(msg: PointCloud2) -> ObjectList:
+    return decode_objects(msg, PERCEPTION_FIELDS)
+
+
+def decode_truth(msg: PointCloud2) -> ObjectList:
+    return decode_objects(msg, TRUTH_FIELDS)
+
+
+_DECODERS = {ODOM.name: decode_odom, DRIVER.name: decode_driver, SENSING.name: decode_sensing,
+             PERCEPTION.name: decode_perception, TRUTH.name: decode_truth, ADVICE.name: decode_advice,
+             REQUEST.name: decode_request, TRAJECTORY.name: decode_trajectory, MPC_CMD.name: decode_command,
+             CONTROL_CMD.name: decode_command, CONTROL_ACCEL.name: decode_accel, ACC_STATUS.name: decode_acc_status,
+             MPC_REFERENCE.name: decode_reference}
+
+
+def decoder(topic: Topic):
+    """The contract's validating decode of ``topic``'s messages into its sample (raises Refused)."""
+    return _DECODERS[topic.name]
 
 
 # -- docs/interfaces.md ------------------------------------------------------------------

@@ -7,11 +7,14 @@ out) and all the algorithmic code lives in the ROS-free cores.
 from __future__ import annotations
 
 import dataclasses
+import faulthandler
 import json
 import math
 import os
 import signal
 import sys
+import threading
+import time
 from pathlib import Path
 from typing import Any, Callable
 
@@ -236,7 +239,7 @@ class LcNode(Node):
     def expire_optional_inputs(self) -> None:
         """Run ticks whose optional inputs (``self.sync``'s) stopped arriving: checked on a
         steady 50 ms timer, so a dead optional source (lc_mpc) delays one tick, once."""
-        import time
+
         lost_before = set(self.sync.exact.lost)
         for t_ns, inputs in self.sync.expire(time.monotonic()):
             for key in self.sync.exact.lost - lost_before:
@@ -299,7 +302,7 @@ class LcNode(Node):
         A reader that has gone (the simulator after a collision) never acknowledges;
         the recorder, which matters, is still there and acknowledges at once.
         """
-        import time
+
         deadline = time.monotonic() + 2.0
         for p in self._pubs:
             left = deadline - time.monotonic()
@@ -360,7 +363,28 @@ def run(make_node: Callable[[], LcNode], loop: Callable[[LcNode], int] | None = 
     finally:
         if node is not None:
             node.finish()
+            _teardown_watchdog(code)
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
+        faulthandler.cancel_dump_traceback_later()
     return code
+
+
+#: after a node's work is done (stats written, every sample acknowledged), DDS teardown may take this long
+TEARDOWN_TIMEOUT_S = 5.0
+
+
+def _teardown_watchdog(code: int) -> None:
+    """destroy_node / rclpy.shutdown has been seen to hang in DDS (about once in a few hundred node shutdowns:
+    the node was killed 15 s after the launcher's SIGINT, and the run failed).  By then the node's work is done,
+    so if the teardown hangs, the Python stacks go to the node's log and the process ends with its own exit
+    code: nothing is lost, and the log says where it hung."""
+    faulthandler.dump_traceback_later(TEARDOWN_TIMEOUT_S, exit=False)
+
+    def guard() -> None:
+        time.sleep(TEARDOWN_TIMEOUT_S + 1.0)
+        print(f"{sys.argv[0]}: DDS teardown did not finish within {TEARDOWN_TIMEOUT_S + 1.0:g} s; exiting "
+              f"with {code} (the node's work was done)", file=sys.stderr, flush=True)
+        os._exit(code)
+    threading.Thread(target=guard, daemon=True).start()

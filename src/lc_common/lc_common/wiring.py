@@ -15,7 +15,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-from .contract import Refused, Topic
+from .contract import Refused, Topic, decoder, pass_sample
 from .params import ParamError, build, load_yaml
 from .sync import InputSync
 
@@ -28,7 +28,30 @@ COMMON_PARAMETERS = ("use_sim_time", "stats_dir", "executor")
 class Input:
     key: str                           # the session's argument
     topic: Topic
-    decode: Callable[[Any], Any]       # message -> the contract's sample (raises Refused)
+
+    @property
+    def decode(self) -> Callable[[Any], Any]:
+        """message -> the contract's sample (raises Refused): the contract's one decoder of the topic."""
+        return decoder(self.topic)
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """Which outputs a step produces, and how: the ROS node publishes every output as its message (``EVERY``); the
+    headless engine skips what nobody reads, records or summarises (``topics``) and hands the samples of the
+    ``passed`` topics on in-process (contract.pass_sample: what the decode of the message would give)."""
+    topics: frozenset[str] | None = None      # None: every output
+    passed: frozenset[str] = frozenset()
+
+    def wanted(self, topic: Topic) -> bool:
+        return self.topics is None or topic.name in self.topics
+
+    def emit(self, topic: Topic, sample: Any, encode: Callable[[Any], Any]) -> Any:
+        """``encode(sample)``, the message; or for a passed topic the contract's Passed sample."""
+        return pass_sample(topic, sample) if topic.name in self.passed else encode(sample)
+
+
+EVERY = Outputs()
 
 
 @dataclass
@@ -40,7 +63,7 @@ class Wiring:
     sync: InputSync
     inputs: tuple[Input, ...]
     outputs: tuple[Topic, ...]
-    encode: Callable[[int, Any], list]                 # (t_ns, out) -> [(Topic, message)] in publish order
+    encode: Callable[..., list]        # (t_ns, out, how=EVERY) -> [(Topic, message)] in publish order
     stats: Callable[[], dict] = dict                   # node-specific figures for summary.json
     describe: Callable[[Any], str | None] = lambda out: None     # a log line for the step (a transition)
     optional: tuple[str, ...] = ()     # inputs the node goes on without if their source dies
@@ -78,8 +101,14 @@ class InputFeed:
         try:
             sample = inp.decode(msg)
         except Refused as exc:
-            self.warn(f"bad_{inp.key}", f"{inp.topic.name} refused: {exc.reason}")
-            return None if exc.t_ns is None else self.add(inp.key, exc.t_ns, None, now_ns)
+            return self.sample(inp, exc, now_ns)
+        return self.sample(inp, sample, now_ns)
+
+    def sample(self, inp: Input, sample: Any, now_ns: int):
+        """An input already decoded (the sample, or the contract's Refused)."""
+        if isinstance(sample, Refused):
+            self.warn(f"bad_{inp.key}", f"{inp.topic.name} refused: {sample.reason}")
+            return None if sample.t_ns is None else self.add(inp.key, sample.t_ns, None, now_ns)
         return self.add(inp.key, sample.t_ns, sample, now_ns)
 
     def add(self, key: str, t_ns: int, value: Any, now_ns: int):

@@ -9,7 +9,7 @@ from lc_common.params import param
 from lc_common.road import RoadParams
 from lc_common.sync import SyncParams
 from lc_common.vehicle import VehicleParams
-from lc_common.wiring import Input, Wiring
+from lc_common.wiring import EVERY, Input, Outputs, Wiring
 
 from .fsm import ManeuverParams
 from .session import ManeuverSession
@@ -29,7 +29,7 @@ def wire(load) -> Wiring:
     session = ManeuverSession(load(ManeuverParams, "maneuver."), load(RoadParams, "road."),
                               load(VehicleParams, "vehicle."), n.advise_after_s, n.withdraw_after_s)
 
-    def encode(t_ns: int, out) -> list:
+    def encode(t_ns: int, out, how: Outputs = EVERY) -> list:
         return [(c.MANEUVER_STATE, c.encode_state(out.state)), (c.ADVICE, c.encode_advice(out.advice)),
                 (c.REQUEST, c.encode_request(out.request))]
 
@@ -38,8 +38,7 @@ def wire(load) -> Wiring:
         return f"t={tr['t_s']:.2f}s {tr['event']} -> {tr['state']} ({tr['reason']})" if tr else None
 
     return Wiring(NAME, n, session, n.input_sync_for(("objects", "odom", "driver"), "objects"),
-                  (Input("objects", c.PERCEPTION, lambda m: c.decode_objects(m, c.PERCEPTION_FIELDS)),
-                   Input("odom", c.ODOM, c.decode_odom), Input("driver", c.DRIVER, c.decode_driver)),
+                  (Input("objects", c.PERCEPTION), Input("odom", c.ODOM), Input("driver", c.DRIVER)),
                   (c.MANEUVER_STATE, c.ADVICE, c.REQUEST), encode,
                   stats=lambda: {"transitions": session.transitions, "commitment": session.commit.log},
                   describe=describe)

@@ -6,7 +6,7 @@ from lc_common import contract as c
 from lc_common.road import RoadParams
 from lc_common.sync import SyncParams
 from lc_common.vehicle import VehicleParams
-from lc_common.wiring import Input, Wiring
+from lc_common.wiring import EVERY, Input, Outputs, Wiring
 
 from .core import LookupParams, MpcParams, SettleParams
 from .session import MpcSession
@@ -20,16 +20,16 @@ def wire(load) -> Wiring:
     session = MpcSession(load(MpcParams, "mpc."), load(VehicleParams, "vehicle."), load(RoadParams, "road."),
                          load(LookupParams, "lookup."), load(SettleParams, "settle."))
 
-    def encode(t_ns: int, out) -> list:
+    def encode(t_ns: int, out, how: Outputs = EVERY) -> list:
         msgs = [(c.MPC_CMD, c.encode_command(c.Command(t_ns, out.force_n)))]
         if out.predicted_x_m is not None:
-            msgs += [(c.MPC_PREDICTION, c.encode_prediction(t_ns, out.predicted_x_m, out.reference.y_m)),
-                     (c.MPC_REFERENCE, c.encode_reference(out.reference))]
+            if how.wanted(c.MPC_PREDICTION):
+                msgs.append((c.MPC_PREDICTION, c.encode_prediction(t_ns, out.predicted_x_m, out.reference.y_m)))
+            msgs.append((c.MPC_REFERENCE, c.encode_reference(out.reference)))
         return msgs
 
     return Wiring(NAME, n, session, n.input_sync_for(("odom", "objects", "driver", "trajectory"), "objects"),
-                  (Input("odom", c.ODOM, c.decode_odom),
-                   Input("objects", c.PERCEPTION, lambda m: c.decode_objects(m, c.PERCEPTION_FIELDS)),
-                   Input("driver", c.DRIVER, c.decode_driver), Input("trajectory", c.TRAJECTORY, c.decode_trajectory)),
+                  (Input("odom", c.ODOM), Input("objects", c.PERCEPTION), Input("driver", c.DRIVER),
+                   Input("trajectory", c.TRAJECTORY)),
                   (c.MPC_CMD, c.MPC_PREDICTION, c.MPC_REFERENCE), encode,
                   stats=lambda: {"solves": session.solves, "changes": session.changes})

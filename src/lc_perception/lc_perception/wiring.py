@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from lc_common import contract as c
 from lc_common.road import RoadParams
 from lc_common.sync import SyncParams
-from lc_common.wiring import Input, Wiring
+from lc_common.wiring import EVERY, Input, Outputs, Wiring
 
 from .session import PerceptionSession
 from .tracker import TrackerParams
@@ -25,11 +25,13 @@ def wire(load) -> Wiring:
     n = load(PerceptionNodeParams, "")
     session = PerceptionSession(load(TrackerParams, "tracker."), load(RoadParams, "road."))
 
-    def encode(t_ns: int, out) -> list:
-        return [] if out.objects is None else [(c.PERCEPTION, c.encode_objects(t_ns, out.objects, out.degraded))]
+    def encode(t_ns: int, out, how: Outputs = EVERY) -> list:
+        if out.objects is None:
+            return []
+        return [(c.PERCEPTION, how.emit(c.PERCEPTION, c.ObjectList(t_ns, out.objects, out.degraded),
+                                        lambda ol: c.encode_objects(ol.t_ns, ol.objects, ol.degraded)))]
 
     return Wiring(NAME, n, session, n.input_sync_for(("odom", "objects"), "objects"),
-                  (Input("odom", c.ODOM, c.decode_odom),
-                   Input("objects", c.SENSING, lambda m: c.decode_objects(m, c.SENSING_FIELDS))),
+                  (Input("odom", c.ODOM), Input("objects", c.SENSING)),
                   (c.PERCEPTION,), encode,
                   stats=lambda: {"frames": session.frames, "tracks_created": session.tracker.next_id - 1})

@@ -35,12 +35,20 @@ def sextic_coeffs(v0: float, vf: float, T: float, d: float, a6: float) -> np.nda
 
 
 def polyval_derivs(coeffs: np.ndarray, t: np.ndarray, order: int = 3) -> np.ndarray:
-    """Rows: p(t), p'(t), ..., p^(order)(t) for ascending coefficients."""
+    """Rows: p(t), p'(t), ..., p^(order)(t) for ascending coefficients.
+
+    Horner's scheme and the derivative's coefficients j c_j exactly as numpy.polynomial's polyval and polyder
+    compute them (the same operations in the same order: the same bits), without their per-call overhead
+    (the planner evaluates these every tick)."""
     out = np.empty((order + 1, len(t)))
-    c = np.asarray(coeffs, dtype=float)
+    t = np.asarray(t, dtype=float)
+    c = [float(v) for v in np.asarray(coeffs, dtype=float)]
     for k in range(order + 1):
-        out[k] = np.polynomial.polynomial.polyval(t, c)
-        c = np.polynomial.polynomial.polyder(c) if len(c) > 1 else np.zeros(1)
+        acc = c[-1] + t * 0
+        for ci in reversed(c[:-1]):
+            acc = ci + acc * t
+        out[k] = acc
+        c = [j * c[j] for j in range(1, len(c))] if len(c) > 1 else [0.0]
     return out
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from lc_common import contract as c
 from lc_common.road import RoadParams
 from lc_common.vehicle import VehicleParams
-from lc_common.wiring import Input, Wiring
+from lc_common.wiring import EVERY, Input, Outputs, Wiring
 
 from .session import PlannerParams, PlannerSession
 
@@ -17,11 +17,12 @@ def wire(load) -> Wiring:
     p = load(PlannerParams, "")
     session = PlannerSession(p, load(RoadParams, "road."), load(VehicleParams, "vehicle."))
 
-    def encode(t_ns: int, out) -> list:
-        traj, path = c.encode_trajectory(out.trajectory)
-        return [(c.TRAJECTORY, traj), (c.PLANNER_PATH, path)]
+    def encode(t_ns: int, out, how: Outputs = EVERY) -> list:
+        msgs = [(c.TRAJECTORY, how.emit(c.TRAJECTORY, out.trajectory, c.encode_plan))]
+        if how.wanted(c.PLANNER_PATH):
+            msgs.append((c.PLANNER_PATH, c.encode_path(out.trajectory)))
+        return msgs
 
     return Wiring(NAME, p, session, p.input_sync_for(("request", "odom", "objects"), "request"),
-                  (Input("request", c.REQUEST, c.decode_request), Input("odom", c.ODOM, c.decode_odom),
-                   Input("objects", c.PERCEPTION, lambda m: c.decode_objects(m, c.PERCEPTION_FIELDS))),
+                  (Input("request", c.REQUEST), Input("odom", c.ODOM), Input("objects", c.PERCEPTION)),
                   (c.TRAJECTORY, c.PLANNER_PATH), encode, stats=lambda: {"plans": session.plans})

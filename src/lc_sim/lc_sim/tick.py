@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from rosgraph_msgs.msg import Clock
 
 from lc_common import contract as c
+from lc_common.wiring import EVERY, Outputs
 
 from .faults import FaultInjector
 from .messages import driver_input, odometry
@@ -25,9 +26,11 @@ class Tick:
     skip_answers: bool = False                         # /sensing/objects dropped: nobody answers this tick
 
 
-def tick_messages(w: World, sc: Scenario, faults: FaultInjector, wall_s: float, viz: bool) -> Tick:
+def tick_messages(w: World, sc: Scenario, faults: FaultInjector, wall_s: float, viz: bool,
+                  how: Outputs = EVERY) -> Tick:
     """The tick at the world's time: /clock, /vehicle/odom (unless delayed: ``faults`` holds it),
-    /driver/input, /sensing/objects (unless dropped), /sim/ground_truth and, with ``viz``, /viz/scene."""
+    /driver/input, /sensing/objects (unless dropped), /sim/ground_truth and, with ``viz``, /viz/scene.
+    ``how``: the object lists as messages (lc_sim's node) or passed on as samples (the headless engine)."""
     t_ns = int(round(w.t * 1e9))
     tick = Tick(t_ns)
     msgs = tick.messages
@@ -46,12 +49,16 @@ def tick_messages(w: World, sc: Scenario, faults: FaultInjector, wall_s: float, 
         tick.diags.append(c.Diag("fault:objects_dropped", "/sensing/objects not sent this tick (injected): no "
                                                           "controller answers it, the last force is held"))
     else:
-        msgs.append((c.SENSING, c.encode_objects(t_ns, dets)))
+        msgs.append((c.SENSING, how.emit(c.SENSING, c.ObjectList(t_ns, dets), _encode)))
     truth = w.ground_truth()
-    msgs.append((c.TRUTH, c.encode_objects(t_ns, truth)))
+    msgs.append((c.TRUTH, how.emit(c.TRUTH, c.ObjectList(t_ns, truth), _encode)))
     if viz:
         msgs.append((c.VIZ, scene_markers(stamp, sc, truth, w.s[PSI])))
     return tick
+
+
+def _encode(ol: c.ObjectList):
+    return c.encode_objects(ol.t_ns, ol.objects)
 
 
 def viz_due(w: World, steps_per_tick: int, tick_s: float, viz_period_s: float) -> bool:
