@@ -159,9 +159,12 @@ class Engine:
             if subs:
                 sample = _decoded(subs[0][1], msg)      # decoded once, read-only, for every subscriber
                 for node, inp in subs:
-                    tick = node.feed.sample(inp, sample, self.t_ns)
-                    if tick is not None:
-                        self._step(node, *tick)
+                    try:
+                        tick = node.feed.sample(inp, sample, self.t_ns)
+                        if tick is not None:
+                            self._step(node, *tick)
+                    except Exception as exc:  # noqa: BLE001 - as LcNode's guard: reported, the node goes on
+                        node.feed.warn(f"callback:{topic.name}", f"{type(exc).__name__}: {exc}", 2)
             if topic.name == c.ADVICE.name:
                 self._sim_advice(msg)
             elif topic.name in self.answers.force:

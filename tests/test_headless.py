@@ -1,0 +1,181 @@
+"""The headless engine (issue 16, lc_bringup.headless): the controllers' wiring stepped in one process.
+
+Its equality with the node graph, bit for bit, is asserted after every graph run of the catalogue
+(conftest.assert_headless_equals_graph in test_events, test_catalogue, test_graph and test_sumo).  Here:
+its in-process transport against the real codecs, its command line, its bag and report, and the pieces
+it is built from."""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from lc_common import contract as c
+from lc_common.params import ParamError
+from lc_common.wiring import DiagBook, ParamFiles
+
+from conftest import REPO, commands_and_truth
+
+RUN_HEADLESS = REPO / "bringup" / "run_headless.py"
+
+
+def headless(*args, timeout=300):
+    return subprocess.run([sys.executable, str(RUN_HEADLESS), *args], capture_output=True, text=True,
+                          timeout=timeout, cwd=REPO)
+
+
+def test_the_passed_transport_equals_the_messages_and_a_recorded_run_reads_like_the_graphs(tmp_path):
+    """--record sends every message through the contract's encode and decode (a bag needs the messages); without
+    it, object lists and plans are handed on as samples.  Both give the same forces and ground truth; the
+    recorded run writes the bag, launch.json, the params and the report as run_highway does."""
+    from lc_bringup.bag import read_bag
+    from lc_bringup.headless import Engine
+    out = tmp_path / "run"
+    proc = headless("--scenario", "event_03", "--out", str(out), "--record")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["engine"] == "headless" and all(e["ok"] for e in s["expectations"].values())
+    assert s["metrics"]["first_maneuver_state"] == "S3_ACCEL_LEAD_B" and s["lost_messages"] == {}
+    assert (out / "report.png").stat().st_size > 10_000 and (out / "launch.json").is_file()
+    recorded = commands_and_truth((t, m) for t, _, m in read_bag(str(out / "bag"), {"/control/cmd",
+                                                                                     "/sim/ground_truth"}))
+    eng = Engine("event_03")
+    eng.run()
+    passed = commands_and_truth((t, m) for t, _, m in eng.kept)
+    assert len(recorded[0]) == 161 and recorded == passed
+    assert any(isinstance(m, c.Passed) for _, _, m in eng.kept)      # the fast path was taken
+
+
+def test_two_headless_runs_are_identical_and_a_seed_changes_the_noise():
+    from lc_bringup.headless import Engine
+    runs = []
+    for seed in (-1, -1, 7):
+        eng = Engine("cut_in", seed=seed)
+        eng.run()
+        runs.append(commands_and_truth((t, m) for t, _, m in eng.kept))
+    assert runs[0] == runs[1]
+    assert runs[0][0] != runs[2][0]            # cut_in's sensor is noisy: another seed, other forces
+
+
+def test_bad_input_is_refused_before_anything_starts(tmp_path, scenario_file):
+    bad = scenario_file({"name": "x", "duration_s": 5.0, "road": {"lanes": 2, "lane_width_m": 3.7},
+                         "ego": {"lane": 0, "v_mps": 20.0, "set_speed_mps": 25.0}, "driver": {"lane_change": "sideways"}})
+    proc = headless("--scenario", str(bad), "--out", str(tmp_path / "a"))
+    assert proc.returncode == 2 and "driver.lane_change" in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "a").exists()
+    delayed = scenario_file({"name": "y", "duration_s": 5.0, "road": {"lanes": 2, "lane_width_m": 3.7},
+                             "ego": {"lane": 0, "v_mps": 20.0, "set_speed_mps": 25.0},
+                             "faults": {"odom_delay_s": 0.05}}, "y.yaml")
+    proc = headless("--scenario", str(delayed), "--out", str(tmp_path / "b"))
+    assert proc.returncode == 2 and "odom_delay_s" in proc.stderr
+    (tmp_path / "c").mkdir()
+    (tmp_path / "c" / "f").write_text("x")
+    proc = headless("--scenario", "event_03", "--out", str(tmp_path / "c"))
+    assert proc.returncode == 2 and "not empty" in proc.stderr
+    proc = headless("--scenario", "event_03", "--seed", "x")
+    assert proc.returncode == 2 and "whole number" in proc.stderr
+
+
+def test_a_collision_exits_1_as_run_highway_does(tmp_path, scenario_file):
+    """A stationary car ahead, a driver who never changes lane and a set speed far above: lc_acc brakes, but
+    from 30 m/s with 25 m the collision cannot be avoided."""
+    sc = scenario_file({"name": "crash", "duration_s": 5.0, "road": {"lanes": 2, "lane_width_m": 3.7},
+                        "ego": {"lane": 0, "v_mps": 30.0, "set_speed_mps": 30.0},
+                        "vehicles": [{"lane": 0, "x_m": 25.0, "v_mps": 0.0}], "driver": {"lane_change": "never"}})
+    proc = headless("--scenario", str(sc), "--out", str(tmp_path / "r"))
+    assert proc.returncode == 1 and "COLLISION" in proc.stdout
+    s = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert s["collision"]["b"] == 1 and s["collision"]["t_s"] < 2.0
+
+
+# -- the in-process transport is the codecs' round trip -----------------------------------------------
+finite = st.floats(-200.0, 200.0, allow_nan=False)
+anyfloat = st.one_of(finite, st.just(math.nan), st.just(math.inf), st.floats(-1e7, 1e7, allow_nan=False))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(st.floats(-1.0, 130.0), anyfloat, anyfloat, anyfloat, anyfloat, anyfloat, anyfloat),
+                max_size=8), st.integers(0, 10 ** 12), st.booleans())
+def test_plan_through_equals_decoding_the_encoded_plan(points, t_ns, sort):
+    """Times before 0, beyond 120 s or falling, values beyond the contract's ranges or not finite: the same
+    refusal with the same reason; else the same arrays to the bit (the times through the Duration's ns)."""
+    cols = np.array(points, dtype=float).reshape(-1, 7)
+    if sort:
+        cols = cols[np.argsort(cols[:, 0], kind="stable")]
+    tr = c.Trajectory(t_ns, *(np.ascontiguousarray(cols[:, i]) for i in range(7)))
+    try:
+        want = c.decode_trajectory(c.encode_plan(tr))
+    except c.Refused as exc:
+        want = exc
+    got = c.pass_sample(c.TRAJECTORY, tr).value
+    if isinstance(want, c.Refused):
+        assert isinstance(got, c.Refused) and str(got) == str(want) and got.t_ns == want.t_ns
+    else:
+        for k in ("t", "x", "y", "vx", "vy", "ax", "ay"):
+            assert getattr(got, k).tobytes() == getattr(want, k).tobytes()
+
+
+rows_strategy = st.lists(st.tuples(st.integers(0, 20), anyfloat, finite, st.floats(-5, 60), st.floats(-3, 3),
+                                   st.floats(0.0, 50.0), st.floats(0.0, 6.0)), max_size=6)
+
+
+@settings(max_examples=200, deadline=None)
+@given(rows_strategy, st.sampled_from([c.SENSING.name, c.TRUTH.name, c.PERCEPTION.name]), st.booleans())
+def test_objects_through_equals_decoding_the_encoded_cloud(rows, topic, degraded):
+    layout = c.LAYOUTS[topic]
+    arr = np.zeros(len(rows), dtype=c.cloud.dtype_of(layout))
+    for i, (vid, x, y, vx, vy, length, width) in enumerate(rows):
+        arr[i]["id"], arr[i]["x"], arr[i]["y"], arr[i]["vx"], arr[i]["vy"] = vid, x, y, vx, vy
+        arr[i]["length"], arr[i]["width"] = length, width
+    ol = c.ObjectList(123, arr, degraded)
+    try:
+        want = c.decode_objects(c.encode_objects(123, arr, degraded), layout)
+    except c.Refused as exc:
+        want = exc
+    got = c.pass_sample(c.BY_NAME[topic], ol).value
+    if isinstance(want, c.Refused):
+        assert isinstance(got, c.Refused) and str(got) == str(want)
+    else:
+        assert got.objects.dtype == want.objects.dtype and got.objects.tobytes() == want.objects.tobytes()
+        assert got.degraded == want.degraded and got.t_ns == want.t_ns
+
+
+def test_the_planners_polynomials_are_numpys_bit_for_bit():
+    from numpy.polynomial import polynomial as P
+    from lc_planner.polynomials import polyval_derivs
+    rng = np.random.default_rng(0)
+    for _ in range(500):
+        coeffs = rng.normal(0, 10, int(rng.integers(1, 9))) * 10.0 ** rng.integers(-6, 4)
+        t = rng.uniform(-5, 20, int(rng.integers(1, 60)))
+        want, cc = np.empty((4, len(t))), coeffs.copy()
+        for k in range(4):
+            want[k] = P.polyval(t, cc)
+            cc = P.polyder(cc) if len(cc) > 1 else np.zeros(1)
+        assert polyval_derivs(coeffs, t).tobytes() == want.tobytes()
+
+
+# -- parameters and diagnostics without ROS ----------------------------------------------------------
+def test_param_files_read_nested_keys_take_overrides_and_refuse_unknown_names(tmp_path):
+    from lc_acc.core import AccParams
+    f = tmp_path / "p.yaml"
+    f.write_text("lc_acc:\n  ros__parameters:\n    tick_s: 0.1\n    acc: {time_gap_s: 1.0, ctg_lambda: 0.5}\n")
+    pf = ParamFiles("lc_acc", [f], {"acc.time_gap_s": 2.2})
+    acc = pf.load(AccParams, "acc.")
+    assert (acc.time_gap_s, acc.ctg_lambda) == (2.2, 0.5)
+    with pytest.raises(ParamError, match="tick_s"):
+        pf.check_unknown()                      # nobody took tick_s
+    with pytest.raises(ParamError, match="ctg_lambda"):
+        ParamFiles("lc_acc", [f], {"acc.ctg_lambda": -1.0}).load(AccParams, "acc.")
+
+
+def test_diagnostics_are_counted_every_time_and_published_once_per_key_per_simulated_second():
+    book = DiagBook()
+    sent = [book.add("k", t) for t in (0, 500_000_000, 999_999_999, 1_000_000_000, 1_200_000_000, 300)]
+    assert sent == [True, False, False, True, False, True]     # the last: the clock went back
+    assert book.counts == {"k": 6}

@@ -1,0 +1,167 @@
+"""Scenario families and sweeps (issue 16): deterministic sampling, validated family files, the thesis's events
+inside random_2lane, a sweep on Ray that gives the same table with 1 and 2 workers, failures written as scenario
+files that reproduce through the real processes, and the search for failures."""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+import yaml
+
+from lc_bringup import family as fm
+from lc_bringup import sweep as sw
+from lc_sim import scenario as scn
+
+from conftest import REPO, run_highway, summary_of
+
+SWEEP = REPO / "bringup" / "sweep.py"
+FAMILIES = ("random_2lane", "random_3lane", "cut_ins", "accelerating_b")
+
+
+def sweep(*args, timeout=600):
+    return subprocess.run([sys.executable, str(SWEEP), *args], capture_output=True, text=True, timeout=timeout,
+                          cwd=REPO)
+
+
+@pytest.mark.parametrize("name", FAMILIES)
+def test_shipped_families_draw_valid_scenarios_deterministically(name):
+    fam = fm.load(name)
+    a, b = fam.sample(25, 3), fam.sample(25, 3)
+    assert a == b and a != fam.sample(25, 4)
+    for doc, drawn in a:
+        scn.parse(doc, doc["name"])                      # every draw is a valid scenario
+        for key, d in fam.params.items():
+            if "uniform" in d and key in drawn:
+                lo, hi = d["uniform"]
+                assert lo <= drawn[key] <= hi
+    assert [d["name"] for d, _ in a][:2] == [f"{name}_00000", f"{name}_00001"]
+
+
+def test_refs_plus_and_present_p_shape_the_document(tmp_path):
+    fam = fm.load("random_3lane")
+    docs = fam.sample(200, 0)
+    counts = [len(d["vehicles"]) for d, _ in docs]
+    assert set(counts) == {1, 2, 3}
+    # each side vehicle is there with probability 0.8: 3 vehicles in 0.64 of the draws
+    assert abs(counts.count(3) / 200 - 0.64) < 0.1
+    for d, drawn in docs:
+        for v in d["vehicles"][1:]:
+            assert v["acc"]["set_speed_mps"] == v["v_mps"]           # ref: the same value
+    acc = fm.load("accelerating_b").sample(50, 0)
+    for d, _ in acc:
+        (t0, v0), (t1, v1) = d["vehicles"][1]["speed_profile"]
+        assert v0 == d["vehicles"][1]["v_mps"] and 1.0 <= t1 - t0 <= 4.0 and 0.0 <= v1 - v0 <= 6.0
+
+
+def test_every_thesis_event_lies_in_random_2lanes_space():
+    """E1-E13 are reachable: each event_NN.yaml (the thesis's situations, section 3.3) has the structure of
+    random_2lane's base (the ego, a ahead in its lane, b in the left lane) and every value the family draws lies
+    in the range it draws from."""
+    fam = fm.load("random_2lane")
+    events = sorted((REPO / "bringup" / "scenarios").glob("event_*.yaml"))
+    assert len(events) == 13
+    for f in events:
+        doc = scn.read_yaml(f)
+        assert [v["lane"] for v in doc["vehicles"]] == [v["lane"] for v in fam.base["vehicles"]], f.name
+        for key, d in fam.params.items():
+            if "uniform" not in d:
+                continue
+            try:
+                value = fm.get_path(doc, key)
+            except KeyError:
+                continue                    # a key the event leaves at its default (sensor noise 0)
+            lo, hi = d["uniform"]
+            assert lo <= value <= hi, (f.name, key, value)
+
+
+@pytest.mark.parametrize("mutate,key", [
+    (lambda d: d.pop("family"), "family"),
+    (lambda d: d.update(extra=1), "extra"),
+    (lambda d: d["params"].update({"ego.v_mps": {"uniform": [30, 20]}}), "params.ego.v_mps.uniform"),
+    (lambda d: d["params"].update({"ego.v_mps": {"gauss": [1, 2]}}), "params.ego.v_mps"),
+    (lambda d: d["params"].update({"vehicles.7.x_m": {"uniform": [0, 1]}}), "params.vehicles.7.x_m"),
+    (lambda d: d["params"].update({"ego.v_mps": {"ref": "nowhere"}}), "params.ego.v_mps.ref"),
+    (lambda d: d["params"].update({"vehicles.1": {"present_p": 2}}), "params.vehicles.1.present_p"),
+    (lambda d: d["base"]["ego"].update(lane=5), "base"),
+    (lambda d: d["params"].update({"vehicles.0.x_m": {"uniform": [-1.0, 1.0]}}), "params"),   # always overlaps
+])
+def test_a_bad_family_is_refused_with_the_key_and_exit_2(tmp_path, mutate, key):
+    doc = scn.read_yaml(fm.resolve("random_2lane"))
+    mutate(doc)
+    f = tmp_path / "bad.yaml"
+    f.write_text(yaml.safe_dump(doc))
+    with pytest.raises(fm.FamilyError) as err:
+        fm.load(str(f))
+    assert err.value.key == key
+    proc = sweep("--family", str(f), "--n", "2", "--out", str(tmp_path / "out"))
+    assert proc.returncode == 2 and key in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_collision_bound_is_clopper_pearsons():
+    assert sw.upper_bound(0, 1000) == pytest.approx(1 - 0.05 ** (1 / 1000), rel=1e-9)   # about 3/n
+    from scipy.stats import binom
+    ub = sw.upper_bound(3, 200)
+    assert binom.cdf(3, 200, ub) == pytest.approx(0.05, abs=1e-9)    # P(<= 3 events | rate ub) = 5 %
+    assert sw.upper_bound(5, 5) == 1.0
+
+
+def test_a_sweep_on_ray_gives_the_same_table_with_one_and_two_workers(tmp_path):
+    tables = []
+    for workers in (1, 2):
+        out = tmp_path / f"w{workers}"
+        proc = sweep("--family", "accelerating_b", "--n", "6", "--seed", "5", "--out", str(out),
+                     "--workers", str(workers))
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+        t = pq.read_table(out / "runs.parquet").drop(["wall_s"]).to_pylist()
+        tables.append(t)
+        s = json.loads((out / "sweep.json").read_text())
+        assert s["runs"] == 6 and s["workers"] == workers and (out / "sweep.png").stat().st_size > 20_000
+        assert (out / "runs.csv").read_text().count("\n") == 7
+    assert tables[0] == tables[1]
+    assert [r["run"] for r in tables[0]] == list(range(6))
+    assert all(r["error"] is None and r["sim_s"] == pytest.approx(8.0) for r in tables[0])
+    # the rows are the runs: the drawn b and the outcome of its run
+    doc0 = fm.load("accelerating_b").sample(1, 5)[0][0]
+    assert tables[0][0]["p.vehicles.1.v_mps"] == doc0["vehicles"][1]["v_mps"]
+    assert tables[0][0]["b_rel_x_m"] == doc0["vehicles"][1]["x_m"]
+
+
+def test_a_failure_found_is_a_scenario_that_fails_through_the_real_processes(tmp_path):
+    """The cut-in family holds cars that cut in too close: each failing run is written with an expect block;
+    run_highway on that file runs the same scenario through the node graph, fails on the same expectation
+    (exit 1), with the same least time gap."""
+    fam = fm.load("cut_ins")
+    docs = fam.sample(27, 11)
+    rows = [sw.run_one(i, *docs[i], fam.failure) for i in (25, 26)]    # run 26 (seed 11): a cut-in at 0.48 s
+    assert [r["failure"] for r in rows] == [False, True] and rows[1]["failure_kinds"] == "time_gap"
+    files = sw.write_failures(rows, {i: docs[i][0] for i in (25, 26)}, fam, tmp_path, 11)
+    r = rows[1]
+    f = tmp_path / "failures" / "00026.yaml"
+    assert files == [str(f)]
+    out = tmp_path / "graph"
+    proc = run_highway("--scenario", str(f), "--out", str(out))
+    s = summary_of(out)
+    assert proc.returncode == 1 and s["headline"].startswith("expectation failed")
+    assert s["metrics"]["min_time_gap_s"] == r["min_time_gap_s"]        # the same run, bit for bit
+    failed = {k for k, e in s["expectations"].items() if not e["ok"]}
+    assert failed == {{"ttc": "min_ttc_s", "time_gap": "min_time_gap_s"}[k]
+                      for k in r["failure_kinds"].split(",")}
+
+
+def test_the_search_finds_a_failure_where_plain_sampling_of_the_same_budget_did_not_need_to(tmp_path):
+    """The cross-entropy search over cut_ins drives the runs towards a smaller robustness margin: its batches
+    after the first have a lower mean margin than its first (which is plain sampling), and it finds failures."""
+    fam = fm.load("cut_ins")
+    rows, info, docs = sw.search(fam, 24, 2, sw.LocalRunner())
+    assert info["runs"] == 24 and info["iterations"] == 3 and info["failures"] >= 1
+    assert info["first_failure_run"] is not None and set(docs) == {r["run"] for r in rows}
+    first = [r["margin"] for r in rows if r["search_iteration"] == 0]
+    later = [r["margin"] for r in rows if r["search_iteration"] == 2]
+    assert np.mean(later) < np.mean(first)
+    assert all(math.isfinite(r["margin"]) for r in rows)
