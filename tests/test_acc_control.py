@@ -396,3 +396,23 @@ def test_the_governor_never_holds_the_ego_in_front_of_a_faster_follower(follower
     assert out.state is AccState.LANE_CHANGE and out.source == source
     if source == "governor":
         assert out.a_des_mps2 == pytest.approx(p.governor_gain_per_s * (28.0 - v))
+
+
+def test_a_cut_in_is_a_lead_once_its_body_will_be_in_the_lane_within_the_horizon():
+    """D43 against the closed form: a 1.8 m wide car centred in lane 1 (y = 5.55 m, its right side 4.65 m) moving
+    right at vy covers lane 0 (y < 3.7 m) by 3.7 - (5.55 + vy h - 0.9) m at the horizon h = 1 s: a lead at an
+    overlap of 0.3 m or more, i.e. vy <= -1.25 m/s."""
+    from lc_acc.core import select_cut_in
+
+    def cut(vy, x=30.0, horizon=1.0):
+        o = objects((7, x, 5.55, 20.0))
+        o["vy"] = vy
+        return select_cut_in(o, 0.0, 4.8, 0, 3.7, horizon, 0.3)
+    lead = cut(-1.3)
+    assert lead is not None and lead.id == 7 and lead.gap_m == pytest.approx(30.0 - 4.8)
+    assert cut(-1.2) is None                       # 0.25 m at the horizon: not yet
+    assert cut(0.0) is None and cut(1.5) is None   # keeping its lane, or moving away
+    assert cut(-1.3, x=-10.0) is None              # behind the ego: not a lead
+    assert cut(-1.3, horizon=0.0) is None          # D43 off: the thesis's lead only
+    o = objects((8, 30.0, 4.3, 20.0))              # its body already 0.3 m over the line (4.3 - 0.9 = 3.4)
+    assert select_cut_in(o, 0.0, 4.8, 0, 3.7, 1.0, 0.3).id == 8

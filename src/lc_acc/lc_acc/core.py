@@ -78,6 +78,11 @@ class AccParams:
                                     "2.2.7) at this h bounds every command against each lead in the ego's path "
                                     "(the lanes it covers, and the target lane in a change), down to the "
                                     "emergency bound; 0 = off")
+    cut_in_horizon_s: float = param(1.0, "s", 0.0, 5.0,
+                                    "a vehicle ahead whose body is in the ego's lane, or will be within this time "
+                                    "at its lateral speed, is a lead (a cut-in, D43) before its centre crosses "
+                                    "the line; 0 = the lane of its centre only (the thesis's lead)")
+    cut_in_overlap_m: float = param(0.3, "m", 0.05, 2.0, "... by at least this much of its width")
     floor_jerk_mps3: float = param(25.0, "m/s^3", 1.0, 100.0, "how fast braking beyond the comfort bound builds up "
                                    "when the floor needs it (an emergency brake's build-up, about 0.3 s to -8 m/s^2)")
     floor_lambda_per_s: float = param(1.0, "1/s", 0.05, 10.0, "lambda of the floor's law: the spacing error to "
@@ -137,6 +142,28 @@ def select_follower(objects: np.ndarray, x_ego: float, ego_length_m: float, lane
         return None
     j = np.flatnonzero(behind)[np.argmin(gap[behind])]
     return Lead(int(objects["id"][j]), float(gap[j]), float(objects["vx"][j]))
+
+
+def select_cut_in(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int, lane_width_m: float,
+                  horizon_s: float, overlap_m: float) -> Lead | None:
+    """D43: the nearest vehicle ahead whose body overlaps ``lane`` by at least ``overlap_m`` now, or will at its
+    lateral speed within ``horizon_s`` (a cut-in seen coming, not only once its centre is over the line)."""
+    if objects.size == 0 or horizon_s <= 0.0:
+        return None
+    lo, hi = lane * lane_width_m, (lane + 1) * lane_width_m
+    half, y = 0.5 * objects["width"], objects["y"]
+
+    def overlap(yc):
+        return np.minimum(yc + half, hi) - np.maximum(yc - half, lo)
+    # any vehicle whose body is in the lane counts, whatever lane its centre is in: the tracker's lane of a cutter
+    # switches with hysteresis, and a lead that vanished between the two would let the ego cruise at it
+    into = np.maximum(overlap(y), overlap(y + objects["vy"] * horizon_s)) >= overlap_m
+    gap = (objects["x"] - 0.5 * objects["length"]) - (x_ego + 0.5 * ego_length_m)
+    cand = into & (objects["x"] + 0.5 * objects["length"] > x_ego + 0.5 * ego_length_m)
+    if not cand.any():
+        return None
+    j = np.flatnonzero(cand)[np.argmin(gap[cand])]
+    return Lead(int(objects["id"][j]), float(max(gap[j], 0.0)), float(objects["vx"][j]))
 
 
 def covered_lanes(y_m: float, width_m: float, lane_width_m: float, lanes: int) -> range:
@@ -258,6 +285,9 @@ class AccCore:
             for other in covered_lanes(inp.y_m, self.vehicle.width_m, road.lane_width_m, road.lanes):
                 if other != lane:
                     lead = nearest(lead, select_lead(objs, inp.x_m, ego_length, other, road.lane_width_m))
+            if "vy" in objs.dtype.names:
+                lead = nearest(lead, select_cut_in(objs, inp.x_m, ego_length, lane, road.lane_width_m,
+                                                   p.cut_in_horizon_s, p.cut_in_overlap_m))
         lc = self.watch.update(inp.left, inp.right, inp.y_m)
         if lc is not None and lc.kind == "ignored":
             warnings.append(f"{lc.reason}: ignored")

@@ -300,7 +300,7 @@ class Engine:
             (stats_dir / f"{name}.json").write_text(json.dumps(st, indent=1))
         s = build_summary(self.sc, self.series(), stats_dir, wall_s=wall_s, sim_code=self.code, interrupted=False,
                           recorded=self.bag is not None, domain=None,
-                          proc_codes={n.name: 0 for n in self.nodes})
+                          proc_codes={n.name: 0 for n in self.nodes}, checked=True)
         s["engine"] = "headless"
         return s
 

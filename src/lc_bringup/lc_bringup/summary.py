@@ -203,9 +203,10 @@ def check_expectations(expect: dict, m: dict, collision) -> dict:
 def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_code, interrupted: bool,
                   recorded: bool, domain: int, proc_codes: dict, bag_error: str | None = None,
                   node_failures: dict | None = None, died: dict | None = None,
-                  bag_salvaged: dict | None = None) -> dict:
+                  bag_salvaged: dict | None = None, checked: bool | None = None) -> dict:
     """``node_failures``: optional nodes that died (the run goes on, degraded); ``died``: required nodes that
-    did not end cleanly: the run failed, whatever else it shows."""
+    did not end cleanly: the run failed, whatever else it shows.  ``checked``: the expectations were checked on a
+    series (default: when recorded; the headless engine keeps the series in memory)."""
     nodes = {}
     for f in sorted(stats_dir.glob("*.json")) if stats_dir.exists() else []:
         nodes[f.stem] = json.loads(f.read_text())
@@ -248,7 +249,7 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
         headline = "expectation failed: " + ", ".join(k for k, e in expectations.items() if not e["ok"])
     else:
         code, headline = 0, f"ok, {sim.get('sim_duration_s', 0):.1f} s simulated"
-        if sc.expect and not recorded:
+        if sc.expect and not (recorded if checked is None else checked):
             headline += " (expectations not checked: --no-record)"
     rtf = sim.get("real_time_factor")
     if code == 0 and rtf:
