@@ -179,3 +179,16 @@ def test_diagnostics_are_counted_every_time_and_published_once_per_key_per_simul
     sent = [book.add("k", t) for t in (0, 500_000_000, 999_999_999, 1_000_000_000, 1_200_000_000, 300)]
     assert sent == [True, False, False, True, False, True]     # the last: the clock went back
     assert book.counts == {"k": 6}
+
+
+@pytest.mark.graph
+def test_a_headless_bag_replays_through_the_real_nodes_to_the_same_outputs(tmp_path):
+    """The recorded headless run fed to the five controller processes (replay_bag --through): every output they
+    compute is the recorded one, over all 161 ticks of event_03."""
+    out = tmp_path / "run"
+    assert headless("--scenario", "event_03", "--out", str(out), "--record").returncode == 0
+    proc = subprocess.run([sys.executable, str(REPO / "bringup" / "replay_bag.py"), str(out / "bag"), "--through",
+                           "lc_perception,lc_maneuver,lc_planner,lc_mpc,lc_acc"], capture_output=True, text=True,
+                          timeout=300, cwd=REPO)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert "outputs equal" in proc.stdout and "over 161 ticks" in proc.stdout
