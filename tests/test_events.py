@@ -24,3 +24,5 @@ def test_event_scenario_passes(path, tmp_path):
     assert proc.returncode == 0, (s["headline"], s["metrics"].get("maneuver_states"), s["expectations"])
     assert s["metrics"]["first_maneuver_state"] == sc.expect["first_maneuver_state"]
     assert s["lost_messages"] == {} and set(s["late_answers"].values()) == {0}
+    # issue 16: the headless engine is the same system (forces and ground truth bit for bit)
+    assert assert_headless_equals_graph(str(path), out) == int(round(sc.duration_s / 0.05)) + 1

@@ -79,11 +79,12 @@ def controller_params(spec: graph.NodeSpec, shared: dict[str, dict], overrides: 
 
 
 class Engine:
-    """One run of ``scenario`` (a name or a path).  ``record``: a bag directory to write; ``no_mpc``: without
-    lc_mpc (run_highway --no-mpc).  ``run()`` returns the summary (and writes nothing but the bag); the
-    series, the stats of every node and the recorded messages' counts are kept on the engine."""
+    """One run of ``scenario`` (a NAME, a PATH or a parsed Scenario).  ``record``: a bag directory to write;
+    ``no_mpc``: without lc_mpc (run_highway --no-mpc).  ``run()`` returns lc_sim's figures of the run and writes
+    nothing but the bag; the series (``series()``), the figures of a sweep row (``outcome()``) and the stats and
+    summary.json (``summary()``) come from the engine afterwards."""
 
-    def __init__(self, scenario: str, seed: int = -1, record: Path | None = None, no_mpc: bool = False,
+    def __init__(self, scenario, seed: int = -1, record: Path | None = None, no_mpc: bool = False,
                  work_dir: Path | None = None, params_dir: Path | None = None):
         self.sc, self.sim, self.acc, self.shared = prepare(scenario)
         sc, sim = self.sc, self.sim
@@ -130,7 +131,11 @@ class Engine:
     # -- diagnostics ----------------------------------------------------------------------
     def _warner(self, node: _Node):
         def warn(key: str, message: str, level: int = 1) -> None:
-            if node.diags.add(key, node.now_ns) and self.bag is not None:
+            if not node.diags.add(key, node.now_ns):
+                return
+            if self.bag is None:
+                node.published.add(c.DIAGNOSTICS.name)      # counted as published, built only for the bag
+            else:
                 self._publish(node, c.DIAGNOSTICS, c.encode_diagnostic(node.name, key, message, level, node.now_ns,
                                                                        node.diags.counts[key]), deliver=False)
         return warn
