@@ -416,3 +416,26 @@ def test_a_car_entering_the_target_lane_during_the_change_is_an_abort(ahead_m, v
         assert later[0].advice.tiv_front == pytest.approx(ahead_m / 20.0) and later[0].advice.side == 1
     else:
         assert all(o.advice.level is c.AdviceLevel.OK for o in later)
+
+
+def test_a_change_begun_into_a_gap_that_is_not_advised_is_told_to_steer_back_until_the_centre_crosses():
+    """D41's steer-back for a change nobody advised (the random_2lane sweep: the advice withdrawn during the
+    driver's 1.27 s reaction, the driver went anyway and b ran into the ego): a car 6 m behind in lane 1 at 26 m/s
+    (TIV 0.23 s) and the driver signalling from tick 5.  From the first signalled tick the advice is ERROR with
+    event ``abort`` and nothing is planned; once the ego's centre is in lane 1 the abort is over (steering back
+    would cross the line twice), the ERROR stays."""
+    def rows(k, y):
+        ego_x = 20.0 * k * 0.05
+        return [(ego_x - 6.0 - 4.8 + 6.0 * k * 0.05, 5.55, 26.0, c.Role.LEFT_BEHIND)]
+
+    def y_of(k):           # steering from tick 10; the centre crosses the line at tick 24
+        return 1.85 if k < 10 else min(1.85 + (k - 10) * (W / 28), 5.55)
+
+    s, out = maneuver(rows, y_of, lambda k: k >= 5, 30)
+    assert all(o.advice.level is c.AdviceLevel.WARN and o.advice.event != c.ABORT_EVENT for o in out[:5])
+    centre_in_lane_0 = [k for k in range(5, 30) if y_of(k) < W]
+    assert all(out[k].advice.level is c.AdviceLevel.ERROR and out[k].advice.event == c.ABORT_EVENT
+               and out[k].advice.side == 1 and "steer back" in out[k].advice.reason for k in centre_in_lane_0)
+    assert all(out[k].request.phase is c.Phase.NONE for k in centre_in_lane_0)
+    after = [k for k in range(5, 30) if y_of(k) >= W]
+    assert after and all(out[k].advice.event != c.ABORT_EVENT for k in after)

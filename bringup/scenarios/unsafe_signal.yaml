@@ -15,7 +15,8 @@ road: {lanes: 2, lane_width_m: 3.7}
 ego: {lane: 0, x_m: 0.0, v_mps: 25.0, set_speed_mps: 25.0}
 vehicles:
   - {lane: 1, x_m: 15.0, v_mps: 23.0}       # vehicle b
-driver: {lane_change: at_time, at_s: 2.0, direction: left, duration_s: 5.0, signal_s: 0.5}
+driver: {lane_change: at_time, at_s: 2.0, direction: left, duration_s: 5.0, signal_s: 0.5,
+         abort_on_advice: false}   # this driver ignores the advice, the steer-back included (D41)
 expect:
   no_collision: true
   final_lane: 1

@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from lc_common.contract import (Advice, AdviceLevel, Diag, DriverInput, ManeuverState, ObjectList, Odom, Phase,
-                                Request, Role)
+from lc_common.contract import (ABORT_EVENT, Advice, AdviceLevel, Diag, DriverInput, ManeuverState, ObjectList, Odom,
+                                Phase, Request, Role)
 from lc_common.lanechange import LaneChangeWatch
 from lc_common.road import RoadParams, lane_index
 from lc_common.vehicle import VehicleParams
@@ -140,7 +140,7 @@ class ManeuverSession:
                            reason="; ".join(why + (["degraded objects (predicted tracks)"]
                                                    if objects is not None and objects.degraded else [])))
             self.filter.withdraw()        # no change is advised on data the decision cannot rest on
-            signalled_side, signalled = 0, None
+            signalled_side, signalled, unsafe_start = 0, None, False
         else:
             sit = situation(objects.objects, odom, driver.set_speed_mps)
             dec = self.committed if self.watch.active and self.committed is not None else self.core.decide(sit)
@@ -155,6 +155,11 @@ class ManeuverSession:
             elif (self.committed is not None and self.aborting is None and self.watch.active
                   and lane_index(odom.y_m, self.road.lane_width_m, self.road.lanes) == self.watch.origin_lane):
                 self.aborting = self.core.abort_check(sit, self.committed.side, self.planned_ids)
+            # D41: a change begun into a gap that is not advised (the advice withdrawn during the driver's reaction,
+            # or ignored): while the centre is still in its lane, the ERROR says steer back, as an abort does
+            unsafe_start = (self.committed is None and self.watch.active and signalled is not None
+                            and not signalled.advised
+                            and lane_index(odom.y_m, self.road.lane_width_m, self.road.lanes) == self.watch.origin_lane)
         state = self.commit.update(event, t)
         if event is CommitEvent.STARTED:
             phase = Phase.START
@@ -165,14 +170,18 @@ class ManeuverSession:
         level = AdviceLevel(self.filter.update(t, dec, signalled_side, signalled))
         if self.committed is not None:
             level = AdviceLevel.ERROR if self.aborting is not None else AdviceLevel.OK
+
         transition = None
         if dec.state != self.last_state:
             transition = {"t_s": t, "event": dec.event, "state": dec.state.value, "reason": dec.reason}
             self.transitions.append({k: transition[k] for k in ("t_s", "event", "state")})
             self.last_state = dec.state
         # an abort is shown to the driver; the plan of the start is still the one driven until they steer back
-        return self._tick(t_ns, self.aborting or self.committed or dec, level, phase, odom, [], transition,
-                          plan=self.committed)
+        shown = self.aborting or self.committed or dec
+        if self.committed is None and level is AdviceLevel.ERROR and unsafe_start:
+            shown = replace(shown, event=ABORT_EVENT, side=signalled.side,
+                            reason=f"abort: the change signalled is not advised ({signalled.reason}): steer back")
+        return self._tick(t_ns, shown, level, phase, odom, [], transition, plan=self.committed or dec)
 
     def _tick(self, t_ns: int, shown: Decision, level: AdviceLevel, phase: Phase, odom: Odom | None,
               diags: list, transition: dict | None = None, plan: Decision | None = None) -> ManeuverTick:
