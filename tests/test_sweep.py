@@ -103,6 +103,15 @@ def test_a_bad_family_is_refused_with_the_key_and_exit_2(tmp_path, mutate, key):
     assert not (tmp_path / "out").exists()
 
 
+def test_a_time_gap_a_cut_in_hands_the_ego_is_not_its_failure_unless_it_lets_it_shrink():
+    row = {"collision": False, "min_ttc_s": 5.0, "max_accel_mps2": 1.0, "min_accel_mps2": -3.0, "error": None}
+    handed = dict(row, min_time_gap_s=0.30, time_gap_at_entry_s=0.31)
+    shrunk = dict(row, min_time_gap_s=0.25, time_gap_at_entry_s=0.31)
+    own = dict(row, min_time_gap_s=0.45, time_gap_at_entry_s=1.2)
+    assert sw.failure_kinds(handed, {}) == [] and sw.handed_gap(handed, 0.5)
+    assert sw.failure_kinds(shrunk, {}) == ["time_gap"] and sw.failure_kinds(own, {}) == ["time_gap"]
+
+
 def test_the_collision_bound_is_clopper_pearsons():
     assert sw.upper_bound(0, 1000) == pytest.approx(1 - 0.05 ** (1 / 1000), rel=1e-9)   # about 3/n
     from scipy.stats import binom
@@ -137,12 +146,15 @@ def test_a_failure_found_is_a_scenario_that_fails_through_the_real_processes(tmp
     run_highway on that file runs the same scenario through the node graph, fails on the same expectation
     (exit 1), with the same least time gap."""
     fam = fm.load("cut_ins")
-    docs = fam.sample(27, 11)
-    rows = [sw.run_one(i, *docs[i], fam.failure) for i in (25, 26)]    # run 26 (seed 11): a cut-in at 0.48 s
+    docs = fam.sample(39, 11)
+    # run 25 (seed 11) is fine; run 38: a cut-in 0.18 s ahead that the ego lets shrink to 0.13 s while its
+    # braking builds up (more than the 0.02 s a handed gap may lose: not a handed_time_gap)
+    rows = [sw.run_one(i, *docs[i], fam.failure) for i in (25, 38)]
     assert [r["failure"] for r in rows] == [False, True] and rows[1]["failure_kinds"] == "time_gap"
-    files = sw.write_failures(rows, {i: docs[i][0] for i in (25, 26)}, fam, tmp_path, 11)
+    assert rows[1]["time_gap_at_entry_s"] - rows[1]["min_time_gap_s"] > sw.HANDED_TOLERANCE_S
+    files = sw.write_failures(rows, {i: docs[i][0] for i in (25, 38)}, fam, tmp_path, 11)
     r = rows[1]
-    f = tmp_path / "failures" / "00026.yaml"
+    f = tmp_path / "failures" / "00038.yaml"
     assert files == [str(f)]
     out = tmp_path / "graph"
     proc = run_highway("--scenario", str(f), "--out", str(out))

@@ -57,6 +57,21 @@ def _decoded(inp, msg):
     return sample
 
 
+def entry_time_gap(s: dict) -> float | None:
+    """The time gap to the lead of the run's least time gap at the tick it became the lead (a cut-in's, or the
+    first lead's at t = 0): what the ego was handed, before anything it did."""
+    v, gap, lead = s["ego"]["vx"], s["gap"], s["lead_id"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tg = np.where((v > 0.5) & np.isfinite(gap), gap / v, np.inf)
+    if not np.isfinite(tg).any():
+        return None
+    k = int(np.argmin(tg))
+    k0 = k
+    while k0 > 0 and lead[k0 - 1] == lead[k]:
+        k0 -= 1
+    return float(tg[k0])
+
+
 @dataclass
 class _Node:
     """One controller in the engine: its wiring, input path, diagnostics and published counts."""
@@ -285,6 +300,7 @@ class Engine:
             where = "behind" if dx < -0.5 * self.sc.ego.length_m else "ahead" if dx > 0.5 * self.sc.ego.length_m \
                 else "side"
         return {"collision": col is not None, "traffic_collision": bool(traffic_col),
+                "time_gap_at_entry_s": entry_time_gap(s),
                 "collision_t_s": None if col is None else col.t_s,
                 "collision_with": None if col is None else int(col.b), "collision_from": where,
                 "min_gap_m": m.get("min_gap_m"), "min_ttc_s": m.get("min_ttc_s"),

@@ -40,6 +40,17 @@ def _param_value(v):
     return json.dumps(v, sort_keys=True) if isinstance(v, (dict, list)) else v
 
 
+#: a time gap the ego was handed (a cut-in) and did not let shrink by more than this is not its failure
+HANDED_TOLERANCE_S = 0.02
+
+
+def handed_gap(row: dict, threshold_s: float) -> bool:
+    """The least time gap below the threshold is the one a vehicle entering ahead left the ego (at most
+    HANDED_TOLERANCE_S less than at its entry): physics, not the ego's control (counted apart: ``handed_time_gap``)."""
+    entry = row.get("time_gap_at_entry_s")
+    return entry is not None and entry < threshold_s and row["min_time_gap_s"] >= entry - HANDED_TOLERANCE_S
+
+
 def failure_kinds(row: dict, failure: dict) -> list[str]:
     kinds = []
     if row["collision"]:
@@ -48,7 +59,8 @@ def failure_kinds(row: dict, failure: dict) -> list[str]:
     if row["min_ttc_s"] is not None and row["min_ttc_s"] < lim["min_ttc_s"]:
         kinds.append("ttc")
     if row["min_time_gap_s"] is not None and row["min_time_gap_s"] < lim["min_time_gap_s"]:
-        kinds.append("time_gap")
+        if not handed_gap(row, lim["min_time_gap_s"]):
+            kinds.append("time_gap")
     if (row["max_accel_mps2"] is not None and row["max_accel_mps2"] > lim["max_accel_mps2"]) or \
             (row["min_accel_mps2"] is not None and row["min_accel_mps2"] < lim["min_accel_mps2"]):
         kinds.append("bound")
@@ -83,7 +95,7 @@ def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
     row = {"run": index, "name": doc["name"], "seed": doc.get("seed", 0)}
     row.update({f"p.{k}": _param_value(v) for k, v in drawn.items()})
     row.update(probe(doc))
-    out = {"collision": False, "traffic_collision": False, "collision_t_s": None, "collision_with": None, "collision_from": None,
+    out = {"collision": False, "traffic_collision": False, "time_gap_at_entry_s": None, "collision_t_s": None, "collision_with": None, "collision_from": None,
            "min_gap_m": None, "min_ttc_s": None, "min_time_gap_s": None, "max_accel_mps2": None,
            "min_accel_mps2": None, "max_jerk_mps3": None, "advised": False, "first_advice_s": None,
            "lc_started": 0, "lc_completed": 0, "lc_aborted": 0, "lc_time_s": None,
@@ -98,6 +110,9 @@ def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
         out["error"] = f"{type(exc).__name__}: {exc}"
     row.update(out)
     kinds = [] if invalid(row) else failure_kinds(row, failure)
+    lim = {**DEFAULT_FAILURE, **failure}
+    row["handed_time_gap"] = bool(row["min_time_gap_s"] is not None and row["min_time_gap_s"] < lim["min_time_gap_s"]
+                                  and handed_gap(row, lim["min_time_gap_s"]))
     row["invalid"] = invalid(row)
     row["failure"] = bool(kinds)
     row["failure_kinds"] = ",".join(kinds)
@@ -245,6 +260,7 @@ def aggregates(rows: list[dict]) -> dict:
             "collision_rate_upper_95": upper_bound(coll, n), "collisions_struck_from_behind": rear,
             "failures": fail, "failure_rate": fail / n if n else None, "failure_rate_upper_95": upper_bound(fail, n),
             "failures_by_kind": dict(sorted(kinds.items())), "errors": sum(1 for r in rows if r["error"]),
+            "handed_time_gaps": sum(1 for r in rows if r["handed_time_gap"]),
             "advised": sum(r["advised"] for r in rows), "lane_changes_started": sum(r["lc_started"] > 0 for r in rows),
             "lane_changes_completed": sum(r["lc_completed"] > 0 for r in rows),
             "lane_changes_aborted": sum(r["lc_aborted"] > 0 for r in rows),
