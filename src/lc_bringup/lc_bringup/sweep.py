@@ -332,7 +332,7 @@ def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] 
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(2, 3, figsize=(15, 8.5))
+    fig, axes = plt.subplots(2, 4, figsize=(20, 8.5))
     panels = (("min_ttc_s", "least TTC to the lead [s] (finite only, capped at 20)", 20.0, 1.0),
               ("min_time_gap_s", "least time gap to the lead [s]", 5.0, 0.5),
               ("min_gap_m", "least bumper gap to the lead [m]", 150.0, None),
@@ -348,7 +348,31 @@ def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] 
         ax.set_xlabel(label)
         ax.set_ylabel("runs")
     ax = axes.flat[5]
+    kinds: dict[str, int] = {}
+    for r in rows:
+        for k in filter(None, r["failure_kinds"].split(",")):
+            kinds[k] = kinds.get(k, 0) + 1
+    extra = {"handed time gap": sum(1 for r in rows if r.get("handed_time_gap")),
+             "invalid (traffic)": sum(1 for r in rows if r.get("invalid"))}
+    names = list(kinds) + list(extra)
+    ax.barh(names, [kinds.get(n, extra.get(n)) for n in names],
+            color=["tab:red"] * len(kinds) + ["tab:gray"] * len(extra))
+    ax.set_xlabel(f"runs of {len(rows)} (red: failures by kind, a run may have several)")
     pts = [r for r in rows if r["b_rel_v_mps"] is not None]
+    v_ego = float(np.median([r["p.ego.v_mps"] for r in rows if r.get("p.ego.v_mps") is not None] or [25.0]))
+    dv, rttc, rtiv, fttc, ftiv = tiv_ttc_curves(v_ego)
+    states = sorted({str(r["first_maneuver_state"]) for r in pts})
+    cmap = plt.get_cmap("tab10")
+    ax = axes.flat[7]
+    for i, st in enumerate(states):
+        sel = [r for r in pts if str(r["first_maneuver_state"]) == st]
+        ax.scatter([r["b_rel_v_mps"] for r in sel], [r["b_rel_x_m"] for r in sel], s=6, color=cmap(i % 10),
+                   label=f"{'none (S8)' if st == 'None' else st} ({len(sel)})", alpha=0.8, linewidths=0)
+    ax.set_title("first decision by b's start (Table 3.1 states)", fontsize=10)
+    ax.set_xlabel("v_b - v_E at t = 0 [m/s]")
+    ax.set_ylabel("x_b - x_E at t = 0 [m]")
+    ax.legend(fontsize=6, loc="upper left", markerscale=2)
+    ax = axes.flat[6]
     for name, colour in COLOURS.items():
         sel = [r for r in pts if outcome_of(r) == name]
         if sel:
@@ -359,8 +383,11 @@ def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] 
         if sel:
             ax.scatter([r["b_rel_v_mps"] for r in sel], [r["b_rel_x_m"] for r in sel], s=18, marker="x",
                        c="black", label=f"search failures ({len(sel)})")
-    v_ego = float(np.median([r["p.ego.v_mps"] for r in rows if r.get("p.ego.v_mps") is not None] or [25.0]))
-    dv, rttc, rtiv, fttc, ftiv = tiv_ttc_curves(v_ego)
+    for a in (axes.flat[6], axes.flat[7]):
+        a.plot(dv, rttc, "k-", lw=1)
+        a.plot(dv, rtiv, "k--", lw=1)
+        a.plot(dv, fttc, "k-", lw=1)
+        a.plot(dv, ftiv, "k--", lw=1)
     ax.plot(dv, rttc, "k-", lw=1, label="TTC = 1 s")
     ax.plot(dv, rtiv, "k--", lw=1, label=f"TIV = 0.5 s (v_E = {v_ego:.0f} m/s)")
     ax.plot(dv, fttc, "k-", lw=1)
