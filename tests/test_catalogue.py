@@ -114,3 +114,18 @@ def test_a_car_entering_the_target_lane_is_answered_by_an_abort_and_the_floor(tm
                 aborts.append(a.t_ns * 1e-9)
     assert aborts and aborts[0] + 0.5 <= lc["mpc"]["release_s"] + 1e-9   # the driver's reaction, then back
     assert "floor" in sources and "mpc" in sources
+
+
+def test_a_change_begun_after_the_advice_was_withdrawn_is_steered_back(tmp_path):
+    """random_2lane run 163 (issue 16): the advice withdrawn during the driver's reaction; the ERROR says steer
+    back (D41) and the driver does, in lane 0 (before: b ran into the ego at 3.8 s)."""
+    s = run(tmp_path, "advice_withdrawn")
+    (lc,) = s["metrics"]["lane_changes"]
+    assert lc["from_lane"] == lc["to_lane"] == 0 and s["metrics"]["final_lane"] == 0
+    assert s["metrics"]["min_time_gap_s"] > 0.5
+
+
+def test_a_close_cut_in_is_a_lead_before_its_centre_crosses(tmp_path):
+    """cut_ins run 33 (issue 16): D43 takes the cutter as the lead early enough to keep 0.5 s (before: 0.15 s)."""
+    m = run(tmp_path, "cut_in_close")["metrics"]
+    assert m["min_time_gap_s"] >= 0.5 and m["min_accel_mps2"] >= -8.0 - 1e-6 and m["lane_changes"] == []

@@ -193,13 +193,14 @@ def test_every_recorded_message_decodes_with_its_embedded_schema(tmp_path):
 
 
 def test_collision_ends_the_run_with_exit_1(tmp_path, scenario_file):
-    """The driver steers left in front of a much faster car coming from behind (which the ACC,
-    looking ahead, cannot help): the plant detects the contact on the true rectangles."""
+    """The driver steers left in front of a much faster car coming from behind, ignoring the advice to steer
+    back (D41; the ACC, looking ahead, cannot help): the plant detects the contact on the true rectangles."""
     sc = scenario_file({
         "name": "crash", "duration_s": 15.0, "road": {"lanes": 2, "lane_width_m": 3.7},
         "ego": {"lane": 0, "x_m": 0.0, "v_mps": 20.0, "set_speed_mps": 20.0},
         "vehicles": [{"lane": 1, "x_m": -50.0, "v_mps": 30.0}],
-        "driver": {"lane_change": "at_time", "at_s": 1.0, "direction": "left", "signal_s": 0.0},
+        "driver": {"lane_change": "at_time", "at_s": 1.0, "direction": "left", "signal_s": 0.0,
+                   "abort_on_advice": False},
         "expect": {"no_collision": True}})
     out = tmp_path / "run"
     proc = run_highway("--scenario", str(sc), "--out", str(out))
