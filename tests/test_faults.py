@@ -189,3 +189,20 @@ def test_a_garbled_readiness_message_does_not_kill_the_simulator(tmp_path):
     s = summary_of(out)
     assert p.returncode == 0, text.decode()[-1500:]
     assert s["diagnostics"]["lc_sim"]["bad_ready"] >= 1 and s["node_exit_codes"]["lc_sim"] == 0
+
+
+def test_a_teardown_that_hangs_after_the_work_is_done_ends_with_the_nodes_code_and_its_stacks():
+    """rosnode's teardown watchdog (a DDS teardown was seen to hang after a node had written its stats; the
+    launcher then killed it and failed the run): the hang here is a sleep where destroy_node would be.  The
+    process ends by itself after TEARDOWN_TIMEOUT_S + 1 s with the node's exit code, the Python stacks and the
+    reason in its stderr."""
+    from lc_common.rosnode import TEARDOWN_TIMEOUT_S
+    code = ("import time; from lc_common.rosnode import _teardown_watchdog\n"
+            "_teardown_watchdog(3)\ntime.sleep(60)\n")
+    t0 = time.monotonic()
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=30)
+    took = time.monotonic() - t0
+    assert proc.returncode == 3 and TEARDOWN_TIMEOUT_S < took < TEARDOWN_TIMEOUT_S + 10
+    # faulthandler's dump at 5 s names where the main thread hung (the sleep, line 3 of the script)
+    assert "Timeout (0:00:05)!" in proc.stderr and 'File "<string>", line 3 in <module>' in proc.stderr
+    assert "DDS teardown did not finish within 6 s; exiting with 3" in proc.stderr
