@@ -371,7 +371,8 @@ def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] 
     ax.set_title("first decision by b's start (Table 3.1 states)", fontsize=10)
     ax.set_xlabel("v_b - v_E at t = 0 [m/s]")
     ax.set_ylabel("x_b - x_E at t = 0 [m]")
-    ax.legend(fontsize=6, loc="upper left", markerscale=2)
+    if pts:                     # a family without a vehicle beside the ego (SUMO's traffic) has no map
+        ax.legend(fontsize=6, loc="upper left", markerscale=2)
     ax = axes.flat[6]
     for name, colour in COLOURS.items():
         sel = [r for r in pts if outcome_of(r) == name]
