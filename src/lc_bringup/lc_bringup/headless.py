@@ -30,6 +30,7 @@ from lc_common.vehicle import VehicleParams
 from lc_common.wiring import EVERY, Counted, DiagBook, InputFeed, Outputs, ParamFiles
 from lc_sim.faults import FaultInjector
 from lc_sim.lockstep import AnswerBook
+from lc_sim.models import X
 from lc_sim.tick import advise_driver, run_stats, tick_messages, viz_due
 from lc_sim.world import World
 
@@ -296,7 +297,7 @@ class Engine:
             other = int(col.b if col.a == 0 else col.a)
             tr, k = w.traffic, w.k
             j = int(np.flatnonzero(tr.ids == other)[0])
-            dx = tr.x[k][j] - w.s[0]
+            dx = tr.x[k][j] - w.s[X]
             where = "behind" if dx < -0.5 * self.sc.ego.length_m else "ahead" if dx > 0.5 * self.sc.ego.length_m \
                 else "side"
         return {"collision": col is not None, "traffic_collision": bool(traffic_col),
