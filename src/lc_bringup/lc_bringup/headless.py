@@ -39,14 +39,14 @@ from .launch import BadInput, node_overrides, prepare, write_shared
 from .summary import SERIES_TOPICS, build_summary, series_of
 
 
-def _decoded(inp, msg):
+def _decoded(decode, msg):
     """The contract's sample of ``msg`` (or its Refused), its arrays read-only: every subscriber gets the same
     one, so a session that wrote into its input would fail here instead of changing another's."""
     if isinstance(msg, c.Passed):
         sample = msg.value
     else:
         try:
-            sample = inp.decode(msg)
+            sample = decode(msg)
         except c.Refused as exc:
             return exc
     if isinstance(sample, c.Refused):
@@ -177,32 +177,25 @@ class Engine:
             topic, msg = self.queue[i]
             i += 1
             subs = self.subscribers.get(topic.name, ())
-            if subs:
-                sample = _decoded(subs[0][1], msg)      # decoded once, read-only, for every subscriber
-                for node, inp in subs:
-                    try:
-                        tick = node.feed.sample(inp, sample, self.t_ns)
-                        if tick is not None:
-                            self._step(node, *tick)
-                    except Exception as exc:  # noqa: BLE001 - as LcNode's guard: reported, the node goes on
-                        node.feed.warn(f"callback:{topic.name}", f"{type(exc).__name__}: {exc}", 2)
-            if topic.name == c.ADVICE.name:
-                self._sim_advice(msg)
-            elif topic.name in self.answers.force:
+            sim_reads = topic.name == c.ADVICE.name or topic.name in self.answers.force
+            if not (subs or sim_reads):
+                continue
+            sample = _decoded(c.decoder(topic), msg)    # decoded once, read-only, for every reader
+            for node, inp in subs:
                 try:
-                    cmd = c.decode_command(msg)
-                except c.Refused:
-                    continue
-                self.answers.on_force(topic.name, cmd.t_ns, 0.0 if cmd.force_n is None else cmd.force_n, 0.0)
-
-    def _sim_advice(self, msg) -> None:
-        try:
-            advice = c.decode_advice(msg)
-        except c.Refused:
-            return
-        advise_driver(self.world, advice)
-        if c.ADVICE.name in self.answers.stamp:
-            self.answers.on_advice(str(advice.t_ns))
+                    tick = node.feed.sample(inp, sample, self.t_ns)
+                    if tick is not None:
+                        self._step(node, *tick)
+                except Exception as exc:  # noqa: BLE001 - as LcNode's guard: reported, the node goes on
+                    node.feed.warn(f"callback:{topic.name}", f"{type(exc).__name__}: {exc}", 2)
+            if isinstance(sample, c.Refused) or not sim_reads:
+                continue
+            if topic.name == c.ADVICE.name:           # lc_sim's driver reads the advice; it answers the tick
+                advise_driver(self.world, sample)
+                if c.ADVICE.name in self.answers.stamp:
+                    self.answers.on_advice(str(sample.t_ns))
+            else:
+                self.answers.on_force(topic.name, sample.t_ns, 0.0 if sample.force_n is None else sample.force_n, 0.0)
 
     def _step(self, node: _Node, t_ns: int, inputs: dict) -> None:
         t0 = time.process_time()

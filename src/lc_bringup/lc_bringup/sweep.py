@@ -9,6 +9,7 @@ whatever the number of workers (the ``wall_s`` column aside: it is the machine's
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import math
 import sys
@@ -19,8 +20,22 @@ import numpy as np
 
 #: what makes a run a failure unless the family says otherwise (``failure:``): a collision always does
 DEFAULT_FAILURE = {"min_ttc_s": 1.0, "min_time_gap_s": 0.5}
-#: the safety envelope's bounds (bringup/params/lc_acc.yaml: envelope_a_max_mps2, emergency_a_min_mps2)
-ENVELOPE = {"max_accel_mps2": 3.0, "min_accel_mps2": -8.0}
+
+
+@functools.cache
+def envelope() -> dict:
+    """The safety envelope's bounds, from lc_acc's params file (its one source): no command asks more than
+    ``acc.envelope_a_max_mps2`` nor brakes harder than ``acc.emergency_a_min_mps2``."""
+    from lc_acc.core import AccParams
+    from lc_common.params import build, load_yaml
+    from . import graph
+    acc = build(AccParams, load_yaml(str(graph.ACC.params_file), graph.ACC.name).get("acc", {}))
+    return {"max_accel_mps2": acc.envelope_a_max_mps2, "min_accel_mps2": acc.emergency_a_min_mps2}
+
+
+def limits(failure: dict) -> dict:
+    """What makes a run a failure: the defaults, the envelope's bounds, and the family's own ``failure:``."""
+    return {**DEFAULT_FAILURE, **envelope(), **failure}
 
 
 # -- one run (in a Ray worker) -------------------------------------------------------------------
@@ -55,7 +70,7 @@ def failure_kinds(row: dict, failure: dict) -> list[str]:
     kinds = []
     if row["collision"]:
         kinds.append("collision")
-    lim = {**DEFAULT_FAILURE, **ENVELOPE, **failure}
+    lim = limits(failure)
     if row["min_ttc_s"] is not None and row["min_ttc_s"] < lim["min_ttc_s"]:
         kinds.append("ttc")
     if row["min_time_gap_s"] is not None and row["min_time_gap_s"] < lim["min_time_gap_s"]:
@@ -79,7 +94,7 @@ def margin(row: dict, failure: dict) -> float:
     """Robustness: the smallest relative distance to a failure threshold (< 0: a failure), for the search."""
     if row["collision"] or row.get("error"):
         return -1.0
-    lim = {**DEFAULT_FAILURE, **failure}
+    lim = limits(failure)
     ms = [10.0]
     if row["min_ttc_s"] is not None:
         ms.append(row["min_ttc_s"] / lim["min_ttc_s"] - 1.0)
@@ -110,7 +125,7 @@ def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
         out["error"] = f"{type(exc).__name__}: {exc}"
     row.update(out)
     kinds = [] if invalid(row) else failure_kinds(row, failure)
-    lim = {**DEFAULT_FAILURE, **failure}
+    lim = limits(failure)
     row["handed_time_gap"] = bool(row["min_time_gap_s"] is not None and row["min_time_gap_s"] < lim["min_time_gap_s"]
                                   and handed_gap(row, lim["min_time_gap_s"]))
     row["invalid"] = invalid(row)
@@ -241,6 +256,15 @@ def _pct(values) -> dict | None:
                                                                                "max": float(a.max()), "n": int(a.size)}
 
 
+def kinds_count(rows: list[dict]) -> dict[str, int]:
+    """Failures by kind (a run may have several)."""
+    kinds: dict[str, int] = {}
+    for r in rows:
+        for k in filter(None, r["failure_kinds"].split(",")):
+            kinds[k] = kinds.get(k, 0) + 1
+    return kinds
+
+
 def aggregates(rows: list[dict]) -> dict:
     """The rates over the valid runs (``invalid``: traffic that ran into itself, counted apart)."""
     n_all = len(rows)
@@ -248,10 +272,7 @@ def aggregates(rows: list[dict]) -> dict:
     n = len(rows)
     coll = sum(r["collision"] for r in rows)
     fail = sum(r["failure"] for r in rows)
-    kinds: dict[str, int] = {}
-    for r in rows:
-        for k in filter(None, r["failure_kinds"].split(",")):
-            kinds[k] = kinds.get(k, 0) + 1
+    kinds = kinds_count(rows)
     rear = sum(1 for r in rows if r["collision"] and r["collision_from"] == "behind")
     states: dict[str, int] = {}
     for r in rows:
@@ -286,7 +307,7 @@ def write_failures(rows: list[dict], docs: dict[int, dict], fam, out: Path, seed
     import yaml
     d = out / "failures"
     written = []
-    lim = {**DEFAULT_FAILURE, **fam.failure}
+    lim = limits(fam.failure)
     for r in rows:
         if not r["failure"]:
             continue
@@ -295,7 +316,7 @@ def write_failures(rows: list[dict], docs: dict[int, dict], fam, out: Path, seed
         doc["description"] = (f"Run {r['run']} of the {fam.name} sweep (seed {seed}, {fam.path}): "
                               f"{r['failure_kinds']}. Found by bringup/sweep.py; the expect block is what failed.")
         doc["expect"] = {"no_collision": True, "min_ttc_s": lim["min_ttc_s"], "min_time_gap_s": lim["min_time_gap_s"],
-                         "max_accel_mps2": ENVELOPE["max_accel_mps2"], "min_accel_mps2": ENVELOPE["min_accel_mps2"]}
+                         "max_accel_mps2": lim["max_accel_mps2"], "min_accel_mps2": lim["min_accel_mps2"]}
         f = d / f"{r['run']:05d}.yaml"
         f.write_text(yaml.safe_dump(doc, sort_keys=False))
         written.append(str(f))
@@ -348,10 +369,7 @@ def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] 
         ax.set_xlabel(label)
         ax.set_ylabel("runs")
     ax = axes.flat[5]
-    kinds: dict[str, int] = {}
-    for r in rows:
-        for k in filter(None, r["failure_kinds"].split(",")):
-            kinds[k] = kinds.get(k, 0) + 1
+    kinds = kinds_count(rows)
     extra = {"handed time gap": sum(1 for r in rows if r.get("handed_time_gap")),
              "invalid (traffic)": sum(1 for r in rows if r.get("invalid"))}
     names = list(kinds) + list(extra)
