@@ -68,6 +68,10 @@ MPC = NodeSpec("lc_mpc", "lc_mpc.node", ("road", "vehicle"), names(c.MPC_CMD, c.
                optional=True, subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.DRIVER, c.TRAJECTORY),
                needs=(names(c.CLOCK), names(c.ODOM), names(c.PERCEPTION), names(c.DRIVER), names(c.TRAJECTORY)))
 
+#: bringup/drive.py only: the page's bridge (a person drives); not a controller, not in the headless engine
+WEB = NodeSpec("lc_web", "lc_web.node", ("road",), names(c.PERSON),
+               subscribes=names(c.ODOM, c.DRIVER, c.TRUTH, c.ADVICE, c.ACC_STATUS, c.TRAJECTORY, c.MPC_PREDICTION))
+
 #: in start order: upstream first.  The lock-step chain of one tick:
 #: lc_sim -> lc_perception -> lc_maneuver -> lc_planner -> lc_mpc -> lc_acc -> lc_sim
 CONTROLLERS = (PERCEPTION, MANEUVER, PLANNER, MPC, ACC)

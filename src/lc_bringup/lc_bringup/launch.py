@@ -230,10 +230,11 @@ class BadInput(Exception):
     """A scenario, parameter or argument refused before anything starts (exit 2)."""
 
 
-def prepare(scenario, realtime: bool = False):
+def prepare(scenario, realtime: bool = False, person: bool = False):
     """The scenario (a NAME, a PATH or a parsed Scenario) and the parameters of a run, validated before anything
     starts: (scenario, SimParams, AccParams, shared road and vehicle); BadInput with the file, the key and the
-    reason."""
+    reason.  ``person``: bringup/drive.py's run, where a person at the page drives (any other run refuses a
+    scenario whose driver is ``person``: nobody would steer)."""
     from lc_sim.params import SimParams
     try:
         sc = scenario if isinstance(scenario, scn.Scenario) else scn.load(scenario)
@@ -257,6 +258,9 @@ def prepare(scenario, realtime: bool = False):
     if sc.faults.odom_delay_s > 0 and not realtime:
         # in lock-step the simulator waits for every answer: a wall-clock delay would only slow the run
         raise BadInput(f"bad scenario: {sc.path}: faults.odom_delay_s: a delay needs --realtime")
+    if sc.driver.lane_change == "person" and not person:
+        raise BadInput(f"bad scenario: {sc.path}: driver.lane_change: person: a person drives it with "
+                       "bringup/drive.py (here nobody would steer)")
     return sc, sim, acc, shared
 
 
@@ -316,10 +320,19 @@ def main(argv: list[str] | None = None) -> int:
     if bad:
         print(f"run_highway: {bad}", file=sys.stderr)
         return 2
+    return run_graph(sc, sim, acc, shared, out, args)
+
+
+def run_graph(sc, sim, acc, shared, out: Path, args, prog: str = "run_highway", extra=(),
+              sim_overrides: dict | None = None) -> int:
+    """Run the graph for a prepared scenario into ``out``; the exit code.  ``args``: run_highway's options
+    (realtime, no_record, seed, quiet, executor, sumo_gui, no_mpc).  ``extra``: (NodeSpec, overrides) of nodes
+    beyond the controllers (bringup/drive.py's lc_web): lc_sim waits for them to be ready, the recorder records
+    what they publish, and when one ends (the person quit) the run ends, cleanly if it exited 0."""
     try:
         domain, lock = claim_domain()
     except (ValueError, RuntimeError) as exc:
-        print(f"run_highway: {exc}", file=sys.stderr)
+        print(f"{prog}: {exc}", file=sys.stderr)
         return 2
     env = ros_environment()
     env["ROS_DOMAIN_ID"] = str(domain)
@@ -327,7 +340,8 @@ def main(argv: list[str] | None = None) -> int:
     stats = out / "stats"
     tick = sim.tick_s
     controllers = [c for c in graph.CONTROLLERS if not (args.no_mpc and c is graph.MPC)]
-    expected = [c.name for c in controllers] + ([] if args.no_record else [graph.RECORDER.name])
+    extras = [spec for spec, _ in extra]
+    expected = [c.name for c in controllers + extras] + ([] if args.no_record else [graph.RECORDER.name])
     g = Graph(out, env)
     t_wall = time.perf_counter()
     interrupted = False
@@ -338,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
         ex = {"executor": args.executor}
         if not args.no_record:
             g.start(graph.RECORDER, {**ex, "bag_dir": str(out / "bag"), "stats_dir": str(stats),
-                                     "topics": ",".join(graph.all_topics([graph.SIM, graph.RECORDER] + controllers))})
+                                     "topics": ",".join(graph.all_topics([graph.SIM, graph.RECORDER] + controllers + extras))})
         shared_files = write_shared(out / "params", shared)
         overrides = node_overrides(sc, tick)
         # paced to the wall clock an input can be late: every controller says so (late_warn_s)
@@ -357,35 +371,46 @@ def main(argv: list[str] | None = None) -> int:
              "shared": {k: str(v.relative_to(out)) for k, v in shared_files.items()}}, indent=1))
         for spec in controllers:
             g.start(spec, {"stats_dir": str(stats), "use_sim_time": True, **overrides.get(spec, {})}, shared_files)
+        for spec, over in extra:
+            g.start(spec, {**ex, "stats_dir": str(stats), **over}, shared_files)
         sumo = {"work_dir": str(out / "sumo"), "sumo_gui": args.sumo_gui} if sc.traffic.engine == "sumo" else {}
         g.start(graph.SIM, {**ex, "scenario": str(Path(sc.path).resolve()), "stats_dir": str(stats),
                             "seed": args.seed, "realtime": args.realtime, "expected_nodes": ",".join(expected),
-                            **sumo}, shared_files)
+                            **sumo, **(sim_overrides or {})}, shared_files)
         if not args.quiet:
-            print(f"run_highway: {sc.name} ({sc.duration_s:g} s) on ROS domain {domain} -> {out}")
+            print(f"{prog}: {sc.name} ({sc.duration_s:g} s) on ROS domain {domain} -> {out}")
         optional = {c.name for c in controllers if c.optional}
         while True:
             codes = g.exited()
             if "lc_sim" in codes:
                 sim_code = codes["lc_sim"]
                 break
+            ended = {n: codes[n] for n in codes if n in {e.name for e in extras}}
+            if ended:
+                for n, code in ended.items():
+                    if code != 0:
+                        died[n] = {"exit_code": code, "wall_s": time.perf_counter() - t_wall}
+                        print(f"{prog}: {n} exited ({code}); see {out / 'logs'}", file=sys.stderr)
+                print(f"{prog}: {', '.join(ended)} ended the run", file=sys.stderr)
+                sim_code = g.stop("lc_sim")
+                break
             for n in sorted(set(codes) & optional - set(failures)):
                 failures[n] = {"exit_code": codes[n], "wall_s": time.perf_counter() - t_wall}
-                print(f"run_highway: {n} exited ({codes[n]}); going on without it (see {out / 'logs'})",
+                print(f"{prog}: {n} exited ({codes[n]}); going on without it (see {out / 'logs'})",
                       file=sys.stderr)
-            dead = {n: c for n, c in codes.items() if n != "lc_sim" and n not in optional}
+            dead = {n: c for n, c in codes.items() if n != "lc_sim" and n not in optional and n not in died}
             if dead:
                 died.update({n: {"exit_code": c, "wall_s": time.perf_counter() - t_wall} for n, c in dead.items()})
-                print(f"run_highway: node(s) exited early: {dead}; see {out / 'logs'}", file=sys.stderr)
+                print(f"{prog}: node(s) exited early: {dead}; see {out / 'logs'}", file=sys.stderr)
                 sim_code = g.stop("lc_sim")
                 break
             time.sleep(0.05)
     except KeyboardInterrupt:
         interrupted = True
-        print("run_highway: interrupted, stopping the graph", file=sys.stderr)
+        print(f"{prog}: interrupted, stopping the graph", file=sys.stderr)
         sim_code = g.stop("lc_sim")
     finally:
-        g.shutdown(controllers)
+        g.shutdown(controllers + extras)
         if lock is not None:
             lock.close()
     wall = time.perf_counter() - t_wall
@@ -402,11 +427,11 @@ def main(argv: list[str] | None = None) -> int:
         from .bag import salvage
         try:
             salvaged = salvage(bag)
-            print(f"run_highway: the recorder died; its bag was salvaged: {salvaged['messages']} messages up to "
+            print(f"{prog}: the recorder died; its bag was salvaged: {salvaged['messages']} messages up to "
                   f"{salvaged['last_log_time_s']} s (the rest is lost)", file=sys.stderr)
         except Exception as exc:  # noqa: BLE001 - the run says the bag is lost instead
             salvaged = {"lost": f"{type(exc).__name__}: {exc}"}
-            print(f"run_highway: the recorder died and its bag is lost: {salvaged['lost']}", file=sys.stderr)
+            print(f"{prog}: the recorder died and its bag is lost: {salvaged['lost']}", file=sys.stderr)
     series, bag_error = None, None
     if not args.no_record:
         try:
@@ -416,7 +441,7 @@ def main(argv: list[str] | None = None) -> int:
     summary = build_summary(sc, series, stats, wall_s=wall, sim_code=sim_code, interrupted=interrupted,
                             recorded=not args.no_record, domain=domain, proc_codes=codes,
                             bag_error=bag_error, node_failures=failures, died=died, bag_salvaged=salvaged)
-    return write_results(out, sc, acc, series, summary, "run_highway")
+    return write_results(out, sc, acc, series, summary, prog)
 
 
 if __name__ == "__main__":

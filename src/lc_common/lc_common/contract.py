@@ -186,6 +186,13 @@ DRIVER = _t("/driver/input", "sensor_msgs/msg/Joy", Joy, "lc_sim driver model (o
             "axes[0] steering wheel angle [rad] (left positive), axes[1] set speed [m/s]; buttons[0] left indicator, "
             "buttons[1] right indicator, buttons[2] (optional) time-gap button: each press selects the next time "
             "gap", "every tick")
+PERSON = _t("/driver/person", "sensor_msgs/msg/Joy", Joy, "lc_web (a person at the page, bringup/drive.py)",
+            "`base_link`", "the `/driver/input` layout: what the person's keys or wheel ask for, stamped with the tick "
+            "it was sent at; lc_sim (driver `person`) steers the plant with the newest one and puts it on "
+            "`/driver/input`, neutral (no steering, indicators off) when none came for 0.2 s",
+            "every tick and on every change of the page's input")
+#: a person's input older than this is no input: neutral (lc_sim, and lc_web for a page that went quiet)
+PERSON_STALE_S = 0.2
 SENSING = _t("/sensing/objects", "sensor_msgs/msg/PointCloud2", PointCloud2, "lc_sim sensor (or a real radar/fusion)",
              "`map`", "one point per detected object, fields `id` uint32, `x`, `y` [m], `vx`, `vy` [m/s], `length`, "
              "`width` [m] (float64); noise, dropouts and range limit per scenario `sensor:`", "every tick")
@@ -276,7 +283,7 @@ READY = _t("/lockstep/ready", "std_msgs/msg/String", String, "every node", "-",
 ROSOUT = "/rosout"                      # ROS's own: every node's log
 PARAMETER_EVENTS = "/parameter_events"  # ROS's own: parameter changes (not recorded)
 
-TOPICS: tuple[Topic, ...] = (CLOCK, ODOM, DRIVER, SENSING, TRUTH, VIZ, SIM_RESULT, PERCEPTION, CONTROL_CMD,
+TOPICS: tuple[Topic, ...] = (CLOCK, ODOM, DRIVER, PERSON, SENSING, TRUTH, VIZ, SIM_RESULT, PERCEPTION, CONTROL_CMD,
                              CONTROL_ACCEL, ACC_STATE, ACC_STATUS, MPC_CMD, MPC_PREDICTION, MPC_REFERENCE, MANEUVER_STATE, ADVICE, REQUEST, TRAJECTORY,
                              PLANNER_PATH, DIAGNOSTICS, RECORDER_PROGRESS, READY)
 BY_NAME = {t.name: t for t in TOPICS}
@@ -899,6 +906,26 @@ def encode_prediction(t_ns: int, x_m, y_m: float) -> Path:
 
 
 @dataclass(frozen=True)
+class Prediction:
+    """lc_mpc's predicted positions over its horizon (``map``); empty = none."""
+    t_ns: int
+    x: np.ndarray = field(compare=False)
+    y: np.ndarray = field(compare=False)
+
+
+def decode_prediction(msg: Path) -> Prediction:
+    t_ns = _t_of(msg.header.stamp)
+    if msg.header.frame_id != MAP:
+        raise Refused(f"prediction in frame '{msg.header.frame_id}', expected '{MAP}'", t_ns)
+    if len(msg.poses) > PLAN_POINTS_MAX:
+        raise Refused(f"prediction of {len(msg.poses)} poses, more than {PLAN_POINTS_MAX}", t_ns)
+    xy = np.array([(p.pose.position.x, p.pose.position.y) for p in msg.poses], dtype=float).reshape(-1, 2)
+    if not np.all(np.isfinite(xy)) or (np.abs(xy) > POS_MAX_M).any():
+        raise Refused(f"prediction positions must be finite and within +-{POS_MAX_M:g} m", t_ns)
+    return Prediction(t_ns, np.ascontiguousarray(xy[:, 0]), np.ascontiguousarray(xy[:, 1]))
+
+
+@dataclass(frozen=True)
 class MpcReference:
     t_ns: int
     x_ref_m: float       # the look-up reference position now
@@ -987,7 +1014,8 @@ def decode_truth(msg: PointCloud2) -> ObjectList:
     return decode_objects(msg, TRUTH_FIELDS)
 
 
-_DECODERS = {ODOM.name: decode_odom, DRIVER.name: decode_driver, SENSING.name: decode_sensing,
+_DECODERS = {ODOM.name: decode_odom, DRIVER.name: decode_driver, PERSON.name: decode_driver,
+             MPC_PREDICTION.name: decode_prediction, SENSING.name: decode_sensing,
              PERCEPTION.name: decode_perception, TRUTH.name: decode_truth, ADVICE.name: decode_advice,
              REQUEST.name: decode_request, TRAJECTORY.name: decode_trajectory, MPC_CMD.name: decode_command,
              CONTROL_CMD.name: decode_command, CONTROL_ACCEL.name: decode_accel, ACC_STATUS.name: decode_acc_status,

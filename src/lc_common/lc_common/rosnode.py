@@ -349,6 +349,7 @@ def run(make_node: Callable[[], LcNode], loop: Callable[[LcNode], int] | None = 
         node = make_node()
         node.refuse_unknown_parameters()
         node.stop_requested = lambda: stop["flag"]
+        node.request_stop = lambda: stop.__setitem__("flag", True)     # the node ends itself (lc_web: quit)
         if loop is not None:
             code = loop(node)
         else:

@@ -46,6 +46,7 @@ class DriverOutput:
     set_speed_mps: float
     left: bool
     right: bool
+    gap_button: bool = False
 
 
 LANE_KEEP_OMEGA = 0.8       # rad/s, natural frequency of the lane-keeping loop

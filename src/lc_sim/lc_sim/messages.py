@@ -15,4 +15,4 @@ def odometry(t_ns: int, s):
 def driver_input(t_ns: int, d):
     """/driver/input: the driver model's steering wheel angle, set speed and indicators."""
     return c.encode_driver(c.DriverInput(t_ns, float(d.steer_wheel_rad), float(d.set_speed_mps), bool(d.left),
-                                         bool(d.right)))
+                                         bool(d.right), bool(d.gap_button)))

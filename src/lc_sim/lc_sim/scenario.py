@@ -126,7 +126,7 @@ SCHEMA: dict[str, Any] = {
                  "following": (bool, False)}, False),
     }], False),
     "driver": ({
-        "lane_change": ("choice:on_advice|at_time|never", True), "at_s": (float, False, 0.0, 3600.0),
+        "lane_change": ("choice:on_advice|at_time|never|person", True), "at_s": (float, False, 0.0, 3600.0),
         "direction": ("choice:left|right", False), "reaction_s": (float, False, 0.0, 5.0),
         "steer_gain": (float, False, 0.3, 2.0), "duration_s": (float, False, 2.0, 12.0),
         "signal_s": (float, False, 0.0, 5.0), "duration_from_advice": (bool, False),

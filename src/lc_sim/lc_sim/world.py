@@ -75,8 +75,12 @@ class World:
             self.traffic = SumoTraffic(sc, sc.dt_s, self.n_steps, tick_s, work, seed, sumo_gui)
         else:
             self.traffic = Traffic(sc.vehicles, sc.dt_s, self.n_steps, sc.lane_width_m, vehicle, sc.lanes, tick_s)
-        self.driver = Driver(sc.driver, vehicle, self.model, sc.ego.lane, sc.lane_width_m, sc.lanes,
-                             sc.set_speed_mps)
+        if sc.driver.lane_change == "person":
+            from .person import PersonDriver
+            self.driver = PersonDriver(vehicle, sc.set_speed_mps)
+        else:
+            self.driver = Driver(sc.driver, vehicle, self.model, sc.ego.lane, sc.lane_width_m, sc.lanes,
+                                 sc.set_speed_mps)
         self.drv = self.driver.update(0.0, self.s[Y], 0.0, self.s[V], 0.0)
         self.rng = np.random.default_rng(seed)
         self.collision: Collision | None = None
@@ -128,6 +132,9 @@ class World:
         self.s = s
         self.k += 1
         self._check_collisions()
+        if self.sc.driver.lane_change == "person" and not 0.0 <= self.s[Y] <= self.sc.lanes * self.sc.lane_width_m:
+            # a person can steer anywhere (a driver model keeps to its lanes): off the road the run is over
+            self.failure = f"the ego left the road at t = {self.t:.2f} s (y = {self.s[Y]:.2f} m)"
 
     def _check_collisions(self) -> None:
         tr, k = self.traffic, self.k

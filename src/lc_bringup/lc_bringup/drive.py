@@ -1,0 +1,139 @@
+"""drive: a person drives a scenario in the browser while the system controls the speed and advises.
+
+The scenario's driver model is replaced by the person (scenario ``driver: {lane_change: person}``, lc_sim.person):
+the graph runs paced to the wall clock with lc_web, the page's bridge, beside the controllers.  The page is
+served on 127.0.0.1 only; the run starts (t = 0) when it connects.  Esc or "End the run" on the page, Ctrl-C
+here, or the scenario's end finish the run with the usual run directory: the bag (which replays through the
+nodes with replay_bag --through like any other), summary.json, report.png, and the scenario as it was
+driven (scenario.yaml).  The scenario's ``expect`` block is dropped: a person is not a script.
+
+Exit codes: those of run_highway (0 run complete, 1 collision, 2 bad input, 3 the graph did not start).
+"""
+from __future__ import annotations
+
+import argparse
+import signal
+import socket
+import sys
+from pathlib import Path
+
+import yaml
+
+from lc_sim import scenario as scn
+
+from . import graph
+from .launch import BadInput, _seed, check_out, default_out, prepare, run_graph
+
+PAGE_WAIT_S = 600.0      # lc_sim waits this long for the page (its startup_timeout_s)
+
+
+def port_free(port: int) -> bool:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        try:
+            s.bind(("127.0.0.1", port))
+        except OSError:
+            return False
+    return True
+
+
+def free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _port(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 0 <= v <= 65535:
+        raise argparse.ArgumentTypeError(f"{v} is not a TCP port 0..65535")
+    return v
+
+
+def _duration(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not 1.0 <= v <= 3600.0:
+        raise argparse.ArgumentTypeError(f"{v:g} s is outside 1..3600 s")
+    return v
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    ap = argparse.ArgumentParser(prog="drive.py", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scenario", default="thesis_event3", help="scenario NAME (bringup/scenarios) or PATH")
+    ap.add_argument("--port", type=_port, default=8765, help="TCP port of the page on 127.0.0.1 (0: a free one)")
+    ap.add_argument("--out", help="run directory (default runs/<scenario>-<timestamp>/)")
+    ap.add_argument("--duration", type=_duration, help="seconds to drive (default: the scenario's duration_s)")
+    ap.add_argument("--seed", type=_seed, default=-1, help="random seed 0..2^31-1 (default -1: the scenario's)")
+    ap.add_argument("--no-mpc", action="store_true", help="without lc_mpc (lc_acc's fallback law in a change)")
+    ap.add_argument("--quiet", action="store_true", help="print only the URL and the summary line")
+    ap.add_argument("--executor", choices=("single", "events"), default="events", help="as run_highway's")
+    return ap.parse_args(argv)
+
+
+def person_scenario(name_or_path: str, duration_s: float | None) -> dict:
+    """The scenario document with the person as the driver (and without its expectations)."""
+    path = scn.resolve(name_or_path)
+    if not path.is_file():
+        raise BadInput(f"bad scenario: {path}: <file>: no such scenario file")
+    try:
+        doc = scn.read_yaml(path)
+        scn.parse(doc, str(path))                  # refused as the scenario it is, before it is changed
+    except scn.ScenarioError as exc:
+        raise BadInput(f"bad scenario: {exc}") from None
+    doc = dict(doc)
+    doc["driver"] = {"lane_change": "person"}
+    doc.pop("expect", None)
+    if duration_s is not None:
+        doc["duration_s"] = duration_s
+    doc["description"] = f"{doc.get('description', '')} (driven by a person, bringup/drive.py)".strip()
+    return doc
+
+
+def main(argv: list[str] | None = None) -> int:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    args = parse_args(argv)
+    try:
+        import aiohttp  # noqa: F401 - the page's server (lc_web); an optional extra
+    except ImportError:
+        print("drive: the page needs the web extra: pip install -e '.[web]'", file=sys.stderr)
+        return 2
+    try:
+        doc = person_scenario(args.scenario, args.duration)
+    except BadInput as exc:
+        print(f"drive: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.out) if args.out else default_out(str(doc.get("name", Path(args.scenario).stem)))
+    bad = check_out(out)
+    if bad:
+        print(f"drive: {bad}", file=sys.stderr)
+        return 2
+    port = free_port() if args.port == 0 else args.port
+    if not port_free(port):
+        print(f"drive: --port {port}: in use on 127.0.0.1 (another drive.py or view.py?); try --port 0",
+              file=sys.stderr)
+        return 2
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "scenario.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    try:
+        sc, sim, acc, shared = prepare(str(path), realtime=True, person=True)
+    except BadInput as exc:
+        print(f"drive: {exc}", file=sys.stderr)
+        return 2
+    print(f"drive: open http://127.0.0.1:{port}/ in a browser: {sc.name} ({sc.duration_s:g} s) starts when the "
+          "page connects; Esc on the page or Ctrl-C here ends it", flush=True)
+    opts = argparse.Namespace(realtime=True, no_record=False, seed=args.seed, quiet=args.quiet,
+                              executor=args.executor, sumo_gui=False, no_mpc=args.no_mpc)
+    extra = [(graph.WEB, {"port": port, "tick_s": sim.tick_s})]
+    return run_graph(sc, sim, acc, shared, out, opts, prog="drive", extra=extra,
+                     sim_overrides={"startup_timeout_s": PAGE_WAIT_S})
+
+
+if __name__ == "__main__":
+    sys.exit(main())
