@@ -1,7 +1,9 @@
 """drive: a person drives a scenario in the browser while the system controls the speed and advises.
 
 The scenario's driver model is replaced by the person (scenario ``driver: {lane_change: person}``, lc_sim.person):
-the graph runs paced to the wall clock with lc_web, the page's bridge, beside the controllers.  The page is
+the graph runs in lock-step paced to the wall clock (lc_sim's ``pace``: every tick waits for every answer and
+lasts at least its 50 ms, so the bag replays exactly; a slow tick slows the drive instead of dropping a
+command) with lc_web, the page's bridge, beside the controllers.  The page is
 served on 127.0.0.1 only; the run starts (t = 0) when it connects.  Esc or "End the run" on the page, Ctrl-C
 here, or the scenario's end finish the run with the usual run directory: the bag (which replays through the
 nodes with replay_bag --through like any other), summary.json, report.png, and the scenario as it was
@@ -122,17 +124,17 @@ def main(argv: list[str] | None = None) -> int:
     path = out / "scenario.yaml"
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
     try:
-        sc, sim, acc, shared = prepare(str(path), realtime=True, person=True)
+        sc, sim, acc, shared = prepare(str(path), person=True)
     except BadInput as exc:
         print(f"drive: {exc}", file=sys.stderr)
         return 2
     print(f"drive: open http://127.0.0.1:{port}/ in a browser: {sc.name} ({sc.duration_s:g} s) starts when the "
           "page connects; Esc on the page or Ctrl-C here ends it", flush=True)
-    opts = argparse.Namespace(realtime=True, no_record=False, seed=args.seed, quiet=args.quiet,
+    opts = argparse.Namespace(realtime=False, no_record=False, seed=args.seed, quiet=args.quiet,
                               executor=args.executor, sumo_gui=False, no_mpc=args.no_mpc)
     extra = [(graph.WEB, {"port": port, "tick_s": sim.tick_s})]
     return run_graph(sc, sim, acc, shared, out, opts, prog="drive", extra=extra,
-                     sim_overrides={"startup_timeout_s": PAGE_WAIT_S})
+                     sim_overrides={"startup_timeout_s": PAGE_WAIT_S, "pace": True})
 
 
 if __name__ == "__main__":

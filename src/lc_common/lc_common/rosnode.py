@@ -369,6 +369,10 @@ def run(make_node: Callable[[], LcNode], loop: Callable[[LcNode], int] | None = 
         if rclpy.ok():
             rclpy.shutdown()
         faulthandler.cancel_dump_traceback_later()
+        # the work is done: a late SIGINT (the launcher stopping a node that is already ending on its own, as
+        # lc_web does when the page quits) must not turn the clean exit into death by signal
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
     return code
 
 

@@ -74,8 +74,8 @@ class LockStep:
 
     Per tick: wait for the recorder if it lags (back-pressure, loses nothing), publish the
     tick, wait until every answer topic has answered it (``ack_timeout_s``; under
-    ``realtime`` also the end of the tick), integrate the plant over the tick with the force
-    held.  A tick whose /sensing/objects was dropped (fault) is not waited for.
+    ``realtime`` also the end of the tick; with ``pace`` then at least until ``tick_s`` after it
+    went out), integrate the plant over the tick with the force held.  A tick whose /sensing/objects was dropped (fault) is not waited for.
 
     The node provides: ``params`` (SimParams), ``world``, ``faults``, ``answers`` (an
     AnswerBook), ``ready_nodes``, ``recorder_ns``, ``skip_answers``, ``graph_ready()``,
@@ -135,6 +135,7 @@ class LockStep:
         self.wall_start = time.perf_counter()
         while not w.done and not self.node.stop_requested():
             self.wait_recorder(int(round(w.t * 1e9)))
+            sent = time.perf_counter()
             self.node.publish_tick()
             t_ns = self.node.now_ns
             if p.realtime:
@@ -143,6 +144,8 @@ class LockStep:
                 self.spin_until(tick_deadline)
             else:
                 self.wait_answers(t_ns, time.perf_counter() + p.ack_timeout_s)
+                if p.pace:      # every answer, and at least tick_s of wall time (a slow tick is not made up)
+                    self.spin_until(sent + p.tick_s)
             for _ in range(self.node.steps_per_tick):
                 w.step(self.force_n)
                 if w.done:

@@ -16,6 +16,8 @@ class SimParams:
     ack_timeout_s: float = param(2.0, "s", 0.01, 60.0, "wall-clock wait for an answer before counting it late")
     startup_timeout_s: float = param(60.0, "s", 1.0, 600.0, "wall-clock wait for the graph to connect")
     realtime: bool = param(False, doc="pace ticks to the wall clock instead of lock-step")
+    pace: bool = param(False, doc="lock-step, and never ahead of the wall clock: each tick lasts at least tick_s "
+                                  "(bringup/drive.py: a person drives, the bag replays exactly)")
     expected_nodes: str = param("", doc="comma-separated nodes that must be ready before t = 0")
     answer_topics: str = param(c.CONTROL_CMD.name, doc="comma-separated topics awaited every tick: WrenchStamped "
                                                  "force commands (summed) and /maneuver/advice")

@@ -93,10 +93,11 @@ class WebNode(LcNode):
             except BadPage as exc:
                 self.warn("bad_page", f"page message refused: {exc}")
                 return
+            quit_before = self.controls.quit
             self.controls.page(msg, wall_s)
             if isinstance(msg, str):
                 self._publish()             # a press goes out now, not at the next tick
-            if self.controls.quit:
+            if self.controls.quit and not quit_before:
                 print("lc_web: the page quit", flush=True)
                 self.request_stop()
 

@@ -43,7 +43,7 @@ function draw() {
     g.fillStyle = "#222"; g.fillRect(len / 2 * sx - 6, -wid / 2 * sy + 3, 4, wid * sy - 6);   // the windscreen
     g.restore();
     g.fillStyle = "#fff"; g.font = "12px system-ui"; g.textAlign = "center";
-    g.fillText(label, X(x), Y(y) - wid / 2 * sy - 5);
+    g.fillText(label, Math.max(30, Math.min(W - 30, X(x))), Y(y) - wid / 2 * sy - 5);   // a label stays on screen
   };
   for (const v of f.vehicles) {
     if (v.x < f.ego.x - BEHIND_M - 10 || v.x > f.ego.x + AHEAD_M + 10) continue;

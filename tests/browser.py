@@ -1,0 +1,126 @@
+"""Headless Chromium for the page's tests and bench: the OS's chromium and chromium-driver, driven by Selenium
+(nothing downloaded; the README's test command installs the two packages when they are missing), and a
+"person" that reads the page and presses its keys."""
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+ARTIFACTS = Path(os.environ.get("LC_ARTIFACTS", REPO / "runs" / "artifacts"))
+CHROMIUM = os.environ.get("LC_CHROMIUM", "/usr/bin/chromium")
+CHROMEDRIVER = os.environ.get("LC_CHROMEDRIVER", "/usr/bin/chromedriver")
+FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--disable-background-timer-throttling", "--disable-renderer-backgrounding", "--window-size=1500,800")
+#: the understeer gradient of vehicle.yaml's car, m / L (b / Kf - a / Kr) [s^2/m]
+UNDERSTEER_S2PM = 1569.0 / 2.72 * (1.37 / 59600.0 - 1.35 / 86600.0)
+LEFT, RIGHT, ESC = "\ue012", "\ue014", "\ue00c"        # Selenium's ArrowLeft, ArrowRight, Escape
+
+
+def missing() -> str | None:
+    """Why the browser cannot start here, or None."""
+    for path, pkg in ((CHROMIUM, "chromium"), (CHROMEDRIVER, "chromium-driver")):
+        if not (Path(path).is_file() or shutil.which(path)):
+            return (f"{path} not found: the browser tests need the OS packages chromium and chromium-driver "
+                    "(apt-get install chromium chromium-driver; the README's test command installs them)")
+    return None
+
+
+def chrome():
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = CHROMIUM
+    for a in FLAGS:
+        opts.add_argument(a)
+    return webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
+
+
+def start(script: str, *args: str) -> tuple[subprocess.Popen, str]:
+    """bringup/<script> with ``args``; the process and the URL it printed."""
+    env = dict(os.environ)
+    env.pop("ROS_DOMAIN_ID", None)
+    p = subprocess.Popen([sys.executable, str(REPO / "bringup" / script), *args], stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True, cwd=REPO, env=env)
+    line = p.stdout.readline()
+    if "http://127.0.0.1:" not in line:
+        p.kill()
+        raise AssertionError(f"{script} printed no URL: {line}{p.stdout.read()[-3000:]}")
+    url = line[line.index("http://"):].split()[0]
+    return p, url
+
+
+def wait_for(d, js: str, timeout_s: float = 60.0, every_s: float = 0.05):
+    """Poll ``return <js>`` until it is truthy; its value."""
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        v = d.execute_script(f"return {js}")
+        if v:
+            return v
+        time.sleep(every_s)
+    raise AssertionError(f"the page never had {js} within {timeout_s:g} s")
+
+
+class Person:
+    """Steers the ego to a lane centre with the arrow keys, as someone watching the page would: a look at the
+    frame, then the key towards the steering wheel angle a lateral-position loop asks for (held or released)."""
+
+    def __init__(self, d, wheelbase_m: float = 2.72, steering_ratio: float = 16.0):
+        from selenium.webdriver.common.action_chains import ActionChains
+        self.d, self.L, self.ratio = d, wheelbase_m, steering_ratio
+        self.chain = ActionChains
+        self.down: str | None = None
+
+    def hold(self, key: str | None) -> None:
+        if key == self.down:
+            return
+        a = self.chain(self.d)
+        if self.down is not None:
+            a.key_up(self.down)
+        if key is not None:
+            a.key_down(key)
+        a.perform()
+        self.down = key
+
+    def press(self, key: str) -> None:
+        self.chain(self.d).send_keys(key).perform()
+
+    def steer_to(self, y_target: float, duration_s: float = 4.0, settle_s: float = 0.5,
+                 timeout_s: float = 12.0) -> list[dict]:
+        """Steer over to ``y_target`` along a minimum-jerk path of ``duration_s`` (as the planner's quintic), until
+        the ego has been within 0.25 m of it with little lateral speed for ``settle_s`` of sim time; the frames
+        seen."""
+        seen, settled_since, t0, y0 = [], None, None, None
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            f = self.d.execute_script("return window.lc.frame")
+            seen.append(f)
+            if t0 is None:
+                t0, y0 = f["t"], f["ego"]["y"]
+            s = min(max((f["t"] - t0) / duration_s, 0.0), 1.0)
+            dy = y_target - y0
+            y_ref = y0 + dy * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)
+            vy_ref = dy * (30 * s ** 2 - 60 * s ** 3 + 30 * s ** 4) / duration_s
+            ay_ref = dy * (60 * s - 180 * s ** 2 + 120 * s ** 3) / duration_s ** 2
+            v, psi = max(f["ego"]["v"], 5.0), f["ego"]["psi"]
+            vy = v * math.sin(psi)
+            ay = ay_ref + 1.2 * (y_ref - f["ego"]["y"]) + 2.2 * (vy_ref - vy)
+            # the wheel for ay in a steady turn of the understeering car (K_us v^2 doubles it at 25 m/s), 0.8 of it
+            wheel_want = max(-0.35, min(0.35, 0.8 * ay * (self.L + UNDERSTEER_S2PM * v ** 2) / v ** 2 * self.ratio))
+            wheel = f["person"]["wheel_rad"] if f.get("person") else 0.0
+            self.hold(LEFT if wheel_want > wheel + 0.01 else RIGHT if wheel_want < wheel - 0.01 else None)
+            if s >= 1.0 and abs(y_target - f["ego"]["y"]) < 0.25 and abs(vy) < 0.15:
+                settled_since = f["t"] if settled_since is None else settled_since
+                if f["t"] - settled_since >= settle_s:
+                    break
+            else:
+                settled_since = None
+            time.sleep(0.02)
+        self.hold(None)
+        return seen

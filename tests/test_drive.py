@@ -1,0 +1,164 @@
+"""A person drives in the browser (bringup/drive.py) and a recording is looked at (bringup/view.py): headless
+Chromium (the OS's, through Selenium) on the real page, the real bridge and the real graph.  Never skipped: a
+machine without chromium and chromium-driver fails here with the install command."""
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+
+import pytest
+
+from browser import ARTIFACTS, ESC, LEFT, Person, chrome, missing, start, wait_for
+from conftest import REPO, summary_of
+from lc_bringup.bag import read_bag
+from lc_common import contract as c
+
+pytestmark = pytest.mark.graph
+LANE_W = 3.7
+
+
+@pytest.fixture(scope="module")
+def browser_here():
+    why = missing()
+    if why:
+        pytest.fail(why)
+
+
+def messages(bag, *topics):
+    out = {t.name: [] for t in topics}
+    for topic, _t, msg in read_bag(str(bag), set(out)):
+        out[topic].append(msg)
+    return out
+
+
+@pytest.fixture(scope="module")
+def driven(browser_here, tmp_path_factory):
+    """thesis_event3 driven by a "person" at the page: wait for the green arrow, indicator on, steer over."""
+    out = tmp_path_factory.mktemp("drive") / "run"
+    p, url = start("drive.py", "--scenario", "thesis_event3", "--port", "0", "--out", str(out))
+    d = chrome()
+    try:
+        d.get(url)
+        wait_for(d, "window.lc.frame")
+        shown = wait_for(d, "document.getElementById('arrow-left').dataset.colour === 'green' && "
+                            "[document.getElementById('arrow-left').dataset.tNs, "
+                            "document.getElementById('words').dataset.state, "
+                            "document.getElementById('words').dataset.level]", 20)
+        ARTIFACTS.mkdir(parents=True, exist_ok=True)
+        d.save_screenshot(str(ARTIFACTS / "drive_advice_green.png"))
+        person = Person(d)
+        person.press("q")
+        wait_for(d, "window.lc.frame.driver && window.lc.frame.driver.left", 5)
+        seen = person.steer_to(1.5 * LANE_W)
+        d.save_screenshot(str(ARTIFACTS / "drive_changed_lane.png"))
+        person.press(ESC)
+        text = p.communicate(timeout=120)[0]
+    finally:
+        d.quit()
+        if p.poll() is None:
+            p.kill()
+    return {"out": out, "code": p.returncode, "text": text, "shown": shown, "seen": seen}
+
+
+def test_the_person_changes_lane_on_the_advice_and_the_bag_has_what_they_did(driven):
+    out = driven["out"]
+    assert driven["code"] == 0, driven["text"][-3000:]
+    assert "lc_web ended the run" in driven["text"]
+    m = messages(out / "bag", c.DRIVER, c.PERSON, c.TRUTH, c.ADVICE, c.DIAGNOSTICS)
+    drv = [c.decode_driver(x) for x in m[c.DRIVER.name]]
+    person = [c.decode_driver(x) for x in m[c.PERSON.name]]
+    assert len(drv) > 40 and len(person) > 40
+    # /driver/input carried the indicator and the steering the keys asked for ...
+    assert any(x.left for x in drv) and not any(x.right for x in drv)
+    assert max(x.steer_wheel_rad for x in drv if x.left) > 0.05
+    assert min(x.steer_wheel_rad for x in drv) < -0.02            # and the counter-steer
+    # ... and nothing else: every input lc_sim drove with is one the person sent
+    sent = {(x.steer_wheel_rad, x.left, x.right, x.set_speed_mps) for x in person}
+    for x in drv:
+        if x.steer_wheel_rad or x.left or x.right:
+            assert (x.steer_wheel_rad, x.left, x.right, x.set_speed_mps) in sent, x
+    # the ego changed lane: lane 0 at the start, lane 1 at the end, settled near its centre
+    egos = [c.decode_truth(x).objects[0] for x in m[c.TRUTH.name]]
+    assert egos[0]["lane"] == 0 and egos[-1]["lane"] == 1
+    assert abs(egos[-1]["y"] - 1.5 * LANE_W) < 0.4
+    # what the advice element showed is what /maneuver/advice said at that stamp
+    t_ns, state, level = int(driven["shown"][0]), driven["shown"][1], driven["shown"][2]
+    adv = {a.t_ns: a for a in (c.decode_advice(x) for x in m[c.ADVICE.name])}
+    assert adv[t_ns].level == c.AdviceLevel.OK and adv[t_ns].side == 1
+    assert (adv[t_ns].state.value, adv[t_ns].level.name) == (state, level)
+    # the change the person steered is the one advised: lc_maneuver never said it was unsafe
+    assert not any(a.level == c.AdviceLevel.ERROR for a in adv.values())
+    keys = {s.name for x in m[c.DIAGNOSTICS.name] for s in x.status}
+    assert not any("bad_page" in k or "page:stalled" in k for k in keys), keys
+    s = summary_of(out)
+    assert s["exit_code"] == 0 and s["collision"] is None, s["headline"]
+    assert (out / "report.png").is_file() and (out / "scenario.yaml").is_file()
+
+
+def test_the_driven_bag_replays_through_the_real_nodes_to_the_same_outputs(driven):
+    proc = subprocess.run([sys.executable, str(REPO / "bringup" / "replay_bag.py"), str(driven["out"] / "bag"),
+                           "--through", "lc_perception,lc_maneuver,lc_planner,lc_mpc,lc_acc"],
+                          capture_output=True, text=True, timeout=300, cwd=REPO)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-2000:]
+    assert "outputs equal" in proc.stdout
+
+
+def test_the_viewer_shows_the_recording_tick_by_tick(driven):
+    bag = driven["out"] / "bag"
+    m = messages(bag, c.TRUTH, c.ADVICE)
+    adv = {a.t_ns: a for a in (c.decode_advice(x) for x in m[c.ADVICE.name])}
+    ticks = [c.decode_truth(x).t_ns for x in m[c.TRUTH.name]]
+    p, url = start("view.py", str(bag), "--port", "0")
+    d = chrome()
+    try:
+        d.get(url)
+        n = wait_for(d, "window.lc.mode === 'view' && document.getElementById('slider').max")
+        assert int(n) + 1 == len(ticks)
+        for k in (5, len(ticks) // 3, len(ticks) // 2, len(ticks) - 1):
+            d.execute_script(f"const s = document.getElementById('slider'); s.value = {k}; "
+                             "s.dispatchEvent(new Event('input'))")
+            f = wait_for(d, f"window.lc.frame && window.lc.frame.t_ns === {ticks[k]} && window.lc.frame")
+            words = d.execute_script("const w = document.getElementById('words'); "
+                                     "return [w.dataset.tNs, w.dataset.state, w.dataset.level]")
+            a = adv[int(words[0])]
+            assert int(words[0]) == ticks[k] == f["advice"]["t_ns"]     # the advice of that very tick
+            assert (a.state.value, a.level.name) == (words[1], words[2])
+        d.find_element("id", "play").click()
+        time.sleep(1.0)                                     # playing from the end starts over at 0
+        t_play = d.execute_script("return window.lc.frame.t")
+        assert 0.3 < t_play < 2.0
+        ARTIFACTS.mkdir(parents=True, exist_ok=True)
+        d.save_screenshot(str(ARTIFACTS / "view.png"))
+    finally:
+        d.quit()
+        p.terminate()
+        p.wait(10)
+
+
+def test_a_page_that_goes_away_leaves_the_wheel_neutral_within_0_2_s(browser_here, tmp_path):
+    out = tmp_path / "run"
+    p, url = start("drive.py", "--scenario", "thesis_event3", "--duration", "3", "--port", "0", "--out", str(out))
+    d = chrome()
+    try:
+        d.get(url)
+        wait_for(d, "window.lc.frame && window.lc.frame.t > 0.5")
+        person = Person(d)
+        person.hold(LEFT)
+        wait_for(d, "window.lc.frame.driver.steer_rad > 0.05", 5)
+        t_seen = d.execute_script("return window.lc.frame.t")
+    finally:
+        t0 = time.monotonic()
+        d.quit()                                            # the page is gone with the key held
+        quit_s = time.monotonic() - t0
+    text = p.communicate(timeout=120)[0]
+    assert p.returncode == 0 or (p.returncode == 1 and "left the road" in text), text[-3000:]
+    m = messages(out / "bag", c.DRIVER, c.DIAGNOSTICS)
+    drv = [c.decode_driver(x) for x in m[c.DRIVER.name]]
+    turned = [x.t_ns * 1e-9 for x in drv if x.steer_wheel_rad > 0]
+    # the bridge looks every tick (50 ms), lc_sim takes it at its next tick (50 ms); sim time runs <= wall time
+    assert turned and max(turned) <= t_seen + quit_s + c.PERSON_STALE_S + 0.1, (max(turned), t_seen, quit_s)
+    after = [x for x in drv if x.t_ns * 1e-9 > max(turned)]
+    assert after and all(x.steer_wheel_rad == 0 and not x.left and not x.right for x in after)
+    keys = {s.name for x in m[c.DIAGNOSTICS.name] for s in x.status}
+    assert "lc_web: page:stalled" in keys
