@@ -65,3 +65,27 @@ def test_bicycle_steady_state_matches_linear_model():
     assert r_ss / delta == pytest.approx(yaw_rate_gain(P, "bicycle", v), rel=1e-9)
     # Table 2.1 understeers: less yaw rate than kinematic steering
     assert yaw_rate_gain(P, "bicycle", v) < yaw_rate_gain(P, "point_mass", v)
+
+
+def _rk4_amplification(v: float, dt: float = 0.01) -> float:
+    """The largest |R(lambda dt)| of RK4 (R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24) over the eigenvalues of
+    eq. 2.1.3-2.1.4's (vy, r) dynamics at speed v: above 1 the fixed step diverges."""
+    kf, kr, a, b, m, iz = P.kf_n_per_rad, P.kr_n_per_rad, P.a_m, P.b_m, P.mass_kg, P.iz_kgm2
+    A = np.array([[-(kf + kr) / (m * v), -(a * kf - b * kr) / (m * v) - v],
+                  [-(a * kf - b * kr) / (iz * v), -(a * a * kf + b * b * kr) / (iz * v)]])
+    z = np.linalg.eigvals(A) * dt
+    return float(np.max(np.abs(1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24)))
+
+
+def test_the_bicycle_model_is_integrated_only_where_the_10_ms_rk4_step_is_stable():
+    """D44: with Table 2.1's Iz the yaw mode leaves RK4's stability region below about 3.6 m/s; lc_sim steers
+    kinematically below MIN_BICYCLE_SPEED_MPS, where the step is stable with margin."""
+    from lc_sim.models import MIN_BICYCLE_SPEED_MPS
+    assert _rk4_amplification(3.0) > 1.0                        # what blew up
+    for v in (MIN_BICYCLE_SPEED_MPS, 8.0, 15.0, 25.0, 40.0):
+        assert _rk4_amplification(v) < 0.95                    # every mode decays, with margin
+    # at 3 m/s with a large steering angle the plant stays finite and on the kinematic circle
+    delta = 0.3
+    s = _run("bicycle", [0, 0, 0, 3.0, 0, 0], P.damping_n_s_per_m * 3.0, delta, 5.0)
+    assert np.all(np.isfinite(s)) and s[VY] == 0.0
+    assert s[R] == pytest.approx(3.0 * math.tan(delta) / P.wheelbase_m, rel=1e-6)

@@ -422,8 +422,23 @@ def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] 
 
 
 # -- the command -------------------------------------------------------------------------------------
+def source_version() -> dict | None:
+    """The commit the sweep runs (and whether the tree had changes): sweep.json says which code gave it."""
+    import subprocess
+    repo = Path(__file__).resolve().parents[3]
+    try:
+        head = subprocess.run(["git", "-C", str(repo), "rev-parse", "HEAD"], capture_output=True, text=True,
+                              timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(repo), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10, check=True).stdout.strip() != ""
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return {"commit": head, "dirty": dirty}
+
+
 def main(argv: list[str] | None = None) -> int:
     import argparse
+    code_version = source_version()
     from .family import FamilyError, load
     from .launch import _seed
     ap = argparse.ArgumentParser(prog="sweep.py", description=__doc__.split("\n\n")[0])
@@ -479,7 +494,7 @@ def main(argv: list[str] | None = None) -> int:
     write_table(rows, out)
     agg = aggregates(rows)
     failures = write_failures(rows, by_run, fam, out, args.seed)
-    summary = {"family": fam.name, "family_file": fam.path, "n": args.n, "seed": args.seed,
+    summary = {"family": fam.name, "family_file": fam.path, "code": code_version, "n": args.n, "seed": args.seed,
                "workers": args.workers, "ray_address": args.ray_address, "wall_s": wall,
                "runs_per_s": args.n / wall if wall > 0 else None,
                "simulated_s": float(sum(r["sim_s"] or 0.0 for r in rows)), **agg, "failure_files": failures}
