@@ -7,6 +7,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 from browser import ARTIFACTS, ESC, LEFT, Person, chrome, missing, start, wait_for
@@ -162,3 +163,46 @@ def test_a_page_that_goes_away_leaves_the_wheel_neutral_within_0_2_s(browser_her
     assert after and all(x.steer_wheel_rad == 0 and not x.left and not x.right for x in after)
     keys = {s.name for x in m[c.DIAGNOSTICS.name] for s in x.status}
     assert "lc_web: page:stalled" in keys
+
+
+PAD = """window.__pad = {index: 0, axes: [%s], buttons: Array.from({length: 16}, (_, i) => ({pressed: %s.includes(i)}))};
+navigator.getGamepads = () => [window.__pad];"""
+
+
+def test_signalling_into_an_unsafe_gap_turns_the_arrow_red_and_a_gamepad_steers(browser_here, tmp_path):
+    """unsafe_signal: b just ahead in the left lane, no slower car ahead (nothing to advise: the arrows are off);
+    the left indicator makes the left arrow red (lc_maneuver's ERROR for the signalled side); a gamepad's axis sets the wheel (axis x steer_max_rad, left negative) and its RB
+    button is the right indicator."""
+    out = tmp_path / "run"
+    p, url = start("drive.py", "--scenario", "unsafe_signal", "--duration", "5", "--port", "0", "--out", str(out))
+    d = chrome()
+    try:
+        d.get(url)
+        wait_for(d, "window.lc.frame && window.lc.frame.t > 0.5 && "
+                    "document.getElementById('arrow-left').dataset.colour === 'off'", 30)
+        person = Person(d)
+        person.press("q")
+        red = wait_for(d, "document.getElementById('arrow-left').dataset.colour === 'red' && "
+                          "document.getElementById('arrow-left').dataset.tNs", 5)
+        d.save_screenshot(str(ARTIFACTS / "drive_advice_red.png"))
+        person.press("q")
+        wait_for(d, "document.getElementById('arrow-left').dataset.colour !== 'red'", 5)
+        d.execute_script(PAD % ("-0.1", "[]"))
+        wait_for(d, "window.lc.frame.driver.steer_rad === 0.05", 5)
+        d.execute_script(PAD % ("0.1", "[5]"))                          # counter-steer, RB: right indicator
+        wait_for(d, "window.lc.frame.driver.steer_rad === -0.05 && window.lc.frame.driver.right", 5)
+        d.execute_script(PAD % ("0", "[]"))
+        wait_for(d, "window.lc.frame.driver.steer_rad === 0", 5)
+        person.press(ESC)
+        text = p.communicate(timeout=120)[0]
+    finally:
+        d.quit()
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 0, text[-3000:]
+    m = messages(out / "bag", c.DRIVER, c.ADVICE)
+    adv = {a.t_ns: a for a in (c.decode_advice(x) for x in m[c.ADVICE.name])}
+    assert adv[int(red)].level == c.AdviceLevel.ERROR and adv[int(red)].side == 1
+    drv = [c.decode_driver(x) for x in m[c.DRIVER.name]]
+    w = float(np.float32(0.05))                                        # Joy's axes are float32
+    assert any(x.steer_wheel_rad == w for x in drv) and any(x.steer_wheel_rad == -w and x.right for x in drv)

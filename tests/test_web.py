@@ -201,8 +201,13 @@ def test_the_arrow_texts_carry_the_wait_the_duration_and_ttc_tiv():
     assert arrows(advice(c.AdviceLevel.ERROR, 1, c.ABORT_EVENT), 0, 2)["left"]["text"] == "steer back"
 
 
-def test_every_maneuver_state_has_words():
+def test_every_maneuver_state_has_words_and_an_error_says_so_whatever_the_state():
+    from lc_web.scene import ABORT_WORDS, UNSAFE_WORDS, words_of
     assert set(STATE_WORDS) == set(c.ManeuverState)
+    for st in c.ManeuverState:
+        assert words_of(c.Advice(0, c.AdviceLevel.OK, st, side=1)) == STATE_WORDS[st]
+        assert words_of(c.Advice(0, c.AdviceLevel.ERROR, st, side=1)) == UNSAFE_WORDS
+        assert words_of(c.Advice(0, c.AdviceLevel.ERROR, st, c.ABORT_EVENT, 1)) == ABORT_WORDS
 
 
 def truth(t_ns, ego_y=1.85, v=25.0):

@@ -31,7 +31,15 @@ STATE_WORDS = {
                                             "distance, up to your set speed",
     c.ManeuverState.S8_CRUISE: "Cruising: no slower car ahead to pass",
 }
-COLOURS = ("green", "amber", "red", "off")
+#: what the driver reads when the advice is ERROR, whatever the state
+UNSAFE_WORDS = "Unsafe gap on the side you signal: do not change lanes"
+ABORT_WORDS = "Do not change lanes now: steer back into your lane"
+
+
+def words_of(advice: c.Advice) -> str:
+    if advice.level == c.AdviceLevel.ERROR:
+        return ABORT_WORDS if advice.event == c.ABORT_EVENT else UNSAFE_WORDS
+    return STATE_WORDS[advice.state]
 PATH_POINTS_MAX = 60
 
 
@@ -138,6 +146,6 @@ class Frames:
         }
         if advice is not None:
             frame["advice"] = {"t_ns": advice.t_ns, "level": advice.level.name, "state": advice.state.value,
-                               "words": STATE_WORDS[advice.state], "event": advice.event,
+                               "words": words_of(advice), "event": advice.event,
                                "side": c.SIDES.get(advice.side, ""), "reason": advice.reason}
         return frame
