@@ -1,7 +1,8 @@
 """bench_drive: how fast the page answers a person (bringup/drive.py in headless Chromium).
 
-* key press -> /driver/input latency: the left-indicator key pressed through Selenium (its own few ms
-  included), timed until /driver/input (lc_sim's tick that carries it) shows the new state; p50 / p99 over
+* key press -> /driver/input latency: the left-indicator key pressed through Selenium, timed from the page's
+  keydown handler (its wall clock, performance.timeOrigin + now) until /driver/input (lc_sim's tick that
+  carries it) shows the new state (the system clock on both sides); p50 / p99 over
   ``--presses`` presses at random phases of the 50 ms tick (goal: p99 <= 50 ms).  The same for /driver/person (the
   bridge's message, sent at once on a press): the baseline of the same run, so the tick's share is seen.
 * the page's frame rate (requestAnimationFrame draws) and the frames it receives per second, with 30 vehicles.
@@ -74,7 +75,7 @@ def main() -> int:
         seen = {c.DRIVER.name: [], c.PERSON.name: []}
         for t in (c.DRIVER, c.PERSON):
             node.create_subscription(t.msg, t.name, lambda m, name=t.name: seen[name].append(
-                (time.perf_counter(), bool(m.buttons[0]))), t.sub_qos)
+                (time.time(), bool(m.buttons[0]))), t.sub_qos)
         ex = SingleThreadedExecutor()
         ex.add_node(node)
         threading.Thread(target=ex.spin, daemon=True).start()
@@ -86,12 +87,12 @@ def main() -> int:
         for _ in range(args.presses):
             time.sleep(rng.uniform(0.2, 0.35))
             n0 = {k: len(v) for k, v in seen.items()}
-            t0 = time.perf_counter()
             ActionChains(d).send_keys("q").perform()
+            t0 = d.execute_script("return window.lc.pressed") / 1000.0    # the page's keydown, epoch s
             state = not state
             for name in lat:
-                end = t0 + 2.0
-                while time.perf_counter() < end:
+                end = time.time() + 2.0
+                while time.time() < end:
                     hit = next((t for t, left in seen[name][n0[name]:] if left == state), None)
                     if hit is not None:
                         lat[name].append(hit - t0)

@@ -2,7 +2,8 @@
 // and, when driving, the person's keys or gamepad to the bridge (lc_web.controls). No library, nothing fetched
 // from elsewhere. window.lc holds what a test reads: the frame shown, frames drawn, frame rate.
 "use strict";
-const lc = window.lc = { frame: null, frames: 0, drawn: 0, fps: 0, mode: null, ended: false, sent: 0 };
+// lc.pressed: the wall time [ms since the epoch] of the last press (bench/bench_drive.py)
+const lc = window.lc = { frame: null, frames: 0, drawn: 0, fps: 0, mode: null, ended: false, sent: 0, pressed: 0 };
 const $ = (id) => document.getElementById(id);
 const canvas = $("road"), g = canvas.getContext("2d");
 const BEHIND_M = 30, AHEAD_M = 100, LATERAL = 1.6;
@@ -90,7 +91,7 @@ const held = { left: false, right: false };
 let axis = null, lastPads = {};
 function send(m) { if (ws && ws.readyState === 1) { ws.send(JSON.stringify(m)); lc.sent++; } }
 function sendState() { send({ type: "state", steer: (held.left ? 1 : 0) - (held.right ? 1 : 0), axis }); }
-function press(what) { send({ type: "press", what }); }
+function press(what) { lc.pressed = performance.timeOrigin + performance.now(); send({ type: "press", what }); }
 const PRESS_KEYS = { ArrowUp: "speed_up", ArrowDown: "speed_down", KeyW: "speed_up", KeyS: "speed_down",
                      KeyQ: "ind_left", KeyE: "ind_right", KeyG: "gap" };
 const STEER_KEYS = { ArrowLeft: "left", KeyA: "left", ArrowRight: "right", KeyD: "right" };
