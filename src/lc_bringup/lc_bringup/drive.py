@@ -44,24 +44,22 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def _port(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if not 0 <= v <= 65535:
-        raise argparse.ArgumentTypeError(f"{v} is not a TCP port 0..65535")
-    return v
+def _bounded(kind: type, lo: float, hi: float, what: str):
+    """An argparse type: a ``kind`` number within [lo, hi], else the reason."""
+    def parse(text: str):
+        try:
+            v = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a {'whole number' if kind is int else 'number'}") \
+                from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{v:g} is {what}")
+        return v
+    return parse
 
 
-def _duration(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not 1.0 <= v <= 3600.0:
-        raise argparse.ArgumentTypeError(f"{v:g} s is outside 1..3600 s")
-    return v
+_port = _bounded(int, 0, 65535, "not a TCP port 0..65535")
+_duration = _bounded(float, 1.0, 3600.0, "outside 1..3600 s")
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
