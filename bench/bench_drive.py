@@ -50,18 +50,15 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--presses", type=int, default=60)
     args = ap.parse_args()
-    from browser import chrome, missing, start, wait_for
+    from browser import missing, page, wait_for
     why = missing()
     if why:
         print(why, file=sys.stderr)
         return 2
     tmp = Path(tempfile.mkdtemp(prefix="bench_drive_"))
     scenario_30(tmp / "s.yaml", 30.0 + args.presses * 0.5)
-    p, url = start("drive.py", "--scenario", str(tmp / "s.yaml"), "--port", "0", "--out", str(tmp / "run"))
-    d = chrome()
-    try:
-        d.get(url)
-        line = p.stdout.readline()                      # "drive: <name> (<s>) on ROS domain N -> <out>"
+    with page("drive.py", "--scenario", str(tmp / "s.yaml"), "--port", "0", "--out", str(tmp / "run")) as (p, d):
+        line = next(x for x in p.before if "ROS domain" in x)   # "drive: <name> (<s>) on ROS domain N -> <out>"
         domain = int(line.split("ROS domain ")[1].split()[0])
         from lc_common.rosnode import ros_environment
         os.environ.update(ros_environment())
@@ -104,10 +101,6 @@ def main() -> int:
         vehicles = d.execute_script("return window.lc.frame.vehicles.length")
         d.find_element("id", "quit").click()
         p.communicate(timeout=120)
-    finally:
-        d.quit()
-        if p.poll() is None:
-            p.kill()
     tick_ms = 50.0
     res = {"bench": "drive", "vehicles": vehicles, "tick_ms": tick_ms,
            "key_to_driver_input": pct(lat["/driver/input"]), "key_to_driver_person": pct(lat["/driver/person"]),

@@ -3,6 +3,7 @@
 "person" that reads the page and presses its keys."""
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import shutil
@@ -42,18 +43,45 @@ def chrome():
     return webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
 
 
-def start(script: str, *args: str) -> tuple[subprocess.Popen, str]:
-    """bringup/<script> with ``args``; the process and the URL it printed."""
+def start(script: str, *args: str, timeout_s: float = 60.0) -> tuple[subprocess.Popen, str]:
+    """bringup/<script> with ``args``; the process and the URL it printed (once its page is served).  The lines
+    before it are in ``p.before``."""
     env = dict(os.environ)
     env.pop("ROS_DOMAIN_ID", None)
     p = subprocess.Popen([sys.executable, str(REPO / "bringup" / script), *args], stdout=subprocess.PIPE,
                          stderr=subprocess.STDOUT, text=True, cwd=REPO, env=env)
-    line = p.stdout.readline()
-    if "http://127.0.0.1:" not in line:
-        p.kill()
-        raise AssertionError(f"{script} printed no URL: {line}{p.stdout.read()[-3000:]}")
-    url = line[line.index("http://"):].split()[0]
-    return p, url
+    p.before = []
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        line = p.stdout.readline()
+        if "http://127.0.0.1:" in line:
+            return p, line[line.index("http://"):].split()[0]
+        if not line and p.poll() is not None:
+            break
+        p.before.append(line)
+    p.kill()
+    raise AssertionError(f"{script} printed no URL: {''.join(p.before)[-3000:]}")
+
+
+@contextlib.contextmanager
+def page(script: str, *args: str):
+    """bringup/<script> with its page open in headless Chromium: (process, driver); both ended on the way out."""
+    p, url = start(script, *args)
+    d = chrome()
+    try:
+        d.get(url)
+        yield p, d
+    finally:
+        with contextlib.suppress(Exception):       # a test may have closed the page itself
+            d.quit()
+        if p.poll() is None:
+            p.kill()
+
+
+def end_drive(p: subprocess.Popen, d) -> str:
+    """Esc on the page (the person ends the run); what drive.py printed."""
+    Person(d).press(ESC)
+    return p.communicate(timeout=120)[0]
 
 
 def wait_for(d, js: str, timeout_s: float = 60.0, every_s: float = 0.05):

@@ -10,7 +10,7 @@ import time
 import numpy as np
 import pytest
 
-from browser import ARTIFACTS, ESC, LEFT, Person, chrome, missing, start, wait_for
+from browser import ARTIFACTS, LEFT, Person, end_drive, missing, page, wait_for
 from conftest import REPO, summary_of
 from lc_bringup.bag import read_bag
 from lc_common import contract as c
@@ -37,10 +37,7 @@ def messages(bag, *topics):
 def driven(browser_here, tmp_path_factory):
     """thesis_event3 driven by a "person" at the page: wait for the green arrow, indicator on, steer over."""
     out = tmp_path_factory.mktemp("drive") / "run"
-    p, url = start("drive.py", "--scenario", "thesis_event3", "--port", "0", "--out", str(out))
-    d = chrome()
-    try:
-        d.get(url)
+    with page("drive.py", "--scenario", "thesis_event3", "--port", "0", "--out", str(out)) as (p, d):
         wait_for(d, "window.lc.frame")
         shown = wait_for(d, "document.getElementById('arrow-left').dataset.colour === 'green' && "
                             "[document.getElementById('arrow-left').dataset.tNs, "
@@ -53,12 +50,7 @@ def driven(browser_here, tmp_path_factory):
         wait_for(d, "window.lc.frame.driver && window.lc.frame.driver.left", 5)
         seen = person.steer_to(1.5 * LANE_W)
         d.save_screenshot(str(ARTIFACTS / "drive_changed_lane.png"))
-        person.press(ESC)
-        text = p.communicate(timeout=120)[0]
-    finally:
-        d.quit()
-        if p.poll() is None:
-            p.kill()
+        text = end_drive(p, d)
     return {"out": out, "code": p.returncode, "text": text, "shown": shown, "seen": seen}
 
 
@@ -110,11 +102,8 @@ def test_the_viewer_shows_the_recording_tick_by_tick(driven):
     m = messages(bag, c.TRUTH, c.ADVICE)
     adv = {a.t_ns: a for a in (c.decode_advice(x) for x in m[c.ADVICE.name])}
     ticks = [c.decode_truth(x).t_ns for x in m[c.TRUTH.name]]
-    p, url = start("view.py", str(bag), "--port", "0")
-    d = chrome()
-    try:
-        d.get(url)
-        n = wait_for(d, "window.lc.mode === 'view' && document.getElementById('slider').max")
+    with page("view.py", str(bag), "--port", "0") as (p, d):
+        n = wait_for(d, "window.lc.mode === 'view' && window.lc.frame && document.getElementById('slider').max")
         assert int(n) + 1 == len(ticks)
         for k in (5, len(ticks) // 3, len(ticks) // 2, len(ticks) - 1):
             d.execute_script(f"const s = document.getElementById('slider'); s.value = {k}; "
@@ -131,28 +120,20 @@ def test_the_viewer_shows_the_recording_tick_by_tick(driven):
         assert 0.3 < t_play < 2.0
         ARTIFACTS.mkdir(parents=True, exist_ok=True)
         d.save_screenshot(str(ARTIFACTS / "view.png"))
-    finally:
-        d.quit()
-        p.terminate()
-        p.wait(10)
 
 
 def test_a_page_that_goes_away_leaves_the_wheel_neutral_within_0_2_s(browser_here, tmp_path):
     out = tmp_path / "run"
-    p, url = start("drive.py", "--scenario", "thesis_event3", "--duration", "3", "--port", "0", "--out", str(out))
-    d = chrome()
-    try:
-        d.get(url)
+    with page("drive.py", "--scenario", "thesis_event3", "--duration", "3", "--port", "0", "--out", str(out)) \
+            as (p, d):
         wait_for(d, "window.lc.frame && window.lc.frame.t > 0.5")
-        person = Person(d)
-        person.hold(LEFT)
+        Person(d).hold(LEFT)
         wait_for(d, "window.lc.frame.driver.steer_rad > 0.05", 5)
         t_seen = d.execute_script("return window.lc.frame.t")
-    finally:
         t0 = time.monotonic()
         d.quit()                                            # the page is gone with the key held
         quit_s = time.monotonic() - t0
-    text = p.communicate(timeout=120)[0]
+        text = p.communicate(timeout=120)[0]
     assert p.returncode == 0 or (p.returncode == 1 and "left the road" in text), text[-3000:]
     m = messages(out / "bag", c.DRIVER, c.DIAGNOSTICS)
     drv = [c.decode_driver(x) for x in m[c.DRIVER.name]]
@@ -174,10 +155,8 @@ def test_signalling_into_an_unsafe_gap_turns_the_arrow_red_and_a_gamepad_steers(
     the left indicator makes the left arrow red (lc_maneuver's ERROR for the signalled side); a gamepad's axis sets the wheel (axis x steer_max_rad, left negative) and its RB
     button is the right indicator."""
     out = tmp_path / "run"
-    p, url = start("drive.py", "--scenario", "unsafe_signal", "--duration", "5", "--port", "0", "--out", str(out))
-    d = chrome()
-    try:
-        d.get(url)
+    with page("drive.py", "--scenario", "unsafe_signal", "--duration", "5", "--port", "0", "--out", str(out)) \
+            as (p, d):
         wait_for(d, "window.lc.frame && window.lc.frame.t > 0.5 && "
                     "document.getElementById('arrow-left').dataset.colour === 'off'", 30)
         person = Person(d)
@@ -193,12 +172,7 @@ def test_signalling_into_an_unsafe_gap_turns_the_arrow_red_and_a_gamepad_steers(
         wait_for(d, "window.lc.frame.driver.steer_rad === -0.05 && window.lc.frame.driver.right", 5)
         d.execute_script(PAD % ("0", "[]"))
         wait_for(d, "window.lc.frame.driver.steer_rad === 0", 5)
-        person.press(ESC)
-        text = p.communicate(timeout=120)[0]
-    finally:
-        d.quit()
-        if p.poll() is None:
-            p.kill()
+        text = end_drive(p, d)
     assert p.returncode == 0, text[-3000:]
     m = messages(out / "bag", c.DRIVER, c.ADVICE)
     adv = {a.t_ns: a for a in (c.decode_advice(x) for x in m[c.ADVICE.name])}

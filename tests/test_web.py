@@ -234,13 +234,14 @@ def test_a_frame_is_json_with_the_stamps_of_what_it_shows_and_no_stale_plan():
 
 
 def test_the_frames_of_a_recording_are_one_per_tick_with_that_ticks_advice():
+    from diagnostic_msgs.msg import DiagnosticStatus
     msgs = []
     for k in range(3):
         t = k * 50_000_000
-        msgs += [(c.TRUTH.name, t, c.encode_objects(t, truth(t).objects)),
-                 (c.ADVICE.name, t, c.encode_advice(c.Advice(t, c.AdviceLevel(k % 2), c.ManeuverState.S2_WAIT,
-                                                             side=1)))]
-    from diagnostic_msgs.msg import DiagnosticStatus
+        tick = [(c.TRUTH.name, t, c.encode_objects(t, truth(t).objects)),
+                (c.ADVICE.name, t, c.encode_advice(c.Advice(t, c.AdviceLevel(k % 2), c.ManeuverState.S2_WAIT,
+                                                            side=1)))]
+        msgs += tick if k != 1 else tick[::-1]          # a tick's messages share a log time, in any order
     msgs.append((c.ADVICE.name, 100_000_000, DiagnosticStatus(name=c.ADVICE_NAME)))   # refused: left out
     fr = frames_of(msgs, lanes=2)
     assert [x["t_ns"] for x in fr] == [0, 50_000_000, 100_000_000]

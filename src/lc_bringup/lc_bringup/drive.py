@@ -17,6 +17,8 @@ import argparse
 import signal
 import socket
 import sys
+import threading
+import time
 from pathlib import Path
 
 import yaml
@@ -24,18 +26,22 @@ import yaml
 from lc_sim import scenario as scn
 
 from . import graph
-from .launch import BadInput, _seed, check_out, default_out, prepare, run_graph
+from .launch import BadInput, _seed, check_out, default_out, loopback_port_free, prepare, run_graph
 
 PAGE_WAIT_S = 600.0      # lc_sim waits this long for the page (its startup_timeout_s)
 
 
-def port_free(port: int) -> bool:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+def _announce(port: int, line: str, timeout_s: float = PAGE_WAIT_S) -> None:
+    """Print ``line`` (the URL) once lc_web's server accepts connections: a page opened on it never finds
+    nothing there."""
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
         try:
-            s.bind(("127.0.0.1", port))
+            with socket.create_connection(("127.0.0.1", port), timeout=0.5):
+                print(line, flush=True)
+                return
         except OSError:
-            return False
-    return True
+            time.sleep(0.1)
 
 
 def free_port() -> int:
@@ -114,7 +120,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"drive: {bad}", file=sys.stderr)
         return 2
     port = free_port() if args.port == 0 else args.port
-    if not port_free(port):
+    if not loopback_port_free(port, socket.SOCK_STREAM):
         print(f"drive: --port {port}: in use on 127.0.0.1 (another drive.py or view.py?); try --port 0",
               file=sys.stderr)
         return 2
@@ -126,8 +132,11 @@ def main(argv: list[str] | None = None) -> int:
     except BadInput as exc:
         print(f"drive: {exc}", file=sys.stderr)
         return 2
-    print(f"drive: open http://127.0.0.1:{port}/ in a browser: {sc.name} ({sc.duration_s:g} s) starts when the "
-          "page connects; Esc on the page or Ctrl-C here ends it", flush=True)
+    announce = threading.Thread(target=_announce, args=(port, f"drive: open http://127.0.0.1:{port}/ in a browser: "
+                                                          f"{sc.name} ({sc.duration_s:g} s) starts when the page "
+                                                          "connects; Esc on the page or Ctrl-C here ends it"),
+                                daemon=True)
+    announce.start()
     opts = argparse.Namespace(realtime=False, no_record=False, seed=args.seed, quiet=args.quiet,
                               executor=args.executor, sumo_gui=False, no_mpc=args.no_mpc)
     extra = [(graph.WEB, {"port": port, "tick_s": sim.tick_s})]

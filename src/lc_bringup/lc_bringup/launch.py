@@ -48,15 +48,19 @@ def _pdeathsig() -> None:  # runs in the child between fork and exec
         pass
 
 
-def _domain_port_free(domain: int) -> bool:
-    """Fast DDS unicast metatraffic port of participant 0 in ``domain`` is free on loopback."""
-    port = 7400 + 250 * domain + 10
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+def loopback_port_free(port: int, kind: int = socket.SOCK_DGRAM) -> bool:
+    """``port`` (UDP, or TCP with ``kind`` SOCK_STREAM) can be bound on 127.0.0.1."""
+    with socket.socket(socket.AF_INET, kind) as s:
         try:
             s.bind(("127.0.0.1", port))
         except OSError:
             return False
     return True
+
+
+def _domain_port_free(domain: int) -> bool:
+    """Fast DDS unicast metatraffic port of participant 0 in ``domain`` is free on loopback."""
+    return loopback_port_free(7400 + 250 * domain + 10)
 
 
 def claim_domain() -> tuple[int, object | None]:

@@ -35,13 +35,28 @@ def road_of(bag: Path) -> tuple[int, float] | None:
 
 def frames_of(messages, lanes: int | None = None, lane_width_m: float = 3.7, tick_s: float = TICK_S) -> list[dict]:
     """The frames of (topic, log time, message) triples in bag order: one per ground-truth tick, built once every
-    message of that tick is in (a message the contract refuses is left out, as the nodes refuse it)."""
+    message of that tick (its log time: the recorder writes a tick's messages at its stamp, in no set order
+    among topics) is in.  A message the contract refuses is left out, as the nodes refuse it."""
     by_name = {t.name: t for t in TOPICS}
     frames: list[dict] = []
     builder: Frames | None = None
-    truth_ns = None
-    pending: list = []
-    for topic, _t_log, msg in messages:
+    group: list = []
+    group_t = None
+
+    def flush() -> None:
+        nonlocal builder
+        truth = next((sp for tp, sp in group if tp is c.TRUTH), None)
+        if builder is None and truth is not None:
+            n = lanes if lanes is not None else int(truth.objects["lane"].max()) + 1
+            builder = Frames(max(n, 1), lane_width_m, tick_s)
+        if builder is None:
+            return
+        for tp, sp in group:
+            builder.add(tp, sp)
+        if truth is not None:
+            frames.append(builder.frame())
+
+    for topic, t_log, msg in messages:
         t = by_name.get(topic)
         if t is None:
             continue
@@ -49,21 +64,11 @@ def frames_of(messages, lanes: int | None = None, lane_width_m: float = 3.7, tic
             sample = c.decoder(t)(msg)
         except c.Refused:
             continue
-        if builder is None:
-            if t is not c.TRUTH:
-                pending.append((t, sample))
-                continue
-            n = lanes if lanes is not None else int(sample.objects["lane"].max()) + 1
-            builder = Frames(max(n, 1), lane_width_m, tick_s)
-            for tp, sp in pending:
-                builder.add(tp, sp)
-        if t is c.TRUTH and truth_ns is not None and sample.t_ns != truth_ns:
-            frames.append(builder.frame())          # the tick before is complete
-        if t is c.TRUTH:
-            truth_ns = sample.t_ns
-        builder.add(t, sample)
-    if builder is not None and truth_ns is not None:
-        frames.append(builder.frame())
+        if t_log != group_t:
+            flush()
+            group, group_t = [], t_log
+        group.append((t, sample))
+    flush()
     return frames
 
 
