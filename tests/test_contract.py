@@ -335,3 +335,16 @@ def test_a_request_for_a_lane_change_shorter_than_0_1_s_is_refused(T):
     msg = c.encode_request(c.Request(1, c.Phase.START, 1, 25.0, 26.0, T, 100.0, -1))
     with pytest.raises(c.Refused, match=r"request T \[s\]"):
         c.decode_request(msg)
+
+
+def test_the_mpc_prediction_round_trips_and_refuses_a_wrong_frame_or_a_non_finite_position():
+    msg = c.encode_prediction(50_000_000, [10.0, 11.5, 13.25], 1.85)
+    p = c.decode_prediction(msg)
+    assert p.t_ns == 50_000_000 and p.x.tolist() == [10.0, 11.5, 13.25] and p.y.tolist() == [1.85] * 3
+    assert len(c.decode_prediction(c.encode_prediction(0, [], 0.0)).x) == 0
+    msg.header.frame_id = "base_link"
+    with pytest.raises(c.Refused, match="frame 'base_link'"):
+        c.decode_prediction(msg)
+    bad = c.encode_prediction(0, [1.0, float("nan")], 0.0)
+    with pytest.raises(c.Refused, match="finite"):
+        c.decode_prediction(bad)
