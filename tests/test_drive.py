@@ -3,6 +3,7 @@ Chromium (the OS's, through Selenium) on the real page, the real bridge and the 
 machine without chromium and chromium-driver fails here with the install command."""
 from __future__ import annotations
 
+import signal
 import subprocess
 import sys
 import time
@@ -122,9 +123,9 @@ def test_the_viewer_shows_the_recording_tick_by_tick(driven):
         d.save_screenshot(str(ARTIFACTS / "view.png"))
 
 
-def test_a_page_that_goes_away_leaves_the_wheel_neutral_within_0_2_s(browser_here, tmp_path):
+def test_a_page_that_goes_away_leaves_the_wheel_neutral_within_0_2_s_and_ctrl_c_ends_the_run(browser_here, tmp_path):
     out = tmp_path / "run"
-    with page("drive.py", "--scenario", "thesis_event3", "--duration", "3", "--port", "0", "--out", str(out)) \
+    with page("drive.py", "--scenario", "thesis_event3", "--duration", "8", "--port", "0", "--out", str(out)) \
             as (p, d):
         wait_for(d, "window.lc.frame && window.lc.frame.t > 0.5")
         Person(d).hold(LEFT)
@@ -133,8 +134,13 @@ def test_a_page_that_goes_away_leaves_the_wheel_neutral_within_0_2_s(browser_her
         t0 = time.monotonic()
         d.quit()                                            # the page is gone with the key held
         quit_s = time.monotonic() - t0
+        time.sleep(0.5)
+        p.send_signal(signal.SIGINT)                        # Ctrl-C: the end of the run, with its directory
         text = p.communicate(timeout=120)[0]
-    assert p.returncode == 0 or (p.returncode == 1 and "left the road" in text), text[-3000:]
+    assert p.returncode == 0, text[-3000:]
+    assert "Ctrl-C: the end of the run" in text
+    s = summary_of(out)
+    assert s["exit_code"] == 0 and not s["interrupted"] and (out / "report.png").is_file()
     m = messages(out / "bag", c.DRIVER, c.DIAGNOSTICS)
     drv = [c.decode_driver(x) for x in m[c.DRIVER.name]]
     turned = [x.t_ns * 1e-9 for x in drv if x.steer_wheel_rad > 0]

@@ -9,7 +9,8 @@ here, or the scenario's end finish the run with the usual run directory: the bag
 nodes with replay_bag --through like any other), summary.json, report.png, and the scenario as it was
 driven (scenario.yaml).  The scenario's ``expect`` block is dropped: a person is not a script.
 
-Exit codes: those of run_highway (0 run complete, 1 collision, 2 bad input, 3 the graph did not start).
+Exit codes: those of run_highway (0 run complete, 1 collision or off the road, 2 bad input, 3 the graph did not
+start); Ctrl-C ends the run as the page's quit does (not an interruption).
 """
 from __future__ import annotations
 
@@ -141,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
                               executor=args.executor, sumo_gui=False, no_mpc=args.no_mpc)
     extra = [(graph.WEB, {"port": port, "tick_s": sim.tick_s})]
     return run_graph(sc, sim, acc, shared, out, opts, prog="drive", extra=extra,
-                     sim_overrides={"startup_timeout_s": PAGE_WAIT_S, "pace": True})
+                     sim_overrides={"startup_timeout_s": PAGE_WAIT_S, "pace": True}, ctrl_c_ends=True)
 
 
 if __name__ == "__main__":

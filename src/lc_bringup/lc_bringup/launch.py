@@ -328,11 +328,12 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def run_graph(sc, sim, acc, shared, out: Path, args, prog: str = "run_highway", extra=(),
-              sim_overrides: dict | None = None) -> int:
+              sim_overrides: dict | None = None, ctrl_c_ends: bool = False) -> int:
     """Run the graph for a prepared scenario into ``out``; the exit code.  ``args``: run_highway's options
     (realtime, no_record, seed, quiet, executor, sumo_gui, no_mpc).  ``extra``: (NodeSpec, overrides) of nodes
     beyond the controllers (bringup/drive.py's lc_web): lc_sim waits for them to be ready, the recorder records
-    what they publish, and when one ends (the person quit) the run ends, cleanly if it exited 0."""
+    what they publish, and when one ends (the person quit) the run ends, cleanly if it exited 0.  With
+    ``ctrl_c_ends`` a Ctrl-C is the end of the run as the person chose it (drive.py), not an interruption."""
     try:
         domain, lock = claim_domain()
     except (ValueError, RuntimeError) as exc:
@@ -410,8 +411,9 @@ def run_graph(sc, sim, acc, shared, out: Path, args, prog: str = "run_highway", 
                 break
             time.sleep(0.05)
     except KeyboardInterrupt:
-        interrupted = True
-        print(f"{prog}: interrupted, stopping the graph", file=sys.stderr)
+        interrupted = not ctrl_c_ends
+        print(f"{prog}: {'interrupted' if interrupted else 'Ctrl-C: the end of the run'}, stopping the graph",
+              file=sys.stderr)
         sim_code = g.stop("lc_sim")
     finally:
         g.shutdown(controllers + extras)
