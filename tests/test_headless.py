@@ -9,6 +9,8 @@ from __future__ import annotations
 import json
 import math
 import subprocess
+import tempfile
+from pathlib import Path
 import sys
 
 import numpy as np
@@ -192,3 +194,17 @@ def test_a_headless_bag_replays_through_the_real_nodes_to_the_same_outputs(tmp_p
                           timeout=300, cwd=REPO)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     assert "outputs equal" in proc.stdout and "over 161 ticks" in proc.stdout
+
+
+def test_run_9_of_the_random_2lane_sweep_steers_back_at_walking_pace_without_a_collision():
+    """steer_back_slow (random_2lane run 9 of 10,000): advised while lc_acc brakes at the emergency bound for a,
+    aborted, steered back at 2-3 m/s.  Before D44 the bicycle model blew up there and the ego hit b."""
+    from lc_bringup.headless import Engine
+    e = Engine("steer_back_slow")
+    e.run()
+    s = e.series()
+    assert e.world.collision is None and e.world.failure is None
+    assert s["ego"]["vx"].min() < 5.0                   # the kinematic regime of D44 is where this happens
+    assert s["ego"]["lane"][-1] == 0 and abs(s["ego"]["y"][-1] - 1.85) < 0.1
+    summary = e.summary(Path(tempfile.mkdtemp()) / "stats", 0.0)
+    assert all(v["ok"] for v in summary["expectations"].values()), summary["expectations"]
