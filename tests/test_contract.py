@@ -348,3 +348,11 @@ def test_the_mpc_prediction_round_trips_and_refuses_a_wrong_frame_or_a_non_finit
     bad = c.encode_prediction(0, [1.0, float("nan")], 0.0)
     with pytest.raises(c.Refused, match="finite"):
         c.decode_prediction(bad)
+
+
+def test_the_sim_result_is_a_json_object_or_refused():
+    from std_msgs.msg import String
+    assert c.decode_sim_result(String(data='{"collision": null, "steps": 3}')) == {"collision": None, "steps": 3}
+    for bad, words in (("not json", "not JSON"), ("[1, 2]", "not a JSON object")):
+        with pytest.raises(c.Refused, match=words):
+            c.decode_sim_result(String(data=bad))

@@ -262,7 +262,7 @@ def prepare(scenario, realtime: bool = False, person: bool = False):
     if sc.faults.odom_delay_s > 0 and not realtime:
         # in lock-step the simulator waits for every answer: a wall-clock delay would only slow the run
         raise BadInput(f"bad scenario: {sc.path}: faults.odom_delay_s: a delay needs --realtime")
-    if sc.driver.lane_change == "person" and not person:
+    if sc.driver.person and not person:
         raise BadInput(f"bad scenario: {sc.path}: driver.lane_change: person: a person drives it with "
                        "bringup/drive.py (here nobody would steer)")
     return sc, sim, acc, shared

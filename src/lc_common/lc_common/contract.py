@@ -956,6 +956,17 @@ def encode_ready(r: Ready) -> String:
     return String(data=json.dumps({"node": r.node, "inputs": sorted(r.inputs)}))
 
 
+def decode_sim_result(msg: String) -> dict:
+    """/sim/result: lc_sim's figures of the run (a JSON object)."""
+    try:
+        info = json.loads(msg.data)
+    except ValueError:
+        raise Refused("sim result is not JSON") from None
+    if not isinstance(info, dict):
+        raise Refused("sim result is not a JSON object")
+    return info
+
+
 def decode_ready(msg: String) -> Ready:
     try:
         info = json.loads(msg.data)

@@ -59,7 +59,7 @@ class SimNode(LcNode):
                                         self._force_cb(t), f"cmd:{t}") for t in self.answers.topics]
         if ADVICE not in self.answers.topics:
             self.listen(c.ADVICE, c.decode_advice, self._on_advice, "advice")
-        if self.sc.driver.lane_change == "person":     # bringup/drive.py: a person steers (lc_sim.person)
+        if self.sc.driver.person:     # bringup/drive.py: a person steers (lc_sim.person)
             self.listen(c.PERSON, c.decode_driver, lambda d: self.world.driver.hands(self.world.t, d), "person")
         self.recorder_ns = -1
         self.listen(c.RECORDER_PROGRESS, c.decode_progress, self._on_progress, "progress")

@@ -289,6 +289,11 @@ class DriverSpec:
     abort_at_progress: float | None = None   # give up at this share of the lateral distance, steer back
     abort_on_advice: bool = True   # steer back when the system says abort (/maneuver/advice), after reaction_s
 
+    @property
+    def person(self) -> bool:
+        """A person drives (bringup/drive.py, lc_sim.person), not the model."""
+        return self.lane_change == "person"
+
 
 @dataclass(frozen=True)
 class SensorSpec:

@@ -43,8 +43,7 @@ def tick_messages(w: World, sc: Scenario, faults: FaultInjector, wall_s: float, 
     else:
         msgs.append((c.ODOM, odom))
     msgs.append((c.DRIVER, driver_input(t_ns, w.drv)))
-    person = getattr(w.driver, "stale", None)
-    if person is not None and w.t > c.PERSON_STALE_S and person(w.t) and not w.done:
+    if sc.driver.person and w.t > c.PERSON_STALE_S and w.driver.stale(w.t) and not w.done:
         tick.diags.append(c.Diag("person:neutral", f"no input from the person for {c.PERSON_STALE_S:g} s "
                                                    "(page or lc_web gone quiet): no steering, indicators off"))
     dets = w.detections(sc.sensor)

@@ -75,7 +75,7 @@ class World:
             self.traffic = SumoTraffic(sc, sc.dt_s, self.n_steps, tick_s, work, seed, sumo_gui)
         else:
             self.traffic = Traffic(sc.vehicles, sc.dt_s, self.n_steps, sc.lane_width_m, vehicle, sc.lanes, tick_s)
-        if sc.driver.lane_change == "person":
+        if sc.driver.person:
             from .person import PersonDriver
             self.driver = PersonDriver(vehicle, sc.set_speed_mps)
         else:
@@ -132,7 +132,7 @@ class World:
         self.s = s
         self.k += 1
         self._check_collisions()
-        if self.sc.driver.lane_change == "person" and not 0.0 <= self.s[Y] <= self.sc.lanes * self.sc.lane_width_m:
+        if self.sc.driver.person and not 0.0 <= self.s[Y] <= self.sc.lanes * self.sc.lane_width_m:
             # a person can steer anywhere (a driver model keeps to its lanes): off the road the run is over
             self.failure = f"the ego left the road at t = {self.t:.2f} s (y = {self.s[Y]:.2f} m)"
 

@@ -10,12 +10,9 @@ ends the node (exit 0); bringup/drive.py then ends the run.
 """
 from __future__ import annotations
 
-import json
 import sys
 import threading
 import time
-
-from std_msgs.msg import String
 
 from lc_common import contract as c
 from lc_common.rosnode import LcNode, run
@@ -40,7 +37,7 @@ class WebNode(LcNode):
         for topic in TOPICS:
             self.listen(topic, c.decoder(topic), self._sample_cb(topic), topic.name.strip("/").replace("/", "_"),
                         required=topic in (c.ODOM, c.TRUTH))
-        self.subscription(String, c.SIM_RESULT.name, self._on_result, required=False)
+        self.listen(c.SIM_RESULT, c.decode_sim_result, self._on_result, "sim_result")
         self.pages = 0
         self.server = PageServer(p.port, {"mode": "drive", "road": {"lanes": self.road.lanes,
                                                                     "lane_width_m": self.road.lane_width_m}},
@@ -78,11 +75,7 @@ class WebNode(LcNode):
         return {"wheel_rad": round(k.wheel, 3), "set_kmh": round(k.set_speed * 3.6, 1), "indicator": k.indicator,
                 "stalled": k.stalled(time.perf_counter()), "pages": self.pages}
 
-    def _on_result(self, msg: String) -> None:
-        try:
-            result = json.loads(msg.data)
-        except ValueError:
-            result = {}
+    def _on_result(self, result: dict) -> None:
         self.server.broadcast({"type": "end", "result": result})
 
     # -- the page (the server's thread) -----------------------------------------------
