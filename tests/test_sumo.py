@@ -11,7 +11,7 @@ import yaml
 
 from lc_common.vehicle import VehicleParams
 from lc_sim import scenario as scn
-from lc_sim.sumo import netconvert, ssm_summary
+from lc_sim.sumo import netconvert, ssm_summary, start_speeds
 from lc_sim.world import World
 
 from conftest import REPO, assert_headless_equals_graph, run_highway, summary_of
@@ -58,6 +58,61 @@ def _world(tmp_path, doc: dict) -> World:
 
 BASE = {"name": "sc", "duration_s": 12.0, "dt_s": 0.01, "seed": 3, "road": {"lanes": 2, "lane_width_m": 3.7},
         "driver": {"lane_change": "never"}}
+
+
+def test_start_speeds_let_every_car_stop_behind_its_leader():
+    """Krauss's safe speed, from the front of each lane back (b = 4.5 m/s^2, tau = 1 s, min gap 2.5 m):
+    - the front car of a lane gets the desired speed; a given speed is kept;
+    - at the equilibrium gap min_gap + v tau behind a car at v, the follower gets v (v tau + v^2/2b both sides);
+    - behind a standing car with no more than the min gap, 0; and a car far behind a crawling one, not the
+      desired speed but what it can stop from: -b tau + sqrt((b tau)^2 + 2 b g)."""
+    b, tau, g0 = 4.5, 1.0, 2.5
+    L = 4.8
+    lane0 = [(0, 100.0, L, None), (0, 100.0 - L - g0 - 15.0 * tau, L, None)]
+    out = start_speeds(lane0, 15.0, g0, tau, b)
+    assert out == pytest.approx([15.0, 15.0])
+    given_ = [(1, 50.0, L, 12.0), (1, 50.0 - L - g0 - 12.0 * tau, L, None), (1, -500.0, L, None)]
+    out = start_speeds(given_, 30.0, g0, tau, b)
+    gap = (50.0 - 12.0 * tau - L - g0 - 0.5 * L) - (-500.0 + 0.5 * L) - g0
+    assert out[:2] == pytest.approx([12.0, 12.0])
+    assert out[2] == pytest.approx(min(30.0, -b * tau + math.sqrt((b * tau) ** 2 + 144.0 + 2 * b * gap)))
+    stop = [(0, 10.0, L, 0.0), (0, 10.0 - L - g0, L, None), (0, 10.0 - 2 * (L + g0) - 20.0, L, None)]
+    out = start_speeds(stop, 30.0, g0, tau, b)
+    assert out[1] == 0.0
+    assert out[2] == pytest.approx(-b * tau + math.sqrt((b * tau) ** 2 + 2 * b * 20.0))
+    # every follower can stop behind its leader: v tau + v^2/2b <= gap - g0 + vl^2/2b
+    rng = np.random.default_rng(4)
+    cars = [(int(rng.integers(0, 3)), float(x), L, None) for x in rng.uniform(-300, 800, 120)]
+    cars = [c for i, c in enumerate(cars) if all(c[0] != d[0] or abs(c[1] - d[1]) >= L + g0 for d in cars[:i])]
+    v = start_speeds(cars, 28.0, g0, tau, b)
+    for lane in range(3):
+        row = sorted((c[1], vi) for c, vi in zip(cars, v) if c[0] == lane)
+        for (x, vf), (xl, vl) in zip(row[:-1], row[1:]):
+            assert 0.0 <= vf <= 28.0
+            assert vf * tau + vf * vf / (2 * b) <= (xl - x - L) - g0 + vl * vl / (2 * b) + 1e-9
+
+
+def _family_run(index: int) -> dict:
+    from lc_bringup.family import load
+    return load("sumo_traffic").sample(index + 1, 0)[index][0]
+
+
+@pytest.mark.parametrize("index", [7, 41])
+def test_sumo_traffic_sweep_runs_that_ended_on_a_traffic_crash_now_run_their_30_s(index):
+    """Runs 7 and 41 of the sumo_traffic sweep (seed 0) were 2 of its 23 invalid runs in 100, ended on "two
+    traffic vehicles collided":
+    - run 7 at 1.79 s, SUMO's own crash: t30 started at 18 m/s 12 m behind t31, which started at 1.5 m/s
+      (each car's start speed came from its own gap alone); now t30 starts slow enough to stop behind it;
+    - run 41 at 17.5 s, ours only: t26 and t27 over lane 1's centre 3.25 m apart sideways mid-change, counted as
+      a crash because they were "in the same lane"; now footprints count.
+    Headless (the same code as the graph), the whole 30 s, no collision of anyone."""
+    from lc_bringup.headless import Engine
+    doc = _family_run(index)
+    e = Engine(scn.parse(doc, doc["name"]))
+    e.run()
+    assert e.world.collision is None and e.world.failure is None
+    assert e.world.k == e.world.n_steps
+    assert e.outcome()["traffic_collision"] is False
 
 
 def test_sumo_drivers_react_to_the_ego_they_are_pushed_into(tmp_path):

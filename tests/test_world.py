@@ -6,7 +6,9 @@ import pytest
 
 from lc_common.vehicle import VehicleParams
 from lc_sim import scenario as scn
-from lc_sim.world import World, rect_corners, rects_overlap
+from hypothesis import given, settings, strategies as st
+
+from lc_sim.world import World, rect_corners, rects_overlap, traffic_overlap
 
 P = VehicleParams()
 
@@ -30,6 +32,31 @@ def test_rectangles_overlap_with_rotation():
     # rotated 45 deg: its corner reaches 2.83 m from its centre along x
     assert not rects_overlap(a, rect_corners(4.6, 0, math.pi / 4, 2.0, 2.0))
     assert rects_overlap(a, rect_corners(3.3, 0, math.pi / 4, 2.0, 2.0))
+
+
+def test_traffic_footprints_overlap_by_extent_not_by_lane():
+    """Two 4.8 x 1.8 m cars over one lane's centre but 2 m apart sideways (SUMO's sublane model, mid-change) do
+    not touch; 1.7 m apart sideways and 4.7 m along the road they do; end to end at exactly 4.8 m they touch."""
+    L, W = np.full(2, 4.8), np.full(2, 1.8)
+    assert traffic_overlap(np.array([0.0, 2.0]), np.array([5.0, 7.0]), L, W) is None
+    assert traffic_overlap(np.array([0.0, 4.7]), np.array([5.0, 6.7]), L, W) == (0, 1)
+    assert traffic_overlap(np.array([0.0, 4.8]), np.array([5.0, 5.0]), L, W) is None
+    assert traffic_overlap(np.array([7.0, 0.0, 3.0]), np.array([1.85, 1.85, 1.85]), np.full(3, 4.8),
+                           np.full(3, 1.8)) == (1, 2)            # the sorted neighbours, in the input's indices
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(st.floats(-60, 60), st.floats(0, 11.1), st.floats(3.0, 18.0), st.floats(1.5, 2.6)),
+                min_size=0, max_size=12))
+def test_traffic_overlap_finds_a_pair_exactly_when_some_pair_overlaps(cars):
+    """Against every pair, one by one: the sorted few-offsets search misses no overlap and invents none."""
+    x, y, L, W = (np.array([c[i] for c in cars], dtype=float) for i in range(4))
+    pairs = {(i, j) for i in range(len(cars)) for j in range(len(cars)) if i != j
+             and abs(x[i] - x[j]) < 0.5 * (L[i] + L[j]) and abs(y[i] - y[j]) < 0.5 * (W[i] + W[j])}
+    hit = traffic_overlap(x, y, L, W)
+    assert (hit is None) == (not pairs)
+    if hit is not None:
+        assert hit in pairs
 
 
 def test_rear_end_collision_at_the_closed_form_time():

@@ -8,7 +8,7 @@ description: >
   0.5 s when one merges close. The driver keeps lane 0 (lc_maneuver's advice is not taken).
 duration_s: 45.0
 dt_s: 0.01
-seed: 83
+seed: 86
 road: {lanes: 2, lane_width_m: 3.7}
 ego: {lane: 0, x_m: 0.0, v_mps: 25.0, set_speed_mps: 28.0}
 traffic: {engine: sumo, density_veh_per_km_lane: 8, desired_speed_mps: 25.0, speed_dev: 0.1, ahead_m: 800,

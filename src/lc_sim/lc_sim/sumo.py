@@ -107,6 +107,34 @@ def _vtype(tid: str, length: float, width: float, params: dict | None = None, **
     return f'  <vType id="{tid}" length="{length:.3f}" width="{width:.3f}" {extra}>{inner}</vType>\n'
 
 
+def start_speeds(vehicles: list[tuple[int, float, float, float | None]], desired_mps: float, min_gap_m: float,
+                 tau_s: float, decel_mps2: float) -> list[float]:
+    """The speed of every (lane, centre x, length, speed or None) at t = 0: a given speed stays; a None one gets
+    the largest speed up to ``desired_mps`` from which it can still stop behind its leader braking at
+    ``decel_mps2`` after reacting for ``tau_s`` (the safe speed of Krauss's model, SUMO's default):
+    v tau + v^2 / 2b <= gap - min_gap + v_leader^2 / 2b.  Worked from the front of each lane back, so a car
+    behind a slow one is slow too; a speed from its own gap alone started fast cars behind crawling ones, and
+    SUMO's drivers crashed into them in the first 2 s."""
+    out: list[float | None] = [v for _, _, _, v in vehicles]
+    b = decel_mps2
+    for lane in {ln for ln, *_ in vehicles}:
+        order = sorted((i for i, veh in enumerate(vehicles) if veh[0] == lane), key=lambda i: -vehicles[i][1])
+        for front, i in zip([None] + order[:-1], order):
+            if out[i] is not None:
+                continue
+            if front is None:
+                out[i] = desired_mps
+                continue
+            _, x, length, _ = vehicles[i]
+            _, xf, lf, _ = vehicles[front]
+            gap = (xf - 0.5 * lf) - (x + 0.5 * length) - min_gap_m
+            vl = float(out[front])
+            reach = (b * tau_s) ** 2 + vl * vl + 2.0 * b * gap
+            safe = -b * tau_s + math.sqrt(reach) if reach > 0.0 else 0.0
+            out[i] = min(desired_mps, max(0.0, safe))
+    return [float(v) for v in out]
+
+
 class SumoTraffic:
     """The traffic rows of lc_sim.traffic.Traffic (x, v, a, y, vy, lane per step; ids, length, width),
     filled by SUMO as the run goes (``advance``)."""
@@ -209,12 +237,15 @@ class SumoTraffic:
                  + _vtype("ego", ego.length_m, ego.width_m, {"has.ssm.device": "true"}, maxSpeed="70")
                  + "".join(_vtype(f"s{v.id}", v.length_m, v.width_m, maxSpeed="70") for v in self.scripted))
         # everyone departs at t = 0 where placed, without SUMO's insertion checks (the placement is ours): the
-        # SUMO vehicles at the speed their gap allows, min(desired, (gap - min_gap) / tau)
+        # SUMO vehicles at the speed their gap and their leader's speed allow (start_speeds)
         rows = [("ego", "ego", *on_edge(ego.lane, ego.x_m + 0.5 * ego.length_m), ego.v_mps)]
         rows += [(f"s{v.id}", f"s{v.id}", *on_edge(v.lane, v.x_m + 0.5 * v.length_m), v.v_mps)
                  for v in self.scripted]
-        others = [(v.lane, v.x_m, v.length_m) for v in self.scripted] + [(ego.lane, ego.x_m, ego.length_m)]
-        others += [(lane, x, length) for lane, x, _, length, _ in self.driven if lane != "ramp"]
+        others = [(v.lane, v.x_m, v.length_m, v.v_mps) for v in self.scripted] + \
+                 [(ego.lane, ego.x_m, ego.length_m, ego.v_mps)]
+        others += [(lane, x, length, v) for lane, x, v, length, _ in self.driven if lane != "ramp"]
+        fixed = len(self.scripted) + 1       # the speeds of the driven ones (but the ramp's) follow, in order
+        v_start = iter(start_speeds(others, sp.desired_speed_mps, sp.min_gap_m, sp.tau_s, sp.decel_mps2)[fixed:])
         types += "".join(_vtype(sid, length, width, **self._traffic_type(sp))
                          for sid, (_, _, v, length, width) in zip(self.sumo_ids[len(self.scripted):], self.driven)
                          if v is not None)
@@ -222,10 +253,9 @@ class SumoTraffic:
             if lane == "ramp":         # on the ramp, gap_m apart, the first 20 m before its end
                 rows.append((sid, "traffic", "r_ramp", 0, -(20.0 + x * self.ramp["gap_m"]), self.ramp["speed_mps"]))
                 continue
+            v_placed = next(v_start)
             if v0 is None:
-                ahead = [xo - 0.5 * lo for ln, xo, lo in others if ln == lane and xo > x]
-                gap = (min(ahead) if ahead else math.inf) - (x + 0.5 * length)
-                v0 = min(sp.desired_speed_mps, max(0.0, (gap - sp.min_gap_m) / sp.tau_s))
+                v0 = v_placed
                 tid = "traffic"
             else:
                 tid = sid                  # a vehicle of the scenario's own size, SUMO's driver type

@@ -57,6 +57,27 @@ def rects_overlap(ca: np.ndarray, cb: np.ndarray) -> bool:
     return True
 
 
+def traffic_overlap(x: np.ndarray, y: np.ndarray, length: np.ndarray, width: np.ndarray) -> tuple[int, int] | None:
+    """The first pair (i, j) of axis-aligned footprints centred at (x, y) that overlap (touching is not
+    overlapping), or None.  Sorted along the road, a vehicle can only overlap its neighbours within the
+    longest length, so this looks at a few offsets of the sorted order, not at all n^2 pairs."""
+    n = len(x)
+    if n < 2:
+        return None
+    o = np.argsort(x, kind="stable")
+    xo, yo, lo, wo = x[o], y[o], length[o], width[o]
+    reach = float(length.max())
+    for off in range(1, n):
+        dx = xo[off:] - xo[:-off]
+        if not (dx < reach).any():
+            return None
+        hit = (dx < 0.5 * (lo[off:] + lo[:-off])) & (np.abs(yo[off:] - yo[:-off]) < 0.5 * (wo[off:] + wo[:-off]))
+        if hit.any():
+            m = int(np.flatnonzero(hit)[0])
+            return int(o[m]), int(o[m + off])
+    return None
+
+
 class World:
     def __init__(self, sc: Scenario, vehicle: VehicleParams, lateral_model: str, seed: int, tick_s: float = 0.05,
                  work_dir: str = "", sumo_gui: bool = False):
@@ -151,13 +172,12 @@ class World:
                 if rects_overlap(ce, rect_corners(xs[j], ys[j], 0.0, tr.length[j], tr.width[j])):
                     self.collision = Collision(self.t, 0, int(tr.ids[j]))
                     return
-        # traffic against traffic: same lane (the one the centre is over), overlapping extents
-        lane = tr.lane[k]
-        order = np.lexsort((xs, lane))
-        for i, j in zip(order[:-1], order[1:]):
-            if lane[i] == lane[j] and xs[j] - xs[i] < 0.5 * (tr.length[i] + tr.length[j]):
-                self.collision = Collision(self.t, int(tr.ids[i]), int(tr.ids[j]))
-                return
+        # traffic against traffic: overlapping footprints (axis-aligned, as above).  Not "same lane": SUMO's
+        # sublane model keeps two cars side by side over one lane's centre during a change, which is no crash.
+        hit = traffic_overlap(xs, ys, tr.length, tr.width)
+        if hit is not None:
+            i, j = hit
+            self.collision = Collision(self.t, int(tr.ids[i]), int(tr.ids[j]))
 
     def ground_truth(self) -> np.ndarray:
         """Every vehicle including the ego (id 0), true state, map frame."""
