@@ -94,15 +94,17 @@ def test_a_platoon_of_eight_acc_vehicles_does_not_amplify_the_leads_braking(tmp_
 def test_a_car_entering_the_target_lane_is_answered_by_an_abort_and_the_floor(tmp_path):
     """Issue 17 item 4 through the real processes: a car moves from lane 2 into lane 1 while the ego changes
     into it.  lc_maneuver advises an abort (D41) before the ego is over the line, the driver steers back after
-    the reaction time, lc_mpc lets go at the abort; the time-gap floor (D40) brakes so the time gap stays at
-    0.5 s or more.  On 746bbec: 0.499 s, and the ego went on into lane 2 in one LANE_CHANGE of 9 s."""
+    the reaction time, lc_mpc lets go at the abort.  On 746bbec: 0.499 s, and the ego went on into lane 2 in one
+    LANE_CHANGE of 9 s.  With D41 alone the abort came at 2.65 s, when c's centre crossed into lane 1, and the
+    time-gap floor (D40) had to brake to hold 0.504 s; with D45 c counts in lane 1 while it is still merging:
+    the abort comes at 1.85 s, and the time gap stays above 1.5 s without the floor."""
     from lc_bringup.bag import read_bag
     from lc_common import contract as c
     s = run(tmp_path, "target_lane_intrusion")
     m = s["metrics"]
     (lc,) = m["lane_changes"]
     assert lc["mpc"]["how"] == "abort" and m["final_lane"] == 0
-    assert m["min_time_gap_s"] >= 0.5 and m["min_accel_mps2"] >= -8.0 - 1e-6
+    assert m["min_accel_mps2"] >= -8.0 - 1e-6
     aborts, sources = [], set()
     for topic, _, msg in read_bag(str(tmp_path / "run" / "bag"), {"/maneuver/advice", "/acc/status"}):
         if topic == "/acc/status":
@@ -113,7 +115,7 @@ def test_a_car_entering_the_target_lane_is_answered_by_an_abort_and_the_floor(tm
                 assert a.level is c.AdviceLevel.ERROR and a.side == 1 and "entered the target lane" in a.reason
                 aborts.append(a.t_ns * 1e-9)
     assert aborts and aborts[0] + 0.5 <= lc["mpc"]["release_s"] + 1e-9   # the driver's reaction, then back
-    assert "floor" in sources and "mpc" in sources
+    assert aborts[0] < 2.0 and m["min_time_gap_s"] > 1.5 and "mpc" in sources
 
 
 def test_a_change_begun_after_the_advice_was_withdrawn_is_steered_back(tmp_path):

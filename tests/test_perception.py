@@ -8,6 +8,7 @@ from lc_common.contract import SENSING_FIELDS
 from lc_common.params import build
 from lc_perception import kalman as kf
 from lc_common.contract import Role
+from lc_common.road import RoadParams
 from lc_perception.tracker import Tracker, TrackerParams, assign_roles
 
 DT = 0.05
@@ -123,6 +124,28 @@ def test_roles_on_a_hand_built_scene():
     roles = assign_roles(x, lane, ego_x=0.0, ego_lane=1)
     assert roles.tolist() == [Role.A, Role.LEFT_AHEAD, Role.LEFT_BEHIND, Role.RIGHT_AHEAD, Role.NONE,
                               Role.NONE, Role.NONE]
+
+
+def test_a_car_merging_from_the_lane_beyond_is_a_b_candidate():
+    """D45 on three lanes (w = 3.7 m, horizon 3 s, 0.2 m/s), the ego in lane 0 at x = 0: a car in lane 2 at
+    y = 8.5 m, 10 m ahead, moving right at 0.8 m/s is over the 7.4 m line in 1.4 s: it is the left lane's
+    nearest ahead, in front of a lane-1 car 30 m ahead.  Drifting at 0.1 m/s (noise), moving away, or 0.5 m/s
+    from its lane's centre (9.25 - 1.5 = 7.75 m > 7.4 m in 3 s) it is not; nor for vehicle a (by the centre)."""
+    road = RoadParams(lanes=3)
+    x = np.array([10.0, 30.0, 50.0])
+    lane = np.array([2, 1, 0])
+    for vy0, y0, left_ahead in ((-0.8, 8.5, 0), (-0.1, 8.5, 1), (0.8, 8.5, 1), (-0.5, 9.25, 1)):
+        roles = assign_roles(x, lane, 0.0, 0, np.array([y0, 5.55, 1.85]), np.array([vy0, 0.0, 0.0]), road)
+        assert roles[left_ahead] == Role.LEFT_AHEAD and roles[2] == Role.A, (vy0, y0)
+        assert (roles == Role.LEFT_AHEAD).sum() == 1
+    # from the right: the ego in lane 2, a lane-0 car moving left over the 3.7 m line; behind the ego too
+    roles = assign_roles(np.array([-12.0]), np.array([0]), 0.0, 2, np.array([3.0]), np.array([0.4]), road)
+    assert roles.tolist() == [Role.RIGHT_BEHIND]
+    # two lanes: nothing lies beyond (the thesis's road), and merge_horizon_s 0 turns it off
+    assert assign_roles(np.array([10.0]), np.array([1]), 0.0, 1, np.array([5.0]), np.array([-2.0]),
+                        RoadParams(lanes=2)).tolist() == [Role.A]
+    assert assign_roles(np.array([10.0]), np.array([2]), 0.0, 0, np.array([7.6]), np.array([-2.0]),
+                        RoadParams(lanes=3, merge_horizon_s=0.0)).tolist() == [Role.NONE]
 
 
 def test_prediction_with_covariance_over_the_lane_change_horizon():

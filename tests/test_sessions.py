@@ -439,3 +439,25 @@ def test_a_change_begun_into_a_gap_that_is_not_advised_is_told_to_steer_back_unt
     assert all(out[k].request.phase is c.Phase.NONE for k in centre_in_lane_0)
     after = [k for k in range(5, 30) if y_of(k) >= W]
     assert after and all(out[k].advice.event != c.ABORT_EVENT for k in after)
+
+
+def test_the_mpc_keeps_off_a_car_merging_into_the_target_lane_from_beyond():
+    """D45 in lc_mpc: changing left from lane 0 of 3, the leads are the origin lane's and the target lane's; a
+    lane-2 car 12 m ahead moving right at 1 m/s from y = 8.2 m (over the 7.4 m line in 0.8 s) is the target
+    lane's lead, in front of a lane-1 car 40 m ahead; one at 9.25 m holding its lane is not."""
+    from lc_mpc.core import LookupParams, MpcParams, SettleParams
+    from lc_mpc.session import MpcSession
+    s = MpcSession(build(MpcParams, {"jerk_max_mps3": 5.0}), VEH, RoadParams(lanes=3), LookupParams(), SettleParams())
+    assert s.watch.update(True, False, 1.85) is not None and (s.watch.origin_lane, s.watch.target_lane) == (0, 1)
+    odom = c.Odom(0, 0.0, 1.85, 0.0, 25.0)
+
+    def objs(y, vy):
+        o = np.zeros(3, dtype=c.PERCEPTION_DTYPE)
+        o["id"], o["x"], o["vx"], o["length"], o["width"] = [1, 2, 3], [12.0, 40.0, 30.0], [20.0, 24.0, 22.0], 4.8, 1.8
+        o["lane"], o["y"], o["vy"] = [2, 1, 0], [y, 5.55, 1.85], [vy, 0.0, 0.0]
+        return o
+    half = 0.5 * (VEH.length_m + 4.8)
+    leads, follower = s.neighbours(objs(8.2, -1.0), odom)
+    assert sorted(leads) == [(12.0, 20.0, half), (30.0, 22.0, half)] and follower is None
+    leads, _ = s.neighbours(objs(9.25, 0.0), odom)
+    assert sorted(leads) == [(30.0, 22.0, half), (40.0, 24.0, half)]

@@ -269,3 +269,18 @@ def test_a_sumo_scenario_without_sumo_installed_is_refused_before_anything_start
     assert proc.returncode == 2, proc.stderr
     assert "sumo_cutins.yaml: traffic.engine: " in proc.stderr and "pip install -e '.[sumo]'" in proc.stderr
     assert "Traceback" not in proc.stderr and not (tmp_path / "run").exists()
+
+
+@pytest.mark.graph
+def test_a_car_merging_from_the_lane_beyond_turns_the_advice_to_abort(tmp_path):
+    """sumo_merge_from_beyond (D45; sumo_traffic run 10, where the ego entered lane 1 at a 0.25 s time gap behind
+    a SUMO car that merged into it from lane 2 at the same time): the left change is aborted before the ego's
+    centre leaves lane 0, the time gap never goes below 1 s, and the ERROR comes after the indicator, while the
+    car is still in lane 2 by its centre (its centre crosses 7.4 m at 14.6 s)."""
+    s, series = _run_shipped(tmp_path, "sumo_merge_from_beyond")
+    m = s["metrics"]
+    assert m["min_time_gap_s"] > 1.0 and m["final_lane"] == 0
+    hows = [(lc["from_lane"], lc["to_lane"], lc["mpc"]["how"] if lc.get("mpc") else None) for lc in m["lane_changes"]]
+    assert (0, 0, "abort") in hows, hows
+    errors = [t for t, level, _ in series["advice"] if level == "ERROR" and 12.0 < t < 15.0]
+    assert errors and 13.0 < errors[0] < 14.0

@@ -7,3 +7,5 @@
       lanes: 2                   # lane 0 = rightmost
       lane_width_m: 3.7          # [m] lane k centred at y = (k + 0.5) w
       lc_lateral_tol_m: 0.3      # [m] a lane change ends (E14) within this of the target lane centre
+      merge_horizon_s: 3.0       # [s] a car from the lane beyond a side lane counts in it if over its line within this (D45)
+      merge_vy_min_mps: 0.2      # [m/s] ... moving towards it at least this fast

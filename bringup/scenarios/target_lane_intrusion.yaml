@@ -4,7 +4,8 @@ description: >
   30 m/s) closes on a slow vehicle a (20 m/s) in lane 0; lane 1 is free, the system advises a change to the left
   and the driver begins it. A car c in lane 2 (22 m/s) then changes into lane 1 just ahead of the ego. Before
   the ego is over the line lc_maneuver tells the driver to abort (D41: c breaks the start indicators, TIV <
-  0.5 s); the driver steers back after the reaction time; lc_mpc lets go at the abort; lc_acc follows a again.
+  0.5 s; since D45 already while c is merging, at 1.85 s instead of 2.65 s); the driver steers back after the
+  reaction time; lc_mpc lets go at the abort; lc_acc follows a again.
   Below every controller the time-gap floor (D40) keeps the time gap to c and a above 0.5 s, braking
   beyond the comfort bound if needed (down to the emergency bound).
 duration_s: 20.0

@@ -210,7 +210,8 @@ PERCEPTION = _t("/perception/objects", "sensor_msgs/msg/PointCloud2", PointCloud
                 "one point per confirmed track: `id` uint32 (the tracker's own, stable), `x`, `y` [m], `vx`, `vy` "
                 "[m/s], `ax` [m/s^2] (0 with the CV model), `length`, `width` [m] float64, `lane` int32 (with "
                 "hysteresis), `var_x`, `var_y` [m^2], `var_vx`, `var_vy` [m^2/s^2] float64 (the filter's variances), "
-                f"`role` uint8: {_ROLES_TEXT} (`Role`); `is_dense` false = degraded: the tracker's input was "
+                f"`role` uint8: {_ROLES_TEXT} (`Role`; a by the centre, the side lanes' also counting a car that "
+                "merges into them from the lane beyond: D45, `lc_common.road.merging_into`); `is_dense` false = degraded: the tracker's input was "
                 "refused or missing this tick, the tracks are predicted, not measured (`ObjectList.degraded`)",
                 "every tick")
 CONTROL_CMD = _t("/control/cmd", "geometry_msgs/msg/WrenchStamped", WrenchStamped, "lc_acc", "`base_link`",

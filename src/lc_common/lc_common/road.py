@@ -8,6 +8,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .params import param
 
 
@@ -19,6 +21,11 @@ class RoadParams:
     lane_width_m: float = param(3.7, "m", 2.5, 5.0, "lane width: lane k centred at y = (k + 0.5) w")
     lc_lateral_tol_m: float = param(0.3, "m", 0.01, 2.0, "a lane change ends (E14) within this of the target "
                                                          "lane's centre (lc_common.lanechange)")
+    merge_horizon_s: float = param(3.0, "s", 0.0, 10.0, "a vehicle in the lane beyond a side lane whose lateral "
+                                                       "speed takes its centre over that lane's line within this "
+                                                       "time counts in the side lane (D45, ``merging_into``); 0: off")
+    merge_vy_min_mps: float = param(0.2, "m/s", 0.0, 5.0, "... if it moves towards it at least this fast (below: "
+                                                          "a tracker's noise)")
 
 
 def lane_index(y_m: float, lane_width_m: float, lanes: int) -> int:
@@ -29,3 +36,20 @@ def lane_index(y_m: float, lane_width_m: float, lanes: int) -> int:
 def lane_centre(lane: int, lane_width_m: float) -> float:
     """The centre line of lane k: y = (k + 0.5) w."""
     return (lane + 0.5) * lane_width_m
+
+
+def merging_into(lane: np.ndarray, y: np.ndarray, vy: np.ndarray, target: int, side: int,
+                 road: RoadParams) -> np.ndarray:
+    """D45: which rows are in lane ``target`` for a change to it from lane ``target - side`` (side +1 = left):
+    those in it, and those in the lane beyond it (``target + side``) moving towards it at ``merge_vy_min_mps``
+    or more whose centre, at that lateral speed, is over the line between the two within ``merge_horizon_s``.
+    The thesis's road has two lanes (Fig. 3.3): nothing lies beyond its target lane.  On three, a car from the
+    far lane can take the gap the ego is changing into at the same time (sumo_traffic run 10)."""
+    mask = lane == target
+    beyond = target + side
+    if road.merge_horizon_s <= 0.0 or not 0 <= beyond < road.lanes:
+        return mask
+    line = (target + (1 if side > 0 else 0)) * road.lane_width_m
+    towards = -side * vy >= road.merge_vy_min_mps
+    crosses = -side * (y + vy * road.merge_horizon_s - line) > 0.0
+    return mask | ((lane == beyond) & towards & crosses)

@@ -15,7 +15,7 @@ import numpy as np
 
 from lc_common import contract as c
 from lc_common.lanechange import LaneChangeWatch
-from lc_common.road import RoadParams, lane_index
+from lc_common.road import RoadParams, lane_index, merging_into
 from lc_common.vehicle import VehicleParams
 
 from .core import (LongitudinalMpc, LookupParams, MpcParams, PlanClock, Reference, SettleParams, Tracking,
@@ -115,19 +115,24 @@ class MpcSession:
     def neighbours(self, objs: np.ndarray | None, odom: c.Odom) -> tuple[list, tuple | None]:
         """The nearest vehicle ahead (centre ahead of the ego's centre) in the lane the change started from and in
         its target lane, and the nearest behind in the target lane: by lane, not by role, because the roles follow
-        the ego's lane and swap as it crosses."""
+        the ego's lane and swap as it crosses.  In the target lane counts a car merging into it from the lane beyond
+        (D45, lc_common.road.merging_into), as for lc_perception's roles."""
         if objs is None:
             return [], None
         ego_length = self.vehicle.length_m
         out, follower = [], None
-        r = objs[(objs["lane"] == self.watch.target_lane) & (objs["x"] <= odom.x_m)]
+        target = self.watch.target_lane
+        in_lane = {self.watch.origin_lane: objs["lane"] == self.watch.origin_lane,
+                   target: merging_into(objs["lane"], objs["y"], objs["vy"], target,
+                                        1 if target > self.watch.origin_lane else -1, self.road)}
+        r = objs[in_lane[target] & (objs["x"] <= odom.x_m)]
         if r.size:
             k = int(np.argmax(r["x"]))
             follower = (float(r["x"][k]), float(r["vx"][k]), 0.5 * (ego_length + float(r["length"][k])))
         # the original lane's lead matters until the ego's centre is over the line
         in_target = lane_index(odom.y_m, self.road.lane_width_m, self.road.lanes) == self.watch.target_lane
         for lane in (self.watch.target_lane,) if in_target else (self.watch.origin_lane, self.watch.target_lane):
-            r = objs[(objs["lane"] == lane) & (objs["x"] > odom.x_m)]
+            r = objs[in_lane[lane] & (objs["x"] > odom.x_m)]
             if r.size:
                 k = int(np.argmin(r["x"]))
                 out.append((float(r["x"][k]), float(r["vx"][k]), 0.5 * (ego_length + float(r["length"][k]))))

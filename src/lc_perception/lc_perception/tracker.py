@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from lc_common.road import RoadParams, lane_centre, lane_index
+from lc_common.road import RoadParams, lane_centre, lane_index, merging_into
 from lc_common.contract import PERCEPTION_DTYPE, Role
 from lc_common.params import param
 
@@ -160,7 +160,7 @@ class Tracker:
         out["var_vx"], out["var_vy"] = P[:, m.ivx, m.ivx], P[:, m.ivy, m.ivy]
         if ego_x is not None:
             ego_lane = lane_index(ego_y, self.road.lane_width_m, self.road.lanes)
-            out["role"] = assign_roles(out["x"], out["lane"], ego_x, ego_lane)
+            out["role"] = assign_roles(out["x"], out["lane"], ego_x, ego_lane, out["y"], out["vy"], self.road)
         return out
 
     def track_state(self, track_id: int) -> tuple[np.ndarray, np.ndarray]:
@@ -169,15 +169,18 @@ class Tracker:
         return self.x[i].copy(), self.P[i].copy()
 
 
-def assign_roles(x: np.ndarray, lane: np.ndarray, ego_x: float, ego_lane: int) -> np.ndarray:
-    """Role codes: a, and the nearest ahead/behind in the lanes left (+1) and right (-1)."""
+def assign_roles(x: np.ndarray, lane: np.ndarray, ego_x: float, ego_lane: int, y: np.ndarray | None = None,
+                 vy: np.ndarray | None = None, road: RoadParams | None = None) -> np.ndarray:
+    """Role codes: a (the ego's lane: by the centre, thesis Fig. 3.3), and the nearest ahead/behind in the lanes
+    left (+1) and right (-1), counting a car that merges into that lane from the one beyond it (D45,
+    lc_common.road.merging_into; given y, vy and the road)."""
     roles = np.zeros(len(x), dtype=np.uint8)
-    for target, ahead_role, behind_role in ((ego_lane, Role.A, None),
-                                            (ego_lane + 1, Role.LEFT_AHEAD, Role.LEFT_BEHIND),
-                                            (ego_lane - 1, Role.RIGHT_AHEAD, Role.RIGHT_BEHIND)):
+    for side, target, ahead_role, behind_role in ((0, ego_lane, Role.A, None),
+                                                  (1, ego_lane + 1, Role.LEFT_AHEAD, Role.LEFT_BEHIND),
+                                                  (-1, ego_lane - 1, Role.RIGHT_AHEAD, Role.RIGHT_BEHIND)):
         if target < 0:
             continue           # lane -1 is off the road (the tracker's lane of a vehicle beyond the outer line)
-        in_lane = lane == target
+        in_lane = merging_into(lane, y, vy, target, side, road) if side and road is not None else lane == target
         ahead = in_lane & (x >= ego_x)
         if ahead.any():
             roles[np.flatnonzero(ahead)[np.argmin(x[ahead])]] = ahead_role
