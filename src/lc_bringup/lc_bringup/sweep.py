@@ -349,6 +349,11 @@ COLOURS = {"changed": "tab:green", "advised": "tab:olive", "not advised": "tab:g
            "failure": "tab:red"}
 
 
+def _say(ax, text: str) -> None:
+    """An empty panel says why it is empty (an empty pair of axes reads as a bug)."""
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=10, color="0.35")
+
+
 def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] | None = None) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -363,6 +368,8 @@ def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] 
         v = np.array([min(r[key], cap) for r in rows if r[key] is not None and math.isfinite(r[key])])
         if v.size:
             ax.hist(v, bins=40, color="tab:blue", alpha=0.8)
+        else:
+            _say(ax, "no run has a value here" if key != "lc_time_s" else "no lane change completed in this family")
         if limit is not None:
             ax.axvline(limit, color="tab:red", ls="--", lw=1, label=f"failure below {limit:g}")
             ax.legend(fontsize=8)
@@ -391,6 +398,9 @@ def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] 
     ax.set_ylabel("x_b - x_E at t = 0 [m]")
     if pts:                     # a family without a vehicle beside the ego (SUMO's traffic) has no map
         ax.legend(fontsize=6, loc="upper left", markerscale=2)
+    else:
+        for a in (axes.flat[6], axes.flat[7]):
+            _say(a, "no scripted vehicle b in this family\n(its traffic is SUMO's): no map, the curves only")
     ax = axes.flat[6]
     for name, colour in COLOURS.items():
         sel = [r for r in pts if outcome_of(r) == name]
