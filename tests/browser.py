@@ -97,13 +97,24 @@ def wait_for(d, js: str, timeout_s: float = 60.0, every_s: float = 0.05):
 
 class Person:
     """Steers the ego to a lane centre with the arrow keys, as someone watching the page would: a look at the
-    frame, then the key towards the steering wheel angle a lateral-position loop asks for (held or released)."""
+    frame, then the key towards the steering wheel angle a lateral-position loop asks for (held or released).
+
+    Like a person, it knows what its hands did since what it sees: the frame is old by the time it is read (by
+    the page's own clock, plus a tick on the way), so the wheel is carried forward over that age by the keys it
+    held (the page's wheel: 0.3 rad/s towards the key's side, back to the centre when none is held), and the car
+    by its lateral speed and yaw rate.  Without that, a busy machine that shows frames 0.5 s late made the loop
+    steer on past the lane and off the road."""
+
+    STEER_RATE = 0.3            # lc_web's steer_rate_radps (bringup/params/lc_web.yaml)
+    STEER_MAX = 0.5
+    TICK_S = 0.05
 
     def __init__(self, d, wheelbase_m: float = 2.72, steering_ratio: float = 16.0):
         from selenium.webdriver.common.action_chains import ActionChains
         self.d, self.L, self.ratio = d, wheelbase_m, steering_ratio
         self.chain = ActionChains
         self.down: str | None = None
+        self.held: list[tuple[float, str | None]] = [(time.monotonic(), None)]   # (since, key), newest last
 
     def hold(self, key: str | None) -> None:
         if key == self.down:
@@ -115,9 +126,29 @@ class Person:
             a.key_down(key)
         a.perform()
         self.down = key
+        self.held.append((time.monotonic(), key))
+        del self.held[:-50]
 
     def press(self, key: str) -> None:
         self.chain(self.d).send_keys(key).perform()
+
+    def wheel_now(self, wheel_seen: float, age_s: float) -> float:
+        """The wheel now, from the one seen ``age_s`` ago and the keys held since."""
+        now = time.monotonic()
+        w, t = wheel_seen, now - age_s
+        for k, (since, key) in enumerate(self.held):
+            until = self.held[k + 1][0] if k + 1 < len(self.held) else now
+            a, b = max(since, t), until
+            if b <= a:
+                continue
+            step = self.STEER_RATE * (b - a)
+            if key == LEFT:
+                w = min(w + step, self.STEER_MAX)
+            elif key == RIGHT:
+                w = max(w - step, -self.STEER_MAX)
+            else:
+                w = max(w - step, 0.0) if w > 0 else min(w + step, 0.0)
+        return w
 
     def steer_to(self, y_target: float, duration_s: float = 4.0, settle_s: float = 0.5,
                  timeout_s: float = 12.0) -> list[dict]:
@@ -127,23 +158,28 @@ class Person:
         seen, settled_since, t0, y0 = [], None, None, None
         end = time.monotonic() + timeout_s
         while time.monotonic() < end:
-            f = self.d.execute_script("return window.lc.frame")
+            f, age_ms = self.d.execute_script("return [window.lc.frame, performance.now() - window.lc.frameAt]")
             seen.append(f)
+            age = max(float(age_ms), 0.0) * 1e-3 + self.TICK_S
             if t0 is None:
                 t0, y0 = f["t"], f["ego"]["y"]
-            s = min(max((f["t"] - t0) / duration_s, 0.0), 1.0)
+            v, psi = max(f["ego"]["v"], 5.0), f["ego"]["psi"]
+            wheel = self.wheel_now(f["person"]["wheel_rad"] if f.get("person") else 0.0, age)
+            k_turn = 1.0 / (self.L + UNDERSTEER_S2PM * v ** 2)         # curvature per road-wheel angle [1/m]
+            psi_now = psi + v * k_turn * 0.5 * (wheel + (f["person"]["wheel_rad"] if f.get("person") else 0.0)) \
+                / self.ratio * age
+            vy = v * math.sin(psi_now)
+            y = f["ego"]["y"] + v * math.sin(0.5 * (psi + psi_now)) * age
+            s = min(max((f["t"] + age - t0) / duration_s, 0.0), 1.0)
             dy = y_target - y0
             y_ref = y0 + dy * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)
             vy_ref = dy * (30 * s ** 2 - 60 * s ** 3 + 30 * s ** 4) / duration_s
             ay_ref = dy * (60 * s - 180 * s ** 2 + 120 * s ** 3) / duration_s ** 2
-            v, psi = max(f["ego"]["v"], 5.0), f["ego"]["psi"]
-            vy = v * math.sin(psi)
-            ay = ay_ref + 1.2 * (y_ref - f["ego"]["y"]) + 2.2 * (vy_ref - vy)
+            ay = ay_ref + 1.2 * (y_ref - y) + 2.2 * (vy_ref - vy)
             # the wheel for ay in a steady turn of the understeering car (K_us v^2 doubles it at 25 m/s), 0.8 of it
-            wheel_want = max(-0.35, min(0.35, 0.8 * ay * (self.L + UNDERSTEER_S2PM * v ** 2) / v ** 2 * self.ratio))
-            wheel = f["person"]["wheel_rad"] if f.get("person") else 0.0
+            wheel_want = max(-0.35, min(0.35, 0.8 * ay / (v ** 2 * k_turn) * self.ratio))
             self.hold(LEFT if wheel_want > wheel + 0.01 else RIGHT if wheel_want < wheel - 0.01 else None)
-            if s >= 1.0 and abs(y_target - f["ego"]["y"]) < 0.25 and abs(vy) < 0.15:
+            if s >= 1.0 and abs(y_target - f["ego"]["y"]) < 0.25 and abs(v * math.sin(psi)) < 0.15:
                 settled_since = f["t"] if settled_since is None else settled_since
                 if f["t"] - settled_since >= settle_s:
                     break

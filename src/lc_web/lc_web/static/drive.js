@@ -2,8 +2,10 @@
 // and, when driving, the person's keys or gamepad to the bridge (lc_web.controls). No library, nothing fetched
 // from elsewhere. window.lc holds what a test reads: the frame shown, frames drawn, frame rate.
 "use strict";
-// lc.pressed: the wall time [ms since the epoch] of the last press (bench/bench_drive.py)
-const lc = window.lc = { frame: null, frames: 0, drawn: 0, fps: 0, mode: null, ended: false, sent: 0, pressed: 0 };
+// lc.pressed: the wall time [ms since the epoch] of the last press (bench/bench_drive.py); lc.frameAt: when the
+// frame shown arrived [performance.now() ms] (the tests' person: how old what it sees is)
+const lc = window.lc = { frame: null, frames: 0, drawn: 0, fps: 0, mode: null, ended: false, sent: 0, pressed: 0,
+                         frameAt: 0 };
 const $ = (id) => document.getElementById(id);
 const canvas = $("road"), g = canvas.getContext("2d");
 const BEHIND_M = 30, AHEAD_M = 100, LATERAL = 1.6;
@@ -56,7 +58,7 @@ function draw() {
 }
 
 function show(f) {
-  lc.frame = f; lc.frames++;
+  lc.frame = f; lc.frames++; lc.frameAt = performance.now();
   $("clock").textContent = `t = ${f.t.toFixed(2)} s`;
   const k = f.cluster;
   $("speed").innerHTML = `${k.v_kmh.toFixed(0)} <small>km/h</small>`;
