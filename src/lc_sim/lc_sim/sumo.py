@@ -253,12 +253,9 @@ class SumoTraffic:
             if lane == "ramp":         # on the ramp, gap_m apart, the first 20 m before its end
                 rows.append((sid, "traffic", "r_ramp", 0, -(20.0 + x * self.ramp["gap_m"]), self.ramp["speed_mps"]))
                 continue
-            v_placed = next(v_start)
-            if v0 is None:
-                v0 = v_placed
-                tid = "traffic"
-            else:
-                tid = sid                  # a vehicle of the scenario's own size, SUMO's driver type
+            # placed by us: the traffic's type; given by the scenario: its own size, SUMO's driver type
+            tid = "traffic" if v0 is None else sid
+            v0 = next(v_start)             # a given speed stays what it was (start_speeds)
             rows.append((sid, tid, *on_edge(lane, x + 0.5 * length), v0))
         (self.work / "types.add.xml").write_text(f"<additional>\n{types}</additional>\n")
         vehicles = "".join(f'  <vehicle id="{sid}" type="{tid}" route="{route}" depart="0" departLane="{lane}" '
