@@ -105,16 +105,22 @@ class Person:
     by its lateral speed and yaw rate.  Without that, a busy machine that shows frames 0.5 s late made the loop
     steer on past the lane and off the road."""
 
-    STEER_RATE = 0.3            # lc_web's steer_rate_radps (bringup/params/lc_web.yaml)
-    STEER_MAX = 0.5
     TICK_S = 0.05
 
     def __init__(self, d, wheelbase_m: float = 2.72, steering_ratio: float = 16.0):
         from selenium.webdriver.common.action_chains import ActionChains
+        from lc_common.params import build, load_yaml
+        from lc_web.controls import WebParams
+        web = build(WebParams, load_yaml(str(REPO / "bringup" / "params" / "lc_web.yaml"), "lc_web"))
+        self.steer_rate, self.steer_max = web.steer_rate_radps, web.steer_max_rad   # the bridge's own wheel
         self.d, self.L, self.ratio = d, wheelbase_m, steering_ratio
         self.chain = ActionChains
-        self.down: str | None = None
         self.held: list[tuple[float, str | None]] = [(time.monotonic(), None)]   # (since, key), newest last
+
+    @property
+    def down(self) -> str | None:
+        """The key held now (None: none)."""
+        return self.held[-1][1]
 
     def hold(self, key: str | None) -> None:
         if key == self.down:
@@ -125,7 +131,6 @@ class Person:
         if key is not None:
             a.key_down(key)
         a.perform()
-        self.down = key
         self.held.append((time.monotonic(), key))
         del self.held[:-50]
 
@@ -141,11 +146,11 @@ class Person:
             a, b = max(since, t), until
             if b <= a:
                 continue
-            step = self.STEER_RATE * (b - a)
+            step = self.steer_rate * (b - a)
             if key == LEFT:
-                w = min(w + step, self.STEER_MAX)
+                w = min(w + step, self.steer_max)
             elif key == RIGHT:
-                w = max(w - step, -self.STEER_MAX)
+                w = max(w - step, -self.steer_max)
             else:
                 w = max(w - step, 0.0) if w > 0 else min(w + step, 0.0)
         return w
@@ -164,10 +169,10 @@ class Person:
             if t0 is None:
                 t0, y0 = f["t"], f["ego"]["y"]
             v, psi = max(f["ego"]["v"], 5.0), f["ego"]["psi"]
-            wheel = self.wheel_now(f["person"]["wheel_rad"] if f.get("person") else 0.0, age)
+            wheel_seen = f["person"]["wheel_rad"] if f.get("person") else 0.0
+            wheel = self.wheel_now(wheel_seen, age)
             k_turn = 1.0 / (self.L + UNDERSTEER_S2PM * v ** 2)         # curvature per road-wheel angle [1/m]
-            psi_now = psi + v * k_turn * 0.5 * (wheel + (f["person"]["wheel_rad"] if f.get("person") else 0.0)) \
-                / self.ratio * age
+            psi_now = psi + v * k_turn * 0.5 * (wheel + wheel_seen) / self.ratio * age
             vy = v * math.sin(psi_now)
             y = f["ego"]["y"] + v * math.sin(0.5 * (psi + psi_now)) * age
             s = min(max((f["t"] + age - t0) / duration_s, 0.0), 1.0)
