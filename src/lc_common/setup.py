@@ -9,7 +9,7 @@ package_name = "lc_common"
 setup(
     name=package_name,
     version="0.1.0",
-    packages=[package_name],
+    packages=[package_name, package_name + ".contract"],
     package_data={package_name: ["dds/*.xml"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),

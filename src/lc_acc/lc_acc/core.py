@@ -1,11 +1,17 @@
 """ACC core and longitudinal arbiter: one ``update()`` per control period, no messaging.
 
-Per step: select the lead, compute the events of Table 2.3, advance the FSM, run
-the controller of the state (section 2.2), never above the cruise command (so the
-ego never exceeds the set speed), apply the comfort limits (acceleration, jerk),
-and convert to the single net force the plant applies.  In LANE_CHANGE the MPC's
-force is forwarded while it is fresh; otherwise the arbiter falls back to its own
-laws, following the nearer of the leads in the current and the target lane.
+``AccCore.update`` is a pipeline of named stages, each in its own module with its own tests:
+
+1. **leads** (:mod:`.leads`): vehicle a, the vehicle ahead in the other lane while straddling (D34), cut-ins (D43),
+   the target lane's lead during a change;
+2. **FSM** (:mod:`.fsm`): Table 2.3's events, E4 / E14, Fig. 2.6's machine;
+3. **the state's law** (:mod:`.controllers`, section 2.2): cruise PI, transitional, constant time gap, never above
+   the cruise command (so the ego never exceeds the set speed); in LANE_CHANGE lc_mpc's force while its gate
+   (:class:`.arbiter.MpcGate`: fresh, no emergency, inside the envelope) lets it through, else the fallback law
+   against the nearer lead of the current and the target lane;
+4. **the arbiter's bounds** (:mod:`.arbiter`): the governor (D39), the time-gap floor (D40), degraded input;
+5. **the limiter** (:mod:`.limiter`): comfort and emergency bounds, jerk;
+6. **the force**: eq. 2.1.1 solved for the input, plus the observed resistance.
 """
 from __future__ import annotations
 
@@ -14,16 +20,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lc_common.contract import Role
-from lc_common.lanechange import LaneChangeWatch
-from lc_common.road import RoadParams, lane_index
 from lc_common.indicators import ttc_s
+from lc_common.lanechange import LaneChangeWatch
 from lc_common.params import param
+from lc_common.road import RoadParams, lane_index
 from lc_common.vehicle import VehicleParams
 
-from .controllers import (CruisePI, accel_to_force, approach_accel, ctg_accel, force_to_accel,
-                          jerk_limit_mps3, rate_limit)
-from .fsm import AccFsm, AccState, events
+from .arbiter import Blind, Degraded, Governor, MpcGate, fallback_law, time_gap_floor
+from .controllers import CruisePI, accel_to_force, approach_accel, ctg_accel, jerk_limit_mps3
+from .fsm import AccState, AccTransitions
+from .leads import (Lead, covered_lanes, lead_from_roles, nearest, path_lead, path_leads, select_cut_in,
+                    select_follower, select_lead)
+from .limiter import limit_accel
+
+__all__ = ["AccCore", "AccInput", "AccOutput", "AccParams", "AccState", "Blind", "Lead", "covered_lanes",
+           "lead_from_roles", "nearest", "select_cut_in", "select_follower", "select_lead"]
 
 
 @dataclass(frozen=True)
@@ -109,83 +120,6 @@ class AccParams:
             raise ValueError("time_gap_options_s: at least three selectable time gaps")
 
 
-@dataclass(frozen=True)
-class Lead:
-    id: int
-    gap_m: float      # bumper to bumper
-    v_mps: float
-
-
-def select_lead(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int, lane_width_m: float) -> Lead | None:
-    """The nearest vehicle ahead (rear bumper ahead of the ego's front bumper) in ``lane``."""
-    if objects.size == 0:
-        return None
-    lanes = np.floor(objects["y"] / lane_width_m).astype(int)
-    gap = (objects["x"] - 0.5 * objects["length"]) - (x_ego + 0.5 * ego_length_m)
-    # a vehicle alongside (gap < 0 but its front ahead of our front) still blocks the lane
-    ahead = (lanes == lane) & (objects["x"] + 0.5 * objects["length"] > x_ego + 0.5 * ego_length_m)
-    if not ahead.any():
-        return None
-    j = np.flatnonzero(ahead)[np.argmin(gap[ahead])]
-    return Lead(int(objects["id"][j]), float(max(gap[j], 0.0)), float(objects["vx"][j]))
-
-
-def select_follower(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int,
-                    lane_width_m: float) -> Lead | None:
-    """The nearest vehicle behind (front bumper behind the ego's rear bumper) in ``lane``: gap, speed."""
-    if objects.size == 0:
-        return None
-    lanes = np.floor(objects["y"] / lane_width_m).astype(int)
-    gap = (x_ego - 0.5 * ego_length_m) - (objects["x"] + 0.5 * objects["length"])
-    behind = (lanes == lane) & (gap >= 0.0)
-    if not behind.any():
-        return None
-    j = np.flatnonzero(behind)[np.argmin(gap[behind])]
-    return Lead(int(objects["id"][j]), float(gap[j]), float(objects["vx"][j]))
-
-
-def select_cut_in(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int, lane_width_m: float,
-                  horizon_s: float, overlap_m: float) -> Lead | None:
-    """D43: the nearest vehicle ahead whose body overlaps ``lane`` by at least ``overlap_m`` now, or will at its
-    lateral speed within ``horizon_s`` (a cut-in seen coming, not only once its centre is over the line)."""
-    if objects.size == 0 or horizon_s <= 0.0:
-        return None
-    lo, hi = lane * lane_width_m, (lane + 1) * lane_width_m
-    half, y = 0.5 * objects["width"], objects["y"]
-
-    def overlap(yc):
-        return np.minimum(yc + half, hi) - np.maximum(yc - half, lo)
-    # any vehicle whose body is in the lane counts, whatever lane its centre is in: the tracker's lane of a cutter
-    # switches with hysteresis, and a lead that vanished between the two would let the ego cruise at it
-    into = np.maximum(overlap(y), overlap(y + objects["vy"] * horizon_s)) >= overlap_m
-    gap = (objects["x"] - 0.5 * objects["length"]) - (x_ego + 0.5 * ego_length_m)
-    cand = into & (objects["x"] + 0.5 * objects["length"] > x_ego + 0.5 * ego_length_m)
-    if not cand.any():
-        return None
-    j = np.flatnonzero(cand)[np.argmin(gap[cand])]
-    return Lead(int(objects["id"][j]), float(max(gap[j], 0.0)), float(objects["vx"][j]))
-
-
-def covered_lanes(y_m: float, width_m: float, lane_width_m: float, lanes: int) -> range:
-    """The lanes the ego's body overlaps (one when it is inside a lane, two when it straddles a line)."""
-    return range(lane_index(y_m - 0.5 * width_m, lane_width_m, lanes),
-                 lane_index(y_m + 0.5 * width_m, lane_width_m, lanes) + 1)
-
-
-def nearest(*leads: Lead | None) -> Lead | None:
-    have = [ld for ld in leads if ld is not None]
-    return min(have, key=lambda ld: ld.gap_m) if have else None
-
-
-def lead_from_roles(objects: np.ndarray, x_ego: float, ego_length_m: float) -> Lead | None:
-    """Vehicle a as lc_perception marked it (so the ACC does not redo the selection)."""
-    a = objects[objects["role"] == Role.A]
-    if a.size == 0:
-        return None
-    gap = (a["x"][0] - 0.5 * a["length"][0]) - (x_ego + 0.5 * ego_length_m)
-    return Lead(int(a["id"][0]), float(max(gap, 0.0)), float(a["vx"][0]))
-
-
 @dataclass
 class AccInput:
     t_s: float
@@ -216,29 +150,31 @@ class AccOutput:
 
 
 class AccCore:
-    """``state``: where the machine starts (CRUISE; FOLLOW for a vehicle of a formed platoon)."""
+    """One ``update()`` per control period: a pipeline of named stages (each a function or a small class of its
+    own, unit-tested alone), no messaging.  ``state``: where the machine starts (CRUISE; FOLLOW for a vehicle of a
+    formed platoon)."""
 
     def __init__(self, p: AccParams, vehicle: VehicleParams, tick_s: float, road: RoadParams = RoadParams(),
                  state: AccState = AccState.CRUISE):
         self.p, self.vehicle, self.road, self.dt = p, vehicle, road, tick_s
-        self.fsm = AccFsm(state)
+        # E4 / E14 by the rule lc_maneuver and lc_mpc use on the same inputs (lc_common.lanechange)
+        self.transitions = AccTransitions(LaneChangeWatch.of(road), state)
+        self.fsm = self.transitions.fsm
         self.pi = CruisePI(p.cruise_omega)
+        self.gate, self.governor = MpcGate(p, vehicle, tick_s), Governor(p, vehicle, road, tick_s)
+        self.degraded = Degraded(p)
         self.a_prev = 0.0
         self.h = p.time_gap_s
-        self.target_lane: int | None = None
-        # E4 / E14 by the rule lc_maneuver and lc_mpc use on the same inputs (lc_common.lanechange)
-        self.watch = LaneChangeWatch.of(road)
-        self._lc_over = False
         self._gap_btn_prev = False
-        self.blind: Blind | None = None          # since when the data is bad, and what the ego did then
         self.last_speed: tuple[float, float] | None = None  # (t_s, v_mps): measured, or dead-reckoned without odometry
         self.resistance_n = 0.0                  # the observer's estimate (0 when it is off)
         self._applied: tuple[float, float, float] | None = None   # (t_s, v_mps, force_n) of the last command
-        self._mpc_a: float | None = None         # the acceleration of /mpc/cmd accepted last tick (None: not)
         self._last_source = ""
         self._lc_v_ef: float | None = None       # the advised v_Ef of the change in progress
-        self._cap: float | None = None           # the governor's speed cap (D39), moving at a bounded rate
-        self._follower_cap = False               # ... raised to a faster follower's speed
+
+    @property
+    def target_lane(self) -> int | None:
+        return self.transitions.target_lane
 
     def lane_of(self, y_m: float) -> int:
         return lane_index(y_m, self.road.lane_width_m, self.road.lanes)
@@ -265,201 +201,111 @@ class AccCore:
         return accel_to_force(self.vehicle, a_mps2, v_mps) + self.resistance_n / self.vehicle.transmission_c
 
     def update(self, inp: AccInput) -> AccOutput:
-        p, warnings, road, ego_length = self.p, [], self.road, self.vehicle.length_m
-        self.observe(inp.t_s, inp.v_mps)
-        if inp.gap_button and not self._gap_btn_prev:
-            opts = p.time_gap_options_s
-            i = min(range(len(opts)), key=lambda k: abs(opts[k] - self.h))
-            self.h = opts[(i + 1) % len(opts)]
-        self._gap_btn_prev = inp.gap_button
+        p, v, objs, warnings = self.p, inp.v_mps, inp.objects, []
+        self.observe(inp.t_s, v)
+        self._gap_button(inp.gap_button)
         lane = self.lane_of(inp.y_m)
-        have_objects = inp.objects is not None
-        objs = inp.objects if have_objects else np.zeros(0, dtype=[("x", "f8")])
-        if not have_objects:
-            lead = None
-        else:
-            lead = (lead_from_roles(objs, inp.x_m, ego_length) if "role" in objs.dtype.names
-                    else select_lead(objs, inp.x_m, ego_length, lane, road.lane_width_m))
-            # D34: straddling a line (an abort, a drift) the vehicle ahead in the other lane is in
-            # the path too; by the centre's lane alone the ACC would "lose" it and cruise at it
-            for other in covered_lanes(inp.y_m, self.vehicle.width_m, road.lane_width_m, road.lanes):
-                if other != lane:
-                    lead = nearest(lead, select_lead(objs, inp.x_m, ego_length, other, road.lane_width_m))
-            if "vy" in objs.dtype.names:
-                lead = nearest(lead, select_cut_in(objs, inp.x_m, ego_length, lane, road.lane_width_m,
-                                                   p.cut_in_horizon_s, p.cut_in_overlap_m))
-        lc = self.watch.update(inp.left, inp.right, inp.y_m)
-        if lc is not None and lc.kind == "ignored":
-            warnings.append(f"{lc.reason}: ignored")
-        lc_cmd = lc is not None and lc.kind == "start"
-        if lc is not None and lc.kind in ("end", "abort"):
-            self._lc_over = True
-        # E14 once the ego is in the lane and the MPC has released it (it settles the ego on the
-        # plan's end state first: lc_mpc's settle phase; without an MPC at once)
-        lc_done = self._lc_over and inp.mpc_force_n is None
-        if lc_cmd:
-            self.target_lane, self._lc_over = lc.target_lane, False
-        ev = events(lead.gap_m if lead else None, inp.v_mps, lead.v_mps if lead else None, self.h,
-                    p.d_max_time_s, p.d_tol_m, p.v_tol_mps, lc_cmd, lc_done)
-        event = self.fsm.update(ev)
-        state = self.fsm.state
-        if event == "E14":
-            self.target_lane, self._lc_over = None, False
-
-        v = inp.v_mps
-        ttc = ttc_s(lead.gap_m, v, lead.v_mps) if lead else math.inf
-        emergency = ttc < p.emergency_ttc_s
-        lo = p.emergency_a_min_mps2 if emergency else p.a_min_mps2
-        v_ref = inp.set_speed_mps
-        if state is AccState.LANE_CHANGE:
-            # the change was planned to end at v_Ef (Table 3.3); E3 lets it exceed v_des by up to v_T (D28). The
-            # advice of the change holds it until E14 (lc_maneuver's advice ends with the lateral end, lc_mpc
-            # settles the ego on v_Ef after it: D32)
-            if inp.lc_speed_mps is not None:
-                self._lc_v_ef = inp.lc_speed_mps
-            if self._lc_v_ef is not None:
-                v_ref = max(v_ref, self._lc_v_ef)
-        else:
-            self._lc_v_ef = None
-        a_cruise = self.pi.update(v_ref, v, self.dt, self.a_prev, lo, p.a_max_mps2)
-        a, source = a_cruise, "cruise"
-        # the leads in the ego's path: its lane(s), and in a change the target lane
-        path = [lead]
-        if state is AccState.LANE_CHANGE and have_objects and self.target_lane is not None and self.target_lane != lane:
-            path.append(select_lead(objs, inp.x_m, ego_length, self.target_lane, road.lane_width_m))
-        if state is AccState.APPROACH and lead:
-            a, source = min(a_cruise, approach_accel(lead.gap_m, v, lead.v_mps, self.h, p.approach_omega)), "approach"
-        elif state is AccState.FOLLOW and lead:
-            a, source = min(a_cruise, ctg_accel(lead.gap_m, v, lead.v_mps, self.h, p.ctg_lambda)), "follow"
-        elif state is AccState.LANE_CHANGE:
-            fresh = inp.mpc_force_n is not None and inp.mpc_age_s <= p.mpc_timeout_periods * self.dt + 1e-9
-            if fresh and emergency:
-                # the MPC's gap constraint is soft: below the emergency TTC the arbiter's own law brakes
-                warnings.append("emergency TTC in LANE_CHANGE: own law overrides /mpc/cmd")
-                fresh = False
-            if fresh:
-                a_mpc = force_to_accel(self.vehicle, inp.mpc_force_n, v)
-                # its step from lc_mpc's last accepted command (the governor or the floor may have applied less:
-                # the minimum of two continuous commands is continuous), else from what was applied
-                step = abs(a_mpc - (self.a_prev if self._mpc_a is None else self._mpc_a))
-                if not p.emergency_a_min_mps2 <= a_mpc <= p.envelope_a_max_mps2 or \
-                        step > p.envelope_jerk_mps3 * self.dt + 1e-9:
-                    # outside the envelope: a forged or broken command is not forwarded, and the limiter's memory
-                    # (a_prev) never takes it; the fallback law goes on from the acceleration applied last
-                    warnings.append(f"/mpc/cmd refused: {inp.mpc_force_n:.6g} N is {a_mpc:.3g} m/s^2, a step of "
-                                    f"{step:.3g} m/s^2 (envelope "
-                                    f"[{p.emergency_a_min_mps2:g}, {p.envelope_a_max_mps2:g}] m/s^2, "
-                                    f"{p.envelope_jerk_mps3:g} m/s^3)")
-                    fresh = False
-            self._mpc_a = a_mpc if fresh else None
-            if fresh:
-                a, source = a_mpc, "mpc"
-            else:
-                # own laws, against the nearer lead of the current and the target lane
-                a, source = a_cruise, "fallback"
-                for ld in filter(None, path):
-                    # the short time gap lets the ego reach the planned v_Ef (e.g. to lead a faster b,
-                    # E3) while never closing on a lead below 0.8 s; the driver's h returns after E14 (D28)
-                    a = min(a, ctg_accel(ld.gap_m, v, ld.v_mps, min(self.h, p.lc_time_gap_s), p.ctg_lambda))
-                    emergency = emergency or ttc_s(ld.gap_m, v, ld.v_mps) < p.emergency_ttc_s
-                if not any(w.startswith("/mpc/cmd refused") for w in warnings):
-                    warnings.append("no fresh /mpc/cmd in LANE_CHANGE: own following/cruise law in charge")
-        if state is not AccState.LANE_CHANGE:
-            self._mpc_a, self._cap, self._follower_cap = None, None, False
+        # 1. the leads (vehicle a, D34's straddling, D43's cut-ins)
+        lead = None if objs is None else path_lead(objs, inp.x_m, inp.y_m, lane, self.vehicle.length_m,
+                                                   self.vehicle.width_m, self.road, p.cut_in_horizon_s,
+                                                   p.cut_in_overlap_m)
+        # 2. the FSM (Fig. 2.6 with E4 / E14)
+        state, event = self.transitions.update(inp.left, inp.right, inp.y_m, inp.mpc_force_n is not None, lead, v,
+                                               self.h, p, warnings)
+        emergency = lead is not None and ttc_s(lead.gap_m, v, lead.v_mps) < p.emergency_ttc_s
+        v_ref = self._speed_reference(state, inp)
+        a_cruise = self.pi.update(v_ref, v, self.dt, self.a_prev,
+                                  p.emergency_a_min_mps2 if emergency else p.a_min_mps2, p.a_max_mps2)
+        target = self.target_lane if state is AccState.LANE_CHANGE else None
+        path = path_leads(objs, inp.x_m, lane, lead, target, self.vehicle.length_m, self.road.lane_width_m)
+        # 3. the state's law (in LANE_CHANGE: lc_mpc through its gate, else the fallback)
+        a, source, emergency = self._law(state, inp, lead, path, a_cruise, emergency, warnings)
+        # 4. the arbiter's bounds below every source: the governor (D39), the time-gap floor (D40)
         if source == "mpc":
-            # D39: no controller takes the ego above the set speed (max(v_des, v_Ef), as the cruise law's v_ref),
-            # nor holds it below a faster vehicle closing from behind in its path (lc_mpc's D33 keeps it ahead)
-            target = v_ref
-            lanes = set(covered_lanes(inp.y_m, self.vehicle.width_m, road.lane_width_m, road.lanes))
-            if self.target_lane is not None:
-                lanes.add(self.target_lane)
-            closing = False
-            for ln in sorted(lanes) if have_objects else ():
-                f = select_follower(objs, inp.x_m, ego_length, ln, road.lane_width_m)
-                # a faster follower closing within the TTC (out again at 1.5 times it: no chattering)
-                limit = p.governor_follower_ttc_s * (1.5 if self._follower_cap else 1.0)
-                if f is not None and f.v_mps > v and ttc_s(f.gap_m, f.v_mps, v) < limit:
-                    target, closing = max(target, f.v_mps), True
-            self._follower_cap = closing
-            # the cap moves at most governor_cap_rate_mps2 (it starts at the speed: no braking step at the start)
-            prev = max(target, v) if self._cap is None else self._cap
-            step = p.governor_cap_rate_mps2 * self.dt
-            cap = self._cap = min(max(target, prev - step), prev + step)
-            # continuous in v, so it adds no step: the speed approaches the cap as exp(-gain t), the bound's jerk
-            # gain x a <= lc_mpc's 5 m/s^3; a falling cap (a follower gone) is followed at most that fast too
-            bound = max(p.governor_gain_per_s * (cap - v), self.a_prev - p.governor_jerk_mps3 * self.dt)
+            bound = self.governor.bound(objs, inp.x_m, inp.y_m, v, v_ref, self.target_lane, self.a_prev)
             if bound < a:
                 a, source = bound, "governor"
-        floor, below = math.inf, False
-        if p.floor_time_gap_s > 0:
-            for ld in filter(None, path):
-                a_floor = ctg_accel(ld.gap_m, v, ld.v_mps, p.floor_time_gap_s, p.floor_lambda_per_s)
-                floor = min(floor, a_floor)
-                below = below or ld.gap_m < p.floor_time_gap_s * v
-                if a_floor < a:
-                    # D40: eq. 2.2.7 at h_floor gives delta' = -lambda delta: a time gap above the floor stays
-                    # above it as long as the braking is physically there (down to the emergency bound)
-                    a, source = a_floor, "floor"
-            if source == "floor":
-                warnings.append(f"time-gap floor: braking at {a:.3g} m/s^2 to keep {p.floor_time_gap_s:g} s")
+        floor, below = time_gap_floor(path, v, p)
+        if floor < a:
+            a, source = floor, "floor"
+            warnings.append(f"time-gap floor: braking at {a:.3g} m/s^2 to keep {p.floor_time_gap_s:g} s")
         if source == "mpc" and self._last_source == "floor" and \
                 abs(a - self.a_prev) > p.envelope_jerk_mps3 * self.dt + 1e-9:
             # back from the floor's braking: lc_mpc's command is continuous with its own
             # last one, not with what was applied; the ACC's jerk limiter takes the ego back to it
             source = "mpc_return"
-        blind = not have_objects or inp.degraded
-        if blind:
-            a, source = self._degraded_accel(inp.t_s, v, a), "degraded"
+        # ... and degraded input: never faster
+        if objs is None or inp.degraded:
+            a, source = self.degraded.accel(inp.t_s, v, a, self.a_prev), "degraded"
         else:
-            self.blind = None
-        if source == "mpc":
-            # forwarded as it is: the MPC enforces its own force, force-rate and speed
-            # constraints (eq. 5.1.14-5.1.15); the arbiter only chooses who is in charge
-            # (plus the observed resistance its model does not know: 0 with the observer off)
-            force = inp.mpc_force_n + self.resistance_n / self.vehicle.transmission_c
-        elif source == "governor":
-            # the lower of lc_mpc's command and a bound continuous in v: continuous itself, jerk <= max of theirs
-            force = self.force_of(a, v)
-        else:
-            # the floor needs more than the comfort bound to keep the time gap from falling below it: braking may
-            # then go to the emergency bound.  A gap already below it (a driver who changed into one) is opened
-            # within the comfort bound (and the emergency TTC's): the floor is kept, not restored by force
-            floored = floor < p.a_min_mps2 and a < p.a_min_mps2 and not below
-            lo = p.emergency_a_min_mps2 if emergency or floored else p.a_min_mps2
-            a = min(max(a, lo), p.a_max_mps2)
-            j = jerk_limit_mps3(v, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * self.dt
-            if p.resistance_observer_s > 0:
-                j = max(j - p.resistance_rate_mps3 * self.dt, 0.5 * j)   # the observer may add its rate
-            if floored and a < self.a_prev:
-                a = max(a, self.a_prev - p.floor_jerk_mps3 * self.dt)    # braking builds up as fast as brakes do
-            elif emergency and a < self.a_prev:
-                a = max(a, self.a_prev - 4.0 * j)  # braking may build up faster, but not as a step
-            else:
-                a = rate_limit(a, self.a_prev, j)
-            if source == "degraded":
-                a = min(a, 0.0)  # blind: stop accelerating now; comfort (jerk) comes second
-            force = self.force_of(a, v)
+            self.degraded.clear()
+        # 5. the limiter and 6. the force
+        a, force = self._force(a, source, v, inp.mpc_force_n, emergency,
+                               floored=floor < p.a_min_mps2 and a < p.a_min_mps2 and not below)
         self.a_prev = a
         self._last_source = source if source != "mpc_return" else "floor"
         self.last_speed = (inp.t_s, v)
         self._applied = (inp.t_s, v, force)
         return AccOutput(state, event, a, force, source, lead, emergency, warnings)
 
-    # -- degraded data (docs/interfaces.md, "Degraded inputs") -----------------------
-    def _degraded_accel(self, t_s: float, v: float, a_law: float) -> float:
-        """Bad or missing object data or driver input: never accelerate; keep at least the braking of the moment
-        the data went bad; after ``degraded_hold_s`` brake at least ``degraded_a_mps2`` down to
-        ``degraded_speed_fraction`` of the speed of that moment; then hold."""
-        p = self.p
-        if self.blind is None:
-            self.blind = Blind(t_s, v, min(self.a_prev, 0.0))
-        b = self.blind
-        a = min(a_law, 0.0)
-        if v > p.degraded_speed_fraction * b.v_mps:
-            a = min(a, b.a_mps2)
-            if t_s - b.t_s >= p.degraded_hold_s - 1e-9:
-                a = min(a, p.degraded_a_mps2)
-        return a
+    def _gap_button(self, pressed: bool) -> None:
+        """The time-gap button's rising edge selects the next of ``time_gap_options_s``."""
+        if pressed and not self._gap_btn_prev:
+            opts = self.p.time_gap_options_s
+            i = min(range(len(opts)), key=lambda k: abs(opts[k] - self.h))
+            self.h = opts[(i + 1) % len(opts)]
+        self._gap_btn_prev = pressed
+
+    def _speed_reference(self, state: AccState, inp: AccInput) -> float:
+        """The cruise law's v_ref: the set speed; in a change the planned v_Ef when higher (Table 3.3): E3 lets it
+        exceed v_des by up to v_T (D28).  The change's advice holds it until E14 (lc_maneuver's advice ends with
+        the lateral end, lc_mpc settles the ego on v_Ef after it: D32)."""
+        v_ref = inp.set_speed_mps
+        if state is AccState.LANE_CHANGE:
+            if inp.lc_speed_mps is not None:
+                self._lc_v_ef = inp.lc_speed_mps
+            if self._lc_v_ef is not None:
+                v_ref = max(v_ref, self._lc_v_ef)
+        else:
+            self._lc_v_ef = None
+        return v_ref
+
+    def _law(self, state: AccState, inp: AccInput, lead: Lead | None, path: list, a_cruise: float,
+             emergency: bool, warnings: list) -> tuple[float, str, bool]:
+        """Section 2.2's law of the state, never above the cruise command (so never above the set speed); in
+        LANE_CHANGE lc_mpc's command when its gate lets it through, else the fallback law (D28)."""
+        p, v = self.p, inp.v_mps
+        if state is not AccState.LANE_CHANGE:
+            self.gate.reset()
+            self.governor.reset()
+            if state is AccState.APPROACH and lead:
+                return min(a_cruise, approach_accel(lead.gap_m, v, lead.v_mps, self.h, p.approach_omega)), \
+                    "approach", emergency
+            if state is AccState.FOLLOW and lead:
+                return min(a_cruise, ctg_accel(lead.gap_m, v, lead.v_mps, self.h, p.ctg_lambda)), "follow", emergency
+            return a_cruise, "cruise", emergency
+        a_mpc = self.gate.accept(inp.mpc_force_n, inp.mpc_age_s, v, emergency, self.a_prev, warnings)
+        if a_mpc is not None:
+            return a_mpc, "mpc", emergency
+        a, emergency = fallback_law(path, v, a_cruise, min(self.h, p.lc_time_gap_s), p, emergency)
+        if not any(w.startswith("/mpc/cmd refused") for w in warnings):
+            warnings.append("no fresh /mpc/cmd in LANE_CHANGE: own following/cruise law in charge")
+        return a, "fallback", emergency
+
+    def _force(self, a: float, source: str, v: float, mpc_force_n: float | None, emergency: bool,
+               floored: bool) -> tuple[float, float]:
+        """The applied acceleration and the one force the plant applies.  lc_mpc's is forwarded as it is: the MPC
+        enforces its own force, force-rate and speed constraints (eq. 5.1.14-5.1.15), the arbiter only chooses who
+        is in charge (plus the observed resistance its model does not know: 0 with the observer off).  The
+        governor's bound is continuous itself (jerk <= max of theirs).  Every other source goes through the
+        limiter; ``floored``: the floor needs more than the comfort bound to keep the time gap from falling below
+        it, so braking may go to the emergency bound (a gap already below it, a driver who changed into one, is
+        opened within the comfort bound and the emergency TTC's: the floor is kept, not restored by force)."""
+        if source == "mpc":
+            return a, mpc_force_n + self.resistance_n / self.vehicle.transmission_c
+        if source != "governor":
+            a = limit_accel(a, self.a_prev, v, self.p, self.dt, emergency, floored, source == "degraded")
+        return a, self.force_of(a, v)
 
     def without_odometry(self, t_s: float) -> float:
         """The force of a step without valid odometry: the last command decays (jerk-limited) to the gentle
@@ -470,20 +316,12 @@ class AccCore:
         if self.last_speed is None:
             return 0.0
         t_prev, v_prev = self.last_speed
-        if self.blind is None:
-            self.blind = Blind(t_prev, v_prev, min(self.a_prev, 0.0))
+        blind = self.degraded.since(t_prev, v_prev, self.a_prev)
         v = max(v_prev + self.a_prev * max(t_s - t_prev, 0.0), 0.0)
         j = jerk_limit_mps3(v, p.jerk_low_speed_mps3, p.jerk_high_speed_mps3) * self.dt
-        if v > p.degraded_speed_fraction * self.blind.v_mps:
+        if v > p.degraded_speed_fraction * blind.v_mps:
             a = min(self.a_prev, max(p.degraded_a_mps2, self.a_prev - j), 0.0)
         else:
             a = min(self.a_prev + j, 0.0)
         self.a_prev, self.last_speed, self._applied = a, (t_s, v), None
         return self.force_of(a, v)
-
-
-@dataclass(frozen=True)
-class Blind:
-    t_s: float        # when the data went bad
-    v_mps: float      # the speed then
-    a_mps2: float     # the braking then (<= 0)

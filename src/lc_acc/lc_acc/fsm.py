@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 from lc_common.contract import AccState  # the states are part of the topic contract (/acc/state)
 
-__all__ = ["AccFsm", "AccState", "Events", "events"]
+__all__ = ["AccFsm", "AccState", "AccTransitions", "Events", "events"]
 
 
 @dataclass(frozen=True)
@@ -93,3 +93,33 @@ class AccFsm:
                 self.state = AccState.FOLLOW
                 return "E3"
         return None
+
+
+class AccTransitions:
+    """The FSM stage of lc_acc's pipeline: the lane-change watch (E4 on the indicator's rising edge towards an
+    existing lane, E14 once the ego is in the target lane and lc_mpc has released it: its settle phase first,
+    without an MPC at once), Table 2.3's events on the lead, and the machine.  ``target_lane``: the lane of the
+    change in progress (None outside one)."""
+
+    def __init__(self, watch, state: AccState = AccState.CRUISE):
+        self.watch, self.fsm = watch, AccFsm(state)
+        self.target_lane: int | None = None
+        self._lc_over = False
+
+    def update(self, left: bool, right: bool, y_m: float, mpc_active: bool, lead, v_mps: float, h_s: float,
+               p, warnings: list) -> tuple[AccState, str | None]:
+        lc = self.watch.update(left, right, y_m)
+        if lc is not None and lc.kind == "ignored":
+            warnings.append(f"{lc.reason}: ignored")
+        lc_cmd = lc is not None and lc.kind == "start"
+        if lc is not None and lc.kind in ("end", "abort"):
+            self._lc_over = True
+        lc_done = self._lc_over and not mpc_active
+        if lc_cmd:
+            self.target_lane, self._lc_over = lc.target_lane, False
+        ev = events(lead.gap_m if lead else None, v_mps, lead.v_mps if lead else None, h_s,
+                    p.d_max_time_s, p.d_tol_m, p.v_tol_mps, lc_cmd, lc_done)
+        event = self.fsm.update(ev)
+        if event == "E14":
+            self.target_lane, self._lc_over = None, False
+        return self.fsm.state, event

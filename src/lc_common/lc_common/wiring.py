@@ -1,5 +1,5 @@
 """How a controller node is put together, ROS-free, so that the ROS node (lc_common.rosnode.LcNode) and the
-headless engine (lc_bringup.headless) run the very same thing.
+headless engine (lc_run.headless) run the very same thing.
 
 A package's ``wire(load)`` returns a :class:`Wiring`: its parameters read through ``load(cls, prefix)`` (ROS
 parameters in the node, the same params files read here in the headless engine), the session, the input

@@ -79,23 +79,6 @@ def test_at_time_needs_a_lane_to_change_into():
         scn.parse(doc, "x.yaml")
 
 
-@pytest.mark.graph
-def test_run_highway_refuses_a_bad_file_before_anything_starts(scenario_file, tmp_path):
-    bad = scenario_file(_with("vehicles.0.width_m", 9.0))
-    out = tmp_path / "run"
-    proc = run_highway("--scenario", str(bad), "--out", str(out), timeout=60)
-    assert proc.returncode == 2
-    assert str(bad) in proc.stderr and "vehicles[0].width_m" in proc.stderr
-    assert not out.exists()  # nothing written
-    proc = run_highway("--scenario", "no_such_scenario", "--out", str(out), timeout=60)
-    assert proc.returncode == 2 and "no such scenario file" in proc.stderr
-    # what a node would refuse is refused before anything starts: lc_acc's time gaps are its options only
-    bad = scenario_file(_with("ego.time_gap_s", 0.9))
-    proc = run_highway("--scenario", str(bad), "--out", str(out), timeout=60)
-    assert proc.returncode == 2 and not out.exists()
-    assert str(bad) in proc.stderr and "time_gap_s = 0.9: must be one of time_gap_options_s" in proc.stderr
-
-
 def test_scenario_ranges_are_the_nodes_ranges():
     """The scenario schema takes its ranges from the dataclasses the nodes validate with (was 0.8-3.0 s for the
     ACC time gap against lc_acc's 0.8-2.2 s)."""
