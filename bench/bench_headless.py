@@ -32,7 +32,7 @@ def graph_rtf(name: str) -> float:
 
 
 def headless_rtf(name: str, record: bool) -> tuple[float, dict]:
-    from lc_bringup.headless import Engine
+    from lc_run.headless import Engine
     with tempfile.TemporaryDirectory() as d:
         eng = Engine(name, record=Path(d) / "bag" if record else None)
         t0 = time.perf_counter()
@@ -50,7 +50,7 @@ def main() -> dict:
         res[name] = {"graph_rtf": round(g, 2), "headless_rtf": round(h, 1), "headless_record_rtf": round(hr, 1),
                      "ratio": round(h / g, 1), "node_cpu_s": cpu}
         print(name, res[name], file=sys.stderr)
-    from lc_bringup.headless import Engine
+    from lc_run.headless import Engine
     eng = Engine("thesis_ch2")
     prof = cProfile.Profile()
     prof.enable()

@@ -11,8 +11,8 @@ import json
 import sys
 import time
 
-from lc_bringup import family as fm
-from lc_bringup import sweep as sw
+from lc_sweep import family as fm
+import lc_sweep as sw
 
 FAMILY = sys.argv[1] if len(sys.argv) > 1 else "accelerating_b"
 N = int(sys.argv[2]) if len(sys.argv) > 2 else 24

@@ -2,7 +2,7 @@
 """Republish a recorded bag on its original topics with /clock; see --help."""
 import sys
 
-from lc_bringup.replay import main
+from lc_run.replay import main
 
 if __name__ == "__main__":
     sys.exit(main())

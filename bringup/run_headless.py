@@ -2,7 +2,7 @@
 """Run one highway scenario in one process, without DDS (the same sessions as the node graph); see --help."""
 import sys
 
-from lc_bringup.headless import main
+from lc_run.headless import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -2,7 +2,7 @@
 """Run one highway scenario through the lc_* node graph; see --help and README.md."""
 import sys
 
-from lc_bringup.launch import main
+from lc_run.highway import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -2,7 +2,7 @@
 """Sweep a scenario family with the headless engine on Ray; see --help and docs/scenarios.md."""
 import sys
 
-from lc_bringup.sweep import main
+from lc_sweep.cli import main
 
 if __name__ == "__main__":
     sys.exit(main())

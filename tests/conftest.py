@@ -1,44 +1,15 @@
-"""Shared test helpers.  Graph tests start the real processes through bringup, which
-claims a free ROS domain per run and uses the shipped loopback-only DDS profile."""
+"""The suite's root conftest: its folder (tests/) on sys.path for the shared helpers (harness, rosharness,
+stackharness, browser, mutants), and the fixtures every layer may use.  The layers: tests/unit/<package>/ (no
+process, no DDS: tests/unit/conftest.py refuses to start one) and tests/graph/ (anything that starts a node, a
+browser, Ray or SUMO), each marked by its folder's conftest (``unit`` / ``graph``)."""
 from __future__ import annotations
 
-import json
-import os
-import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
-REPO = Path(__file__).resolve().parents[1]
-RUN_HIGHWAY = REPO / "bringup" / "run_highway.py"
-
-
-def run_highway(*args: str, timeout: float = 300.0, env: dict | None = None) -> subprocess.CompletedProcess:
-    """Run bringup/run_highway.py as a user would; returns the completed process."""
-    e = dict(os.environ)
-    e.pop("ROS_DOMAIN_ID", None)  # let every run claim its own domain
-    e.update(env or {})
-    return subprocess.run([sys.executable, str(RUN_HIGHWAY), *args], capture_output=True, text=True,
-                          timeout=timeout, env=e, cwd=REPO)
-
-
-def pids_with(*parts: str, exclude: str | None = None) -> list[int]:
-    """Processes whose command line contains every one of ``parts`` (and not ``exclude``), from /proc."""
-    pids = []
-    for d in Path("/proc").iterdir():
-        if d.name.isdigit():
-            try:
-                cmd = (d / "cmdline").read_bytes().decode(errors="replace")
-            except OSError:
-                continue
-            if all(p in cmd for p in parts) and not (exclude and exclude in cmd):
-                pids.append(int(d.name))
-    return pids
-
-
-def summary_of(out: Path) -> dict:
-    return json.loads((out / "summary.json").read_text())
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
 @pytest.fixture
@@ -51,38 +22,3 @@ def scenario_file(tmp_path):
         p.write_text(yaml.safe_dump(doc, sort_keys=False))
         return p
     return write
-
-
-def commands_and_truth(pairs) -> tuple[dict, dict]:
-    """/control/cmd force by tick and the ground-truth rows' bytes by tick, from (topic, message) pairs (a bag's
-    messages, or the headless engine's, whose object lists may be in-process samples)."""
-    from lc_common import contract as c
-    forces, truth = {}, {}
-    for topic, msg in pairs:
-        if topic == c.CONTROL_CMD.name:
-            cmd = c.decode_command(msg)
-            forces[cmd.t_ns] = cmd.force_n
-        elif topic == c.TRUTH.name:
-            rows = msg.value if isinstance(msg, c.Passed) else c.decode_truth(msg)
-            truth[rows.t_ns] = rows.objects.tobytes()
-    return forces, truth
-
-
-def assert_headless_equals_graph(scenario: str, run_dir: Path) -> int:
-    """Issue 16's proof that the headless engine is the same system: its /control/cmd force sequence and its
-    ground truth equal the graph's run (``run_dir``'s bag) bit for bit.  Returns the number of ticks compared."""
-    from lc_bringup.bag import read_bag
-    from lc_bringup.headless import Engine
-    eng = Engine(scenario)
-    eng.run()
-    h_force, h_truth = commands_and_truth((t, m) for t, _, m in eng.kept)
-    g_force, g_truth = commands_and_truth((t, m) for t, _, m in read_bag(str(run_dir / "bag"),
-                                                                        {"/control/cmd", "/sim/ground_truth"}))
-    assert sorted(h_force) == sorted(g_force), "the two answered different ticks"
-    diff = [t for t in sorted(g_force) if g_force[t] != h_force[t]]
-    assert not diff, f"force differs from t = {diff[0] * 1e-9:.2f} s: graph {g_force[diff[0]]!r}, " \
-                     f"headless {h_force[diff[0]]!r} ({len(diff)} ticks)"
-    assert sorted(h_truth) == sorted(g_truth)
-    diff = [t for t in sorted(g_truth) if g_truth[t] != h_truth[t]]
-    assert not diff, f"ground truth differs from t = {diff[0] * 1e-9:.2f} s ({len(diff)} ticks)"
-    return len(g_force)

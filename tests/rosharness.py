@@ -15,7 +15,7 @@ from lc_common.rosnode import ros_environment
 
 class NodeUnderTest:
     def __init__(self, module: str, *ros_args: str):
-        from lc_bringup.launch import claim_domain
+        from lc_run.process import claim_domain
         self.domain, self._lock = claim_domain()
         self.env = ros_environment() | {"ROS_DOMAIN_ID": str(self.domain)}
         self._saved = dict(os.environ)

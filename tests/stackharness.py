@@ -33,7 +33,7 @@ def repo_of_nodes() -> Path:
 def shared_files(node: str) -> list[str]:
     """The shared params files ``node`` reads, as the repository's own bringup graph says (NodeSpec.shared now,
     NodeSpec.vehicle at older commits)."""
-    from lc_bringup import graph
+    from lc_run import topology as graph
     spec = next(s for s in graph.CONTROLLERS if s.name == node)
     if hasattr(spec, "shared"):
         return [f"{name}.yaml" for name in spec.shared]
@@ -95,7 +95,7 @@ class PointMassStack:
     def __init__(self, workdir: Path, overrides: dict[str, list[str]] | None = None, publisher_qos: str = "default"):
         """``publisher_qos``: "default" (rclpy's: reliable, volatile) or "graph" (reliable, transient-local:
         what the nodes needed before issue 17 item 1)."""
-        from lc_bringup.launch import claim_domain
+        from lc_run.process import claim_domain
         from lc_common.rosnode import ros_environment
         self.domain, self._lock = claim_domain()
         self.env = ros_environment() | {"ROS_DOMAIN_ID": str(self.domain)}

@@ -18,12 +18,10 @@ setup(
     zip_safe=True,
     maintainer="lc_highway maintainers",
     maintainer_email="maintainers@lc-highway.invalid",
-    description="Bringup of the lc_* graph: launcher, rosbag2/MCAP recorder, summary and report.",
+    description="Deprecated alias of lc_run, lc_record and lc_sweep (one release).",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            "lc_recorder_node = lc_bringup.recorder:main",
-            "run_highway = lc_bringup.launch:main"
         ],
     },
 )

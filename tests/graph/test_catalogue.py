@@ -2,7 +2,7 @@
 (exit 0), plus what each scenario is about, read from summary.json and the bag."""
 import pytest
 
-from conftest import assert_headless_equals_graph, run_highway, summary_of
+from harness import assert_headless_equals_graph, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 
@@ -23,7 +23,7 @@ def test_cut_in_is_followed_within_the_comfort_bounds(tmp_path):
     the gap (D37) without braking to far below the lead's 22 m/s - the CTG law, handed a
     20 m spacing error, took the ego 4.3 m/s below it at the comfort bound."""
     import numpy as np
-    from lc_bringup.bag import read_bag
+    from lc_record.bag import read_bag
     from lc_common.cloud import decode
     from lc_common.contract import TRUTH_FIELDS
     m = run(tmp_path, "cut_in")["metrics"]
@@ -60,7 +60,7 @@ def test_b_accelerating_during_the_change_stays_behind(tmp_path):
 def test_signalling_into_an_unsafe_gap_is_warned_and_braked_for(tmp_path):
     """The driver ignores the advice: lc_maneuver answers ERROR from the first signalled tick,
     nothing is planned (lc_mpc untracked), lc_acc's fallback brakes for b within the ISO bound."""
-    from lc_bringup.bag import read_bag
+    from lc_record.bag import read_bag
     s = run(tmp_path, "unsafe_signal")
     (lc,) = s["metrics"]["lane_changes"]
     assert lc["mpc"]["tracked"] is False and lc["to_lane"] == 1
@@ -77,7 +77,7 @@ def test_a_platoon_of_eight_acc_vehicles_does_not_amplify_the_leads_braking(tmp_
     error delta = gap - h v (eq. 2.2.5) never grows down the traffic string (eq. 2.2.8, as the
     in-process test of issue 3), and the ego's stays below the first follower's."""
     import numpy as np
-    from lc_bringup.summary import load_series
+    from lc_record.summary import load_series
     s = run(tmp_path, "platoon")
     assert s["metrics"]["min_time_gap_s"] > 1.45
     ser = load_series(tmp_path / "run" / "bag")
@@ -98,7 +98,7 @@ def test_a_car_entering_the_target_lane_is_answered_by_an_abort_and_the_floor(tm
     LANE_CHANGE of 9 s.  With D41 alone the abort came at 2.65 s, when c's centre crossed into lane 1, and the
     time-gap floor (D40) had to brake to hold 0.504 s; with D45 c counts in lane 1 while it is still merging:
     the abort comes at 1.85 s, and the time gap stays above 1.5 s without the floor."""
-    from lc_bringup.bag import read_bag
+    from lc_record.bag import read_bag
     from lc_common import contract as c
     s = run(tmp_path, "target_lane_intrusion")
     m = s["metrics"]

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from browser import ARTIFACTS, LEFT, Person, end_drive, missing, page, wait_for
-from conftest import REPO, summary_of
-from lc_bringup.bag import read_bag
+from harness import REPO, summary_of
+from lc_record.bag import read_bag
 from lc_common import contract as c
 
 pytestmark = pytest.mark.graph

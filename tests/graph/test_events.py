@@ -4,7 +4,7 @@ import pytest
 
 from lc_sim import scenario as scn
 
-from conftest import REPO, assert_headless_equals_graph, run_highway, summary_of
+from harness import REPO, assert_headless_equals_graph, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from conftest import REPO, RUN_HIGHWAY, pids_with, run_highway, summary_of
+from harness import REPO, RUN_HIGHWAY, pids_with, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 
@@ -145,7 +145,7 @@ def test_a_dead_recorder_fails_the_run_and_its_bag_is_salvaged(tmp_path):
     mcap = out / "bag" / "bag_0.mcap"
     while time.time() < deadline and not (mcap.exists() and mcap.stat().st_size > 800_000):
         time.sleep(0.05)                      # a few complete 1 MB chunks are on disk
-    pids = pids_with("lc_bringup.recorder", str(out))
+    pids = pids_with("lc_record.recorder", str(out))
     assert pids and mcap.exists()
     os.kill(pids[0], signal.SIGKILL)
     text, _ = p.communicate(timeout=180)
@@ -163,7 +163,7 @@ def test_a_garbled_readiness_message_does_not_kill_the_simulator(tmp_path):
     """Issue 15: a /lockstep/ready that is not JSON killed lc_sim (JSONDecodeError in an unguarded callback)."""
     import rclpy
     from std_msgs.msg import String
-    from lc_bringup.launch import claim_domain
+    from lc_run.process import claim_domain
     from lc_common.contract import READY
     from lc_common.rosnode import ros_environment
     domain, lock = claim_domain()

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 import yaml
 
-from lc_bringup.bag import read_bag
-from lc_bringup.summary import load_series
+from lc_record.bag import read_bag
+from lc_record.summary import load_series
 
-from conftest import assert_headless_equals_graph, REPO, RUN_HIGHWAY, pids_with, run_highway, summary_of
+from harness import assert_headless_equals_graph, REPO, RUN_HIGHWAY, pids_with, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 
@@ -116,7 +116,7 @@ def test_loopback_only_ctrl_c_readable_bag_no_orphans(tmp_path):
         time.sleep(0.2)
     time.sleep(3.0)  # the graph is running now, in real time
     kids = pids_with(str(out), exclude="run_highway.py")
-    from lc_bringup import graph
+    from lc_run import topology as graph
     assert len(kids) == len(graph.CONTROLLERS) + 2  # + lc_sim and lc_recorder
     addrs = [a for pid in kids for a in _sockets_of(pid)]
     assert addrs, "the nodes should have UDP sockets"

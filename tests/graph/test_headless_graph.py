@@ -2,22 +2,14 @@
 from __future__ import annotations
 
 import json
-import math
 import subprocess
-import tempfile
-from pathlib import Path
 import sys
 
-import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
-from lc_common import cloud, contract as c
-from lc_common.params import ParamError
-from lc_common.wiring import DiagBook, ParamFiles
+from lc_common import contract as c
 
-from conftest import REPO, commands_and_truth
+from harness import REPO, commands_and_truth
 
 RUN_HEADLESS = REPO / "bringup" / "run_headless.py"
 

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 import yaml
 
-from lc_bringup.bag import read_bag
+from lc_record.bag import read_bag
 from lc_common.cloud import decode
 from lc_common.contract import TRUTH_FIELDS
 from lc_common.contract import stamp_ns
 
-from conftest import REPO, run_highway, summary_of
+from harness import REPO, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 

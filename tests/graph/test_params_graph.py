@@ -4,13 +4,8 @@ import sys
 
 import pytest
 
-from lc_acc.core import AccParams
-from lc_common.params import ParamError, build, load_yaml
-from lc_common.road import RoadParams
-from lc_common.vehicle import VehicleParams
 from lc_common.rosnode import ros_environment
 
-from conftest import REPO
 
 
 @pytest.mark.graph

@@ -1,14 +1,6 @@
 """The process-starting tests of test_perception.py (tests/unit/lc_perception/test_perception.py has the rest)."""
-import numpy as np
 import pytest
 
-from lc_common.cloud import dtype_of
-from lc_common.contract import SENSING_FIELDS
-from lc_common.params import build
-from lc_perception import kalman as kf
-from lc_common.contract import Role
-from lc_common.road import RoadParams
-from lc_perception.tracker import Tracker, TrackerParams, assign_roles
 
 
 @pytest.mark.graph

@@ -1,16 +1,11 @@
 """The process-starting tests of test_planner.py (tests/unit/lc_planner/test_planner.py has the rest)."""
 import json
-import math
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
 from lc_planner import optimal as opt
-from lc_planner.obstacle import Obstacle, PlannerError, Request, clearance, plan, trajectory
-from lc_planner.polynomials import k_terms, lateral, sextic_coeffs, polyval_derivs
-from lc_sim.world import rect_corners, rects_overlap
 
 
 def test_explain_cli_json_plot_and_exit_codes(tmp_path):

@@ -16,7 +16,7 @@ import time
 import numpy as np
 import pytest
 
-from conftest import REPO
+from harness import REPO
 from stackharness import PointMassStack, sensing_cloud
 
 pytestmark = pytest.mark.graph

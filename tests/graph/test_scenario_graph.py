@@ -3,9 +3,8 @@ import copy
 
 import pytest
 
-from lc_sim import scenario as scn
 
-from conftest import REPO, run_highway
+from harness import run_highway
 
 GOOD = {
     "name": "t", "duration_s": 10.0,

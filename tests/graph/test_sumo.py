@@ -14,7 +14,7 @@ from lc_sim import scenario as scn
 from lc_sim.sumo import netconvert, ssm_summary, start_speeds
 from lc_sim.world import World
 
-from conftest import REPO, assert_headless_equals_graph, run_highway, summary_of
+from harness import REPO, assert_headless_equals_graph, run_highway, summary_of
 
 VEH = VehicleParams()
 
@@ -93,7 +93,7 @@ def test_start_speeds_let_every_car_stop_behind_its_leader():
 
 
 def _family_run(index: int) -> dict:
-    from lc_bringup.family import load
+    from lc_sweep.family import load
     return load("sumo_traffic").sample(index + 1, 0)[index][0]
 
 
@@ -106,13 +106,13 @@ def test_sumo_traffic_sweep_runs_that_ended_on_a_traffic_crash_now_run_their_30_
     - run 41 at 17.5 s, ours only: t26 and t27 over lane 1's centre 3.25 m apart sideways mid-change, counted as
       a crash because they were "in the same lane"; now footprints count.
     Headless (the same code as the graph), the whole 30 s, no collision of anyone."""
-    from lc_bringup.headless import Engine
+    from lc_run.headless import Engine
     doc = _family_run(index)
     e = Engine(scn.parse(doc, doc["name"]))
     e.run()
     assert e.world.collision is None and e.world.failure is None
     assert e.world.k == e.world.n_steps
-    assert e.outcome()["traffic_collision"] is False
+    assert e.collision_figures()["traffic_collision"] is False
 
 
 def test_sumo_drivers_react_to_the_ego_they_are_pushed_into(tmp_path):
@@ -168,7 +168,7 @@ SHORT = {**yaml.safe_load((REPO / "bringup" / "scenarios" / "sumo_dense_3lane.ya
 @pytest.mark.graph
 def test_two_sumo_runs_give_identical_bags(tmp_path):
     """Lock-step and one seed: SUMO's traffic and the controllers' answers are the same, byte for byte."""
-    from lc_bringup.bag import read_bag
+    from lc_record.bag import read_bag
     path = tmp_path / "sc.yaml"
     path.write_text(yaml.safe_dump(SHORT))
     runs = []
@@ -205,7 +205,7 @@ def test_sumo_ssm_ttc_agrees_with_ours_when_the_ego_closes_on_a_slower_car(tmp_p
 
 
 def _run_shipped(tmp_path, name):
-    from lc_bringup.summary import load_series
+    from lc_record.summary import load_series
     out = tmp_path / "run"
     proc = run_highway("--scenario", name, "--out", str(out))
     s = summary_of(out)
@@ -263,7 +263,7 @@ def test_a_sumo_scenario_without_sumo_installed_is_refused_before_anything_start
     import subprocess
     import sys
     code = ("import sys; sys.modules['sumo'] = None\n"
-            "from lc_bringup.launch import main\n"
+            "from lc_run.highway import main\n"
             f"sys.exit(main(['--scenario', 'sumo_cutins', '--out', {str(tmp_path / 'run')!r}]))")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2, proc.stderr

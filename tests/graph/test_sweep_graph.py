@@ -2,11 +2,9 @@
 from __future__ import annotations
 
 import json
-import math
 import subprocess
 import sys
 
-import numpy as np
 import pyarrow.parquet as pq
 import pytest
 import yaml
@@ -15,7 +13,7 @@ from lc_sweep import family as fm
 import lc_sweep as sw
 from lc_sim import scenario as scn
 
-from conftest import REPO, run_highway, summary_of
+from harness import REPO, run_highway, summary_of
 
 SWEEP = REPO / "bringup" / "sweep.py"
 

@@ -1,26 +1,16 @@
 """The process-starting tests of test_web.py (tests/unit/lc_web/test_web.py has the rest)."""
 from __future__ import annotations
 
-import json
-import math
 
-import numpy as np
 import pytest
 
-from lc_common import contract as c
-from lc_common.vehicle import VehicleParams
-from lc_sim.driver import MAX_FRONT_WHEEL_RAD
-from lc_sim.person import PersonDriver
-from lc_web.controls import BadPage, Controls, PageState, WebParams, parse_page
-from lc_web.scene import STATE_WORDS, Frames, arrows
-from lc_web.view import frames_of
 
 
 def _cli(script, *args, timeout=60):
     import subprocess
     import sys
 
-    from conftest import REPO
+    from harness import REPO
     return subprocess.run([sys.executable, str(REPO / "bringup" / script), *args], capture_output=True, text=True,
                           timeout=timeout, cwd=REPO)
 
@@ -48,7 +38,7 @@ def test_drive_refuses_a_port_in_use(tmp_path):
 def test_a_person_scenario_is_refused_where_nobody_would_steer(tmp_path):
     import yaml
 
-    from conftest import REPO
+    from harness import REPO
     doc = yaml.safe_load((REPO / "bringup/scenarios/thesis_event3.yaml").read_text())
     doc["driver"] = {"lane_change": "person"}
     f = tmp_path / "person.yaml"

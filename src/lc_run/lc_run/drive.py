@@ -26,8 +26,10 @@ import yaml
 
 from lc_sim import scenario as scn
 
-from . import graph
-from .launch import BadInput, _seed, check_out, default_out, loopback_port_free, prepare, run_graph
+from . import topology
+from .config import BadInput, check_out, default_out, prepare, seed_arg
+from .highway import run_graph
+from .process import loopback_port_free
 
 PAGE_WAIT_S = 600.0      # lc_sim waits this long for the page (its startup_timeout_s)
 
@@ -76,7 +78,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--port", type=_port, default=8765, help="TCP port of the page on 127.0.0.1 (0: a free one)")
     ap.add_argument("--out", help="run directory (default runs/<scenario>-<timestamp>/)")
     ap.add_argument("--duration", type=_duration, help="seconds to drive (default: the scenario's duration_s)")
-    ap.add_argument("--seed", type=_seed, default=-1, help="random seed 0..2^31-1 (default -1: the scenario's)")
+    ap.add_argument("--seed", type=seed_arg, default=-1, help="random seed 0..2^31-1 (default -1: the scenario's)")
     ap.add_argument("--no-mpc", action="store_true", help="without lc_mpc (lc_acc's fallback law in a change)")
     ap.add_argument("--quiet", action="store_true", help="print only the URL and the summary line")
     ap.add_argument("--executor", choices=("single", "events"), default="events", help="as run_highway's")
@@ -140,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
     announce.start()
     opts = argparse.Namespace(realtime=False, no_record=False, seed=args.seed, quiet=args.quiet,
                               executor=args.executor, sumo_gui=False, no_mpc=args.no_mpc)
-    extra = [(graph.WEB, {"port": port, "tick_s": sim.tick_s})]
+    extra = [(topology.WEB, {"port": port, "tick_s": sim.tick_s})]
     return run_graph(sc, sim, acc, shared, out, opts, prog="drive", extra=extra,
                      sim_overrides={"startup_timeout_s": PAGE_WAIT_S, "pace": True}, ctrl_c_ends=True)
 

@@ -34,9 +34,10 @@ from lc_sim.models import X
 from lc_sim.tick import advise_driver, run_stats, tick_messages, viz_due
 from lc_sim.world import World
 
-from . import graph
-from .launch import BadInput, node_overrides, prepare, write_shared
-from .summary import SERIES_TOPICS, build_summary, series_of
+from lc_record.summary import SERIES_TOPICS, build_summary, series_of
+
+from . import topology
+from .config import BadInput, node_overrides, prepare, write_launch, write_shared
 
 
 def _decoded(decode, msg):
@@ -85,7 +86,7 @@ class _Node:
     cpu_s: float = 0.0
 
 
-def controller_params(spec: graph.NodeSpec, shared: dict[str, dict], overrides: dict,
+def controller_params(spec: topology.NodeSpec, shared: dict[str, dict], overrides: dict,
                       params_dir: Path | None = None) -> ParamFiles:
     """A controller's parameters as run_highway starts it: its params file, the run's road and vehicle, the
     launcher's overrides."""
@@ -108,10 +109,10 @@ class Engine:
         self.tick_s = sim.tick_s
         self.steps_per_tick = int(round(sim.tick_s / sc.dt_s))
         vehicle = build(VehicleParams, self.shared["vehicle"])
-        self.controllers = [s for s in graph.CONTROLLERS if not (no_mpc and s is graph.MPC)]
+        self.controllers = [s for s in topology.CONTROLLERS if not (no_mpc and s is topology.MPC)]
         overrides = node_overrides(sc, sim.tick_s)
         if no_mpc:
-            overrides[graph.ACC]["use_mpc"] = False
+            overrides[topology.ACC]["use_mpc"] = False
         self.overrides = {s.name: overrides.get(s, {}) for s in self.controllers}
         self.nodes: list[_Node] = []
         for spec in self.controllers:
@@ -130,7 +131,7 @@ class Engine:
         self.world = World(sc, vehicle, sim.lateral_model, self.seed, sim.tick_s, str(work_dir or ""), False)
         self.faults = FaultInjector(sc.faults, self.seed)
         self.answers = AnswerBook([t for t in (s.strip() for s in sim.answer_topics.split(",")) if t], c.ADVICE.name)
-        self.sim_node = _Node(graph.SIM.name, None)
+        self.sim_node = _Node(topology.SIM.name, None)
         self.bag = None
         if record is not None:
             from .bag import BagWriter
@@ -262,24 +263,20 @@ class Engine:
         out[sim.name] = {"node": sim.name, "published": dict(sim.published.counts),
                          "diagnostics": dict(sim.diags.counts), "cpu_s": None, **self.result}
         if self.bag is not None:
-            out[graph.RECORDER.name] = {"node": graph.RECORDER.name, "published": {}, "diagnostics": {},
+            out[topology.RECORDER.name] = {"node": topology.RECORDER.name, "published": {}, "diagnostics": {},
                                         "recorded": self.bag.counts(), "bag_dir": str(self.bag.dir)}
         return out
 
     def series(self) -> dict:
         return series_of(self.kept)
 
-    def outcome(self) -> dict:
-        """The run's figures for a sweep row (summary.json's metrics, without writing anything)."""
-        from .lanechanges import lane_change_metrics
-        from .summary import metrics
-        s = self.series()
-        m = metrics(s)
-        stats = {n.name: n.wiring.stats() for n in self.nodes}
-        lcs = lane_change_metrics(s, stats[graph.ACC.name].get("transitions"),
-                                  stats.get(graph.MPC.name, {}).get("changes"), self.sc.lane_width_m)
-        done = [c for c in lcs if c["end_s"] is not None and c["to_lane"] != c["from_lane"]]
-        advised = [t for t, level, _ in s["advice"] if level == "OK"]
+    def node_stats(self) -> dict[str, dict]:
+        """Each controller's stats (its wiring's: transitions, lane changes, dropped inputs ...) by node name."""
+        return {n.name: n.wiring.stats() for n in self.nodes}
+
+    def collision_figures(self) -> dict:
+        """The ego's collision, if any (two traffic vehicles that ran into each other are ``traffic_collision``,
+        not the ego's): when, with whom, and from where (behind, ahead or the side, by the other's position)."""
         w = self.world
         col = w.collision
         traffic_col = col is not None and col.a != 0      # two traffic vehicles (scripted) ran into each other
@@ -294,19 +291,8 @@ class Engine:
             where = "behind" if dx < -0.5 * self.sc.ego.length_m else "ahead" if dx > 0.5 * self.sc.ego.length_m \
                 else "side"
         return {"collision": col is not None, "traffic_collision": bool(traffic_col),
-                "time_gap_at_entry_s": entry_time_gap(s),
                 "collision_t_s": None if col is None else col.t_s,
-                "collision_with": None if col is None else int(col.b), "collision_from": where,
-                "min_gap_m": m.get("min_gap_m"), "min_ttc_s": m.get("min_ttc_s"),
-                "min_time_gap_s": m.get("min_time_gap_s"), "max_accel_mps2": m.get("max_accel_mps2"),
-                "min_accel_mps2": m.get("min_accel_mps2"), "max_jerk_mps3": m.get("max_jerk_mps3"),
-                "advised": bool(advised), "first_advice_s": advised[0] if advised else None,
-                "lc_started": len(lcs), "lc_completed": len(done),
-                "lc_aborted": sum(1 for c in lcs if c["end_s"] is not None and c["to_lane"] == c["from_lane"]),
-                "lc_time_s": done[0]["duration_s"] if done else None,
-                "first_maneuver_state": m.get("first_maneuver_state"),
-                "maneuver_states": "|".join(m.get("maneuver_states", [])), "final_lane": m.get("final_lane"),
-                "sim_s": w.t, "error": None if w.failure is None else w.failure}
+                "collision_with": None if col is None else int(col.b), "collision_from": where}
 
     def summary(self, stats_dir: Path, wall_s: float) -> dict:
         """summary.json of the run, from the stats written into ``stats_dir``."""
@@ -324,16 +310,14 @@ def run_headless(scenario: str, out: Path, seed: int = -1, record: bool = False,
                  prog: str = "run_headless") -> int:
     """One scenario headless into run directory ``out`` (summary.json; with ``record`` the bag, launch.json,
     the run's params and report.png, as run_highway writes them).  Raises BadInput before anything starts."""
-    from .launch import write_results
+    from lc_record.results import write_results
     t0 = time.perf_counter()
     out.mkdir(parents=True, exist_ok=True)
     eng = Engine(scenario, seed, record=out / "bag" if record else None, no_mpc=no_mpc,
                  work_dir=out / "sumo" if record else None)
     if record:
         files = write_shared(out / "params", eng.shared)
-        (out / "launch.json").write_text(json.dumps(
-            {"scenario": eng.sc.name, "nodes": eng.overrides, "engine": "headless",
-             "shared": {k: str(v.relative_to(out)) for k, v in files.items()}}, indent=1))
+        write_launch(out, {"scenario": eng.sc.name}, eng.overrides, files, {"engine": "headless"})
     eng.run()
     summary = eng.summary(out / "stats", time.perf_counter() - t0)
     return write_results(out, eng.sc, eng.acc, eng.series(), summary, prog, report=record)
@@ -342,11 +326,11 @@ def run_headless(scenario: str, out: Path, seed: int = -1, record: bool = False,
 def main(argv: list[str] | None = None) -> int:
     import argparse
     import sys
-    from .launch import _seed, check_out, default_out
+    from .config import check_out, default_out, seed_arg
     ap = argparse.ArgumentParser(prog="run_headless.py", description=__doc__.split("\n\n")[0])
     ap.add_argument("--scenario", default="thesis_ch2", help="scenario NAME (bringup/scenarios) or PATH")
     ap.add_argument("--out", help="run directory (default runs/<scenario>-<timestamp>-headless/)")
-    ap.add_argument("--seed", type=_seed, default=-1, help="random seed 0..2^31-1 (default -1: the scenario's)")
+    ap.add_argument("--seed", type=seed_arg, default=-1, help="random seed 0..2^31-1 (default -1: the scenario's)")
     ap.add_argument("--record", action="store_true", help="write the bag and the report, as run_highway does")
     ap.add_argument("--no-mpc", action="store_true", help="without lc_mpc (as run_highway --no-mpc)")
     args = ap.parse_args(argv)

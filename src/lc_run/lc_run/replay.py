@@ -8,7 +8,7 @@ Runs on the shipped loopback DDS profile and the ROS domain of the environment.
 
 ``--through lc_perception,lc_maneuver,...`` instead feeds the recorded inputs to fresh
 instances of those nodes in lock-step and compares their outputs with the recorded
-ones (exit 1 on a difference): see :mod:`lc_bringup.through`.
+ones (exit 1 on a difference): see :mod:`lc_run.through`.
 """
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ from lc_common.rosnode import ros_environment
 
 from lc_common import contract as c
 
-from .bag import UnknownType, mcap_file, msg_class
+from lc_record.bag import UnknownType, mcap_file, msg_class
 
 SKIP = {c.READY.name, c.RECORDER_PROGRESS.name, c.ROSOUT}  # the recording run's own plumbing
 

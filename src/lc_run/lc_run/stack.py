@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
-import json
 import signal
 import sys
 import time
@@ -26,8 +25,9 @@ from lc_common.rosnode import ros_environment
 from lc_common.vehicle import VehicleParams
 from lc_sim.scenario import ScenarioError, read_yaml
 
-from . import graph
-from .launch import Graph, check_envelope, claim_domain, write_shared
+from . import topology
+from .config import check_envelope, write_launch, write_shared
+from .process import Graph, claim_domain
 
 #: what a vehicle publishes for the stack, and what the stack publishes for it
 VEHICLE_INPUTS = (c.ODOM, c.DRIVER, c.SENSING)
@@ -79,15 +79,15 @@ def check_params_dir(params_dir: Path, vehicle: dict, tick_s: float) -> None:
     """Every controller's params file exists and is readable; lc_acc's values are valid and lc_mpc's bounds lie
     inside its envelope (each node checks the rest of its own at start: exit 2 and the reason)."""
     read = {}
-    for spec in graph.CONTROLLERS:
+    for spec in topology.CONTROLLERS:
         f = params_dir / spec.params_file.name
         if not f.is_file():
             raise StackError(f"{f}: <file>: missing (--params-dir must hold every controller's params file)")
         read[spec.name] = _ros_parameters(f)
-    f = params_dir / graph.ACC.params_file.name
+    f = params_dir / topology.ACC.params_file.name
     try:
-        acc = build(AccParams, read[graph.ACC.name].get("acc", {}), owner=f"{f}: lc_acc.acc")
-        check_envelope(acc, tick_s, vehicle, params_dir / graph.MPC.params_file.name)
+        acc = build(AccParams, read[topology.ACC.name].get("acc", {}), owner=f"{f}: lc_acc.acc")
+        check_envelope(acc, tick_s, vehicle, params_dir / topology.MPC.params_file.name)
     except ParamError as exc:
         raise _refusal(exc) from None
 
@@ -98,10 +98,10 @@ def _stop(*_) -> None:
 
 def parse_args(argv):
     ap = argparse.ArgumentParser(prog="run_stack.py", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--road", type=Path, default=graph.ROAD_PARAMS, help="road file (default bringup/params/road.yaml)")
-    ap.add_argument("--vehicle", type=Path, default=graph.VEHICLE_PARAMS,
+    ap.add_argument("--road", type=Path, default=topology.ROAD_PARAMS, help="road file (default bringup/params/road.yaml)")
+    ap.add_argument("--vehicle", type=Path, default=topology.VEHICLE_PARAMS,
                     help="vehicle file (default bringup/params/vehicle.yaml)")
-    ap.add_argument("--params-dir", type=Path, default=graph.PARAMS_DIR,
+    ap.add_argument("--params-dir", type=Path, default=topology.PARAMS_DIR,
                     help="the controllers' params files (default bringup/params)")
     ap.add_argument("--record", type=Path, metavar="DIR", help="record a bag into DIR/bag (DIR new or empty)")
     ap.add_argument("--tick-s", type=float, default=0.05, help="the control period [s] (default 0.05)")
@@ -136,23 +136,21 @@ def main(argv=None) -> int:
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     out = a.record if a.record is not None else Path.cwd() / "runs" / f"stack-{stamp}"
     env = ros_environment() | {"ROS_DOMAIN_ID": str(domain)}
-    controllers = [s for s in graph.CONTROLLERS if not (a.no_mpc and s is graph.MPC)]
+    controllers = [s for s in topology.CONTROLLERS if not (a.no_mpc and s is topology.MPC)]
     g = Graph(out, env)
     files = write_shared(out / "params", shared)
     overrides = {"input_sync": "latest", "use_sim_time": a.use_sim_time, "late_warn_s": a.tick_s / 2,
                  "stats_dir": str(out / "stats")}
-    per_node = {graph.MPC.name: {"mpc.tick_s": a.tick_s, "mpc.time_limit_s": min(0.02, 0.4 * a.tick_s)},
+    per_node = {topology.MPC.name: {"mpc.tick_s": a.tick_s, "mpc.time_limit_s": min(0.02, 0.4 * a.tick_s)},
                 # a vehicle is not eq. 2.1.1 with vehicle.yaml: the resistance observer closes the loop on the
                 # measured speed (bounds and time gap on the acceleration the ego shows)
-                graph.ACC.name: {"tick_s": a.tick_s, "acc.resistance_observer_s": a.resistance_observer_s,
+                topology.ACC.name: {"tick_s": a.tick_s, "acc.resistance_observer_s": a.resistance_observer_s,
                                  **({"use_mpc": False} if a.no_mpc else {})}}
-    (out / "launch.json").write_text(json.dumps(
-        {"stack": True, "nodes": {s.name: overrides | per_node.get(s.name, {}) for s in controllers},
-         "shared": {k: str(v.relative_to(out)) for k, v in files.items()}}, indent=1))
+    write_launch(out, {"stack": True}, {s.name: overrides | per_node.get(s.name, {}) for s in controllers}, files)
     code = 0
     try:
         if a.record is not None:
-            g.start(graph.RECORDER, {"bag_dir": str(out / "bag"), "stats_dir": str(out / "stats"),
+            g.start(topology.RECORDER, {"bag_dir": str(out / "bag"), "stats_dir": str(out / "stats"),
                                      "topics": ",".join(t.name for t in VEHICLE_INPUTS)})
         for spec in controllers:
             g.start(spec, overrides | per_node.get(spec.name, {}), files, a.params_dir)

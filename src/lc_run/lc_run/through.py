@@ -6,7 +6,7 @@ bag).  The bag's messages on their inputs are fed tick by tick in lock-step: all
 inputs stamped t (``/clock`` first), then wait until every output the recording has up
 to t has been answered.  So the comparison is exact and does not depend on the
 machine's speed.  The new outputs are then compared with the recorded ones, message by
-message (:mod:`lc_bringup.compare`): state sequences equal, numbers within tolerances.
+message (:mod:`lc_record.compare`): state sequences equal, numbers within tolerances.
 
 Inputs the named nodes produce among themselves are not fed but regenerated: with
 ``--through lc_perception,lc_maneuver`` lc_maneuver runs on the new /perception/objects.
@@ -15,7 +15,6 @@ bag, 3 the nodes did not start.
 """
 from __future__ import annotations
 
-import json
 import os
 import struct
 import sys
@@ -29,9 +28,11 @@ from mcap.reader import make_reader
 
 from lc_common import contract as c
 
-from . import graph
-from .bag import mcap_file, msg_class, stamped_first
-from .compare import compare_stream, format_table
+from lc_record.bag import mcap_file, msg_class, stamped_first
+from lc_record.compare import compare_stream, format_table
+
+from . import topology
+from .config import read_launch
 
 PLUMBING = {c.DIAGNOSTICS.name, c.READY.name, c.ROSOUT, c.RECORDER_PROGRESS.name}
 READY_TIMEOUT_S = 30.0
@@ -41,15 +42,15 @@ class ThroughError(ValueError):
     """Bad --through arguments or a bag that cannot serve them (exit 2)."""
 
 
-def select(names: str) -> list[graph.NodeSpec]:
+def select(names: str) -> list[topology.NodeSpec]:
     specs = []
     for n in (s.strip() for s in names.split(",") if s.strip()):
-        if n not in graph.BY_NAME:
-            raise ThroughError(f"--through: unknown node '{n}' (choose from {', '.join(graph.BY_NAME)})")
-        specs.append(graph.BY_NAME[n])
+        if n not in topology.BY_NAME:
+            raise ThroughError(f"--through: unknown node '{n}' (choose from {', '.join(topology.BY_NAME)})")
+        specs.append(topology.BY_NAME[n])
     if not specs:
         raise ThroughError("--through: no node named")
-    return [s for s in graph.CONTROLLERS if s in specs]   # upstream first
+    return [s for s in topology.CONTROLLERS if s in specs]   # upstream first
 
 
 def read_ticks(mcap: Path, inputs: set[str], outputs: set[str]):
@@ -100,17 +101,6 @@ def check_inputs(specs, types: dict[str, str], fed: set[str]) -> str | None:
     return None
 
 
-def launch_overrides(bag_dir: Path) -> tuple[dict, dict[str, Path], str]:
-    """The per-node parameter overrides of the recording run and its road and vehicle files (launch.json),
-    and where from."""
-    for f in (bag_dir / "launch.json", bag_dir.parent / "launch.json"):
-        if f.is_file():
-            info = json.loads(f.read_text())
-            shared = {k: f.parent / v for k, v in info.get("shared", {}).items()}
-            return info.get("nodes", {}), shared, str(f)
-    return {}, {}, "none found: the shipped params only"
-
-
 def run(bag: str, names: str, atol: float, rtol: float, timeout_s: float, out: str | None) -> int:
     try:
         specs = select(names)
@@ -134,11 +124,11 @@ def run(bag: str, names: str, atol: float, rtol: float, timeout_s: float, out: s
         print(f"replay_bag: {bag}: no message on the inputs of {names} ({', '.join(sorted(inputs))})",
               file=sys.stderr)
         return 2
-    overrides, shared, source = launch_overrides(bag_dir if bag_dir.is_dir() else bag_dir.parent)
+    overrides, shared, source = read_launch(bag_dir if bag_dir.is_dir() else bag_dir.parent)
     work = Path(out) if out else Path(tempfile.mkdtemp(prefix="lc_through_"))
     print(f"replay_bag: --through {','.join(s.name for s in specs)}: {len(ticks)} ticks; parameters: {source}; "
           f"logs in {work / 'logs'}", file=sys.stderr)
-    from .launch import Graph, claim_domain
+    from .process import Graph, claim_domain
     from lc_common.rosnode import ros_environment
     domain, lock = claim_domain()
     env = ros_environment() | {"ROS_DOMAIN_ID": str(domain)}

@@ -61,7 +61,7 @@ MANEUVER = NodeSpec("lc_maneuver", "lc_maneuver.node", ("road", "vehicle"),
 PLANNER = NodeSpec("lc_planner", "lc_planner.node", ("road", "vehicle"), names(c.TRAJECTORY, c.PLANNER_PATH),
                    subscribes=names(c.CLOCK, c.ODOM, c.PERCEPTION, c.REQUEST),
                    needs=(names(c.CLOCK), names(c.ODOM), names(c.PERCEPTION), names(c.REQUEST)))
-RECORDER = NodeSpec("lc_recorder", "lc_bringup.recorder", (), names(c.RECORDER_PROGRESS))
+RECORDER = NodeSpec("lc_recorder", "lc_record.recorder", (), names(c.RECORDER_PROGRESS))
 
 #: optional: if it dies, lc_acc stops waiting for /mpc/cmd and its fallback law drives
 MPC = NodeSpec("lc_mpc", "lc_mpc.node", ("road", "vehicle"), names(c.MPC_CMD, c.MPC_PREDICTION, c.MPC_REFERENCE),

@@ -94,7 +94,7 @@ def main(argv=None) -> int:
     except ImportError:
         print("view: the page needs the web extra: pip install -e '.[web]'", file=sys.stderr)
         return 2
-    from lc_bringup.bag import read_bag
+    from lc_record.bag import read_bag
     bag_dir = bag if bag.is_dir() else bag.parent
     try:
         road = road_of(bag_dir)

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from conftest import REPO
+from harness import REPO
 from lc_common import contract as c
 
 SRC = REPO / "src"
@@ -30,12 +30,12 @@ def test_topic_names_are_written_only_in_the_contract():
     names = {t.name for t in c.TOPICS} | {c.ROSOUT, c.PARAMETER_EVENTS}
     found = []
     for f, tree in _modules():
-        if f.name == "contract.py":
+        if f.parent.name == "contract" and f.parent.parent.name == "lc_common":
             continue
         for n in ast.walk(tree):
             if isinstance(n, ast.Constant) and isinstance(n.value, str) and n.value in names:
                 found.append(f"{f.relative_to(REPO)}:{n.lineno}: {n.value}")
-    assert not found, "topic names outside lc_common/contract.py:\n" + "\n".join(found)
+    assert not found, "topic names outside lc_common/contract/:\n" + "\n".join(found)
 
 
 def test_docs_interfaces_holds_the_generated_table_and_qos():
@@ -82,7 +82,7 @@ def test_no_package_imports_another_packages_node_or_tracker():
     bad = []
     for mod, imp in _imports():
         src_pkg, dst_pkg = mod.split(".")[0], (imp or "").split(".")[0]
-        if not dst_pkg.startswith("lc_") or dst_pkg in (src_pkg, "lc_common") or src_pkg == "lc_bringup":
+        if not dst_pkg.startswith("lc_") or dst_pkg in (src_pkg, "lc_common") or src_pkg in ("lc_bringup", "lc_run", "lc_record", "lc_sweep"):
             continue
         part = imp.split(".")[1] if "." in imp else ""
         if part in ("node", "tracker", "session", "platoon"):

@@ -1,7 +1,5 @@
 """Parameter dataclasses: ranges, types, unknown names, cross-field rules; and a node
 started with a wrong value stops with a message naming the parameter."""
-import subprocess
-import sys
 
 import pytest
 
@@ -9,9 +7,8 @@ from lc_acc.core import AccParams
 from lc_common.params import ParamError, build, load_yaml
 from lc_common.road import RoadParams
 from lc_common.vehicle import VehicleParams
-from lc_common.rosnode import ros_environment
 
-from conftest import REPO
+from harness import REPO
 
 
 def test_defaults_are_valid():

@@ -6,16 +6,13 @@ import pytest
 from lc_common.params import build
 from lc_common.vehicle import VehicleParams
 from lc_mpc.core import LongitudinalMpc, MpcParams, PlanClock, Reference, TrajectoryError
-from lc_planner.obstacle import Request, trajectory
 from lc_sim.models import V, X, rk4_step
+from mpc_cases import REF, REQ, TR
 
 VEH = VehicleParams()
 P = build(MpcParams, {})
 #: the thesis's MPC without D31's acceleration bound (Table 4.1's plan peaks at 3.7 m/s^2 > 0.3 g)
 THESIS = build(MpcParams, {"a_min_mps2": -12.0, "a_max_mps2": 12.0})
-REQ = Request(25.0, 28.0, 3.576, 101.0, 3.7, y0_m=1.85)       # thesis Table 4.1
-TR = trajectory(REQ, 0.0, np.linspace(0, REQ.T_s, 201))
-REF = Reference.from_arrays(TR.t, TR.x[0], TR.y[0], 28.0)
 
 
 def closed_loop(gain, seconds=None, leads=(), delay_s=0.0, params=P, follower=None, pace_min=0.0):

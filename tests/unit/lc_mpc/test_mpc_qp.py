@@ -13,7 +13,7 @@ from lc_common.vehicle import VehicleParams
 from lc_mpc.core import LongitudinalMpc, MpcParams, PlanClock
 from lc_mpc.qp import DaqpBackend, OsqpBackend, check_data
 from lc_sim.models import V, X, rk4_step
-from test_mpc import REF, REQ, TR
+from mpc_cases import REF, REQ, TR
 
 VEH = VehicleParams()
 

@@ -1,9 +1,6 @@
 """lc_planner core (thesis ch. 4): polynomials, the no-obstacle optimum, the exact
 admissible a6 set, and the explain CLI."""
-import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest

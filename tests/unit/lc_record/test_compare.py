@@ -1,4 +1,4 @@
-"""lc_bringup.compare, the field-by-field check behind replay_bag --through."""
+"""lc_record.compare, the field-by-field check behind replay_bag --through."""
 import math
 
 import numpy as np
@@ -8,7 +8,7 @@ from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import PointCloud2, PointField
 from std_msgs.msg import Header, String
 
-from lc_bringup.compare import compare_stream, flatten, format_table
+from lc_record.compare import compare_stream, flatten, format_table
 from lc_common.cloud import dtype_of, encode
 from lc_common.contract import SENSING_FIELDS
 

@@ -5,9 +5,9 @@ import re
 
 import pytest
 
-from conftest import REPO
-from lc_bringup import graph
-from lc_bringup.bag import msg_class
+from harness import REPO
+from lc_run import topology as graph
+from lc_record.bag import msg_class
 
 LAYOUT = REPO / "docs" / "foxglove" / "lc_highway_layout.json"
 TYPES = {  # the contract of docs/interfaces.md

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from lc_bringup.lanechanges import intervals, lane_change_metrics
+from lc_record.lanechanges import intervals, lane_change_metrics
 
 W = 3.7
 
@@ -61,7 +61,7 @@ def test_intervals_pair_e4_with_the_next_exit_and_keep_an_unfinished_change():
 def test_an_infinite_ttc_meets_the_ttc_expectation_and_a_missing_gap_does_not():
     """min_ttc_s is None when the ego never closed on a lead (TTC infinite): that meets any
     bound; a missing min_time_gap_s (no lead at all) does not meet a time-gap bound."""
-    from lc_bringup.summary import check_expectations
+    from lc_record.summary import check_expectations
     m = {"min_ttc_s": None, "min_time_gap_s": None, "min_gap_m": 12.0}
     res = check_expectations({"min_ttc_s": 1.5, "min_time_gap_s": 0.5, "min_gap_m": 15.0}, m, None)
     assert res["min_ttc_s"]["ok"] and not res["min_time_gap_s"]["ok"] and not res["min_gap_m"]["ok"]

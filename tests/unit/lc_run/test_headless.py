@@ -6,7 +6,6 @@ its in-process transport against the real codecs, its command line, its bag and 
 it is built from."""
 from __future__ import annotations
 
-import json
 import math
 import subprocess
 import tempfile
@@ -22,7 +21,7 @@ from lc_common import cloud, contract as c
 from lc_common.params import ParamError
 from lc_common.wiring import DiagBook, ParamFiles
 
-from conftest import REPO, commands_and_truth
+from harness import REPO, commands_and_truth
 
 RUN_HEADLESS = REPO / "bringup" / "run_headless.py"
 

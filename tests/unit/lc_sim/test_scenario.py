@@ -6,7 +6,7 @@ import pytest
 
 from lc_sim import scenario as scn
 
-from conftest import REPO, run_highway
+from harness import REPO
 
 GOOD = {
     "name": "t", "duration_s": 10.0,

@@ -3,21 +3,18 @@ inside random_2lane, a sweep on Ray that gives the same table with 1 and 2 worke
 files that reproduce through the real processes, and the search for failures."""
 from __future__ import annotations
 
-import json
 import math
 import subprocess
 import sys
 
 import numpy as np
-import pyarrow.parquet as pq
 import pytest
-import yaml
 
 from lc_sweep import family as fm
 import lc_sweep as sw
 from lc_sim import scenario as scn
 
-from conftest import REPO, run_highway, summary_of
+from harness import REPO
 
 SWEEP = REPO / "bringup" / "sweep.py"
 FAMILIES = ("random_2lane", "random_3lane", "cut_ins", "accelerating_b")

@@ -253,7 +253,7 @@ def test_the_frames_of_a_recording_are_one_per_tick_with_that_ticks_advice():
 def test_the_shipped_lc_web_params_validate_and_declare_only_known_keys():
     from dataclasses import fields
 
-    from conftest import REPO
+    from harness import REPO
     from lc_common.params import build, load_yaml
     doc = load_yaml(str(REPO / "bringup/params/lc_web.yaml"), "lc_web")
     assert set(doc) <= {f.name for f in fields(WebParams)}
@@ -265,6 +265,6 @@ def _cli(script, *args, timeout=60):
     import subprocess
     import sys
 
-    from conftest import REPO
+    from harness import REPO
     return subprocess.run([sys.executable, str(REPO / "bringup" / script), *args], capture_output=True, text=True,
                           timeout=timeout, cwd=REPO)

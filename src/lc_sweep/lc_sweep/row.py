@@ -1,0 +1,86 @@
+"""The sweep's row: one run's figures, built in one place from the headless engine's run (its series, its nodes'
+stats, its collision) and judged by :mod:`.failures`."""
+from __future__ import annotations
+
+import copy
+import json
+import time
+
+from lc_record.lanechanges import lane_change_metrics
+from lc_record.summary import metrics
+
+from .failures import failure_kinds, handed_gap, invalid, limits, margin
+
+
+# -- one run (in a Ray worker) -------------------------------------------------------------------
+def probe(doc: dict) -> dict:
+    """Vehicle b of the thesis's possibility map (Fig. 3.1/3.2): the first vehicle in the lane left of the ego
+    (else right) at t = 0, relative to the ego: speed and position."""
+    ego = doc["ego"]
+    for side in (1, -1):
+        for v in doc.get("vehicles", []):
+            if v["lane"] == ego["lane"] + side:
+                return {"b_rel_v_mps": v["v_mps"] - ego["v_mps"], "b_rel_x_m": v["x_m"] - ego.get("x_m", 0.0),
+                        "b_side": "left" if side == 1 else "right"}
+    return {"b_rel_v_mps": None, "b_rel_x_m": None, "b_side": None}
+
+
+def _param_value(v):
+    return json.dumps(v, sort_keys=True) if isinstance(v, (dict, list)) else v
+
+
+def outcome(eng) -> dict:
+    """The figures of a finished headless run (``lc_run.headless.Engine``) for its row: summary.json's metrics,
+    the lane changes, the advice and the collision, without writing anything."""
+    from lc_run.headless import entry_time_gap
+    s = eng.series()
+    m = metrics(s)
+    stats = eng.node_stats()
+    lcs = lane_change_metrics(s, stats["lc_acc"].get("transitions"), stats.get("lc_mpc", {}).get("changes"),
+                              eng.sc.lane_width_m)
+    done = [c for c in lcs if c["end_s"] is not None and c["to_lane"] != c["from_lane"]]
+    advised = [t for t, level, _ in s["advice"] if level == "OK"]
+    return {**eng.collision_figures(), "time_gap_at_entry_s": entry_time_gap(s),
+            "min_gap_m": m.get("min_gap_m"), "min_ttc_s": m.get("min_ttc_s"),
+            "min_time_gap_s": m.get("min_time_gap_s"), "max_accel_mps2": m.get("max_accel_mps2"),
+            "min_accel_mps2": m.get("min_accel_mps2"), "max_jerk_mps3": m.get("max_jerk_mps3"),
+            "advised": bool(advised), "first_advice_s": advised[0] if advised else None,
+            "lc_started": len(lcs), "lc_completed": len(done),
+            "lc_aborted": sum(1 for c in lcs if c["end_s"] is not None and c["to_lane"] == c["from_lane"]),
+            "lc_time_s": done[0]["duration_s"] if done else None,
+            "first_maneuver_state": m.get("first_maneuver_state"),
+            "maneuver_states": "|".join(m.get("maneuver_states", [])), "final_lane": m.get("final_lane"),
+            "sim_s": eng.world.t, "error": eng.world.failure}
+
+
+def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
+    """One sampled scenario through the headless engine: its row.  Never raises: a run that cannot run is a
+    row with ``error`` (a failure of kind error)."""
+    t0 = time.perf_counter()
+    row = {"run": index, "name": doc["name"], "seed": doc.get("seed", 0)}
+    row.update({f"p.{k}": _param_value(v) for k, v in drawn.items()})
+    row.update(probe(doc))
+    out = {"collision": False, "traffic_collision": False, "time_gap_at_entry_s": None, "collision_t_s": None, "collision_with": None, "collision_from": None,
+           "min_gap_m": None, "min_ttc_s": None, "min_time_gap_s": None, "max_accel_mps2": None,
+           "min_accel_mps2": None, "max_jerk_mps3": None, "advised": False, "first_advice_s": None,
+           "lc_started": 0, "lc_completed": 0, "lc_aborted": 0, "lc_time_s": None,
+           "first_maneuver_state": None, "maneuver_states": "", "final_lane": None, "sim_s": None, "error": None}
+    try:
+        from lc_sim import scenario as scn
+        from lc_run.headless import Engine
+        eng = Engine(scn.parse(copy.deepcopy(doc), doc["name"]))
+        eng.run()
+        out.update(outcome(eng))
+    except Exception as exc:  # noqa: BLE001 - a run that cannot run is a row, never the end of the sweep
+        out["error"] = f"{type(exc).__name__}: {exc}"
+    row.update(out)
+    kinds = [] if invalid(row) else failure_kinds(row, failure)
+    lim = limits(failure)
+    row["handed_time_gap"] = bool(row["min_time_gap_s"] is not None and row["min_time_gap_s"] < lim["min_time_gap_s"]
+                                  and handed_gap(row, lim["min_time_gap_s"]))
+    row["invalid"] = invalid(row)
+    row["failure"] = bool(kinds)
+    row["failure_kinds"] = ",".join(kinds)
+    row["margin"] = margin(row, failure)
+    row["wall_s"] = time.perf_counter() - t0
+    return row
