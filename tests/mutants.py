@@ -78,6 +78,11 @@ def mutants():
             (f"{f.stem}:time gap not an option", yaml.safe_dump(_set(doc, ("ego", "time_gap_s"), 0.9)).encode()),
             (f"{f.stem}:dt does not divide the tick", yaml.safe_dump(_set(doc, ("dt_s",), 0.003)).encode()),
             (f"{f.stem}:unknown acc state", yaml.safe_dump(_set(doc, ("expect",), {"acc_states": ["CRUSE"]})).encode()),
+            # issue 27: a complex key (a list as a key) used to end in a traceback
+            (f"{f.stem}:complex key", text + b"\n? [a, b]\n: 1\n"),
+            # ... and an expectation the road cannot meet ran the whole scenario before failing it
+            (f"{f.stem}:final lane beyond the road",
+             yaml.safe_dump(_set(doc, ("expect",), {"final_lane": doc["road"]["lanes"]})).encode()),
         ]
     bomb = b'a: &a ["lol","lol","lol","lol","lol","lol","lol","lol","lol"]\n' + b"".join(
         f"{chr(98 + i)}: &{chr(98 + i)} [*{chr(97 + i)},*{chr(97 + i)},*{chr(97 + i)},*{chr(97 + i)},*{chr(97 + i)},"

@@ -6,8 +6,8 @@ speed of 1e9, a /maneuver/request stamped 1e30 ns, 1000 objects per frame, and a
 2e4 N) during LANE_CHANGE.  Asserted: no node dies; every /control/cmd is inside the safety envelope; the ego
 never accelerates on invalid inputs; every refusal is on /diagnostics; the overloaded frames are answered.
 
-(Cases 5-7 of the issue are not bus messages: a dead recorder is tests/test_faults.py, malformed scenario files
-and arguments tests/test_scenario_mutants.py, foreign bags tests/test_replay.py.)"""
+(Cases 5-7 of the issue are not bus messages: a dead recorder is tests/graph/test_faults.py, malformed scenario files
+and arguments tests/unit/lc_sim/test_scenario_mutants.py, foreign bags tests/graph/test_replay.py.)"""
 import math
 import os
 

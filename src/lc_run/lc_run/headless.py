@@ -6,7 +6,7 @@ lock-step order of docs/interfaces.md: each tick's messages go to their subscrib
 lc_perception -> lc_maneuver -> lc_planner -> lc_mpc -> lc_acc), each node steps when its synchroniser has the
 tick complete, and the plant is integrated with /control/cmd's force held, as lc_sim's lock-step does.  Every
 message crosses the contract's encode and decode as it does between processes, so the numbers are the graph's
-bit for bit (tests/test_headless.py compares the two on the catalogue).  It writes the same summary.json and,
+bit for bit (tests/unit/lc_run/test_headless.py compares the two on the catalogue).  It writes the same summary.json and,
 with ``record``, the same kind of bag (MCAP, CDR) and report as run_highway, so ``replay_bag --through`` and the
 report work on it.
 
@@ -134,7 +134,7 @@ class Engine:
         self.sim_node = _Node(topology.SIM.name, None)
         self.bag = None
         if record is not None:
-            from .bag import BagWriter
+            from lc_record.bag import BagWriter
             from rclpy.serialization import serialize_message
             self.bag, self._serialize = BagWriter(str(record)), serialize_message
         self.kept: list = []        # (topic, log time, message) of the series topics

@@ -24,7 +24,7 @@ X, Y, PSI, V, VY, R = range(6)
 #: eq. 2.1.3-2.1.4 divide by u: their yaw mode, about -(a^2 Kf + b^2 Kr) / (Iz u), grows stiff as the car slows,
 #: and with Table 2.1's Iz the fixed 10 ms RK4 step leaves its stability region below about 3.6 m/s (the
 #: state blew up at 3 m/s with a large steering angle).  Below this speed the kinematic relation drives the
-#: car instead (D44; tests/test_sim_models.py checks RK4's amplification at this speed and at 3 m/s).
+#: car instead (D44; tests/unit/lc_sim/test_sim_models.py checks RK4's amplification at this speed and at 3 m/s).
 MIN_BICYCLE_SPEED_MPS = 5.0
 
 

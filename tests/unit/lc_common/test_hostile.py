@@ -25,7 +25,7 @@ from lc_common.vehicle import VehicleParams
 
 ROAD, VEH = RoadParams(), VehicleParams()
 TICK_NS = 50_000_000
-#: examples per property (a deeper search: HOSTILE_EXAMPLES=2000 python -m pytest tests/test_hostile.py)
+#: examples per property (a deeper search: HOSTILE_EXAMPLES=2000 python -m pytest tests/unit/lc_common/test_hostile.py)
 SETTINGS = settings(max_examples=int(os.environ.get("HOSTILE_EXAMPLES", "150")), deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
 

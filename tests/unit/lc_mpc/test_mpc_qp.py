@@ -132,7 +132,7 @@ def test_a_start_outside_the_bounds_starts_from_the_state_not_infeasible():
 def test_an_infeasible_qp_falls_back_within_the_force_bounds():
     """An ego above the speed bound (45 m/s against v_max 40 m/s) cannot be brought under it in one step at
     -2.94 m/s^2: the speed rows are infeasible, DAQP says so and the step's force stays within eq. 5.2.1's
-    bounds (lc_mpc's session then sends no command: tests/test_sessions.py)."""
+    bounds (lc_mpc's session then sends no command: tests/unit/lc_common/test_sessions.py)."""
     p = build(MpcParams, {})
     mpc = LongitudinalMpc(p, VEH.mass_kg, VEH.damping_n_s_per_m)
     mpc.reset(VEH.damping_n_s_per_m * 45.0)

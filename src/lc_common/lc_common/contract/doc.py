@@ -7,7 +7,7 @@ from .topics import QOS_TEXT, TOPICS
 
 # -- docs/interfaces.md ------------------------------------------------------------------
 def markdown_table() -> str:
-    """The topic table of docs/interfaces.md (tests/test_contract.py checks the file holds exactly this)."""
+    """The topic table of docs/interfaces.md (tests/unit/lc_common/test_contract.py checks the file holds exactly this)."""
     rows = ["| topic | type | publisher | frame | content and units | rate | QoS |",
             "|---|---|---|---|---|---|---|"]
     for t in TOPICS:

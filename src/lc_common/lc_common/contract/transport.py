@@ -17,7 +17,7 @@ from .codecs import decode_objects, decode_trajectory, encode_objects, encode_pl
 
 def objects_through(ol: ObjectList, layout) -> ObjectList:
     """``decode_objects(encode_objects(ol.t_ns, ol.objects, ol.degraded), layout)`` without the message: the same
-    rows, the same refusals (tests/test_contract.py checks the two agree).  The headless engine's transport."""
+    rows, the same refusals (tests/unit/lc_common/test_contract.py checks the two agree).  The headless engine's transport."""
     objs = ol.objects
     if objs.dtype != cloud.dtype_of(layout):
         return decode_objects(encode_objects(ol.t_ns, objs, ol.degraded), layout)
@@ -34,7 +34,7 @@ def objects_through(ol: ObjectList, layout) -> ObjectList:
 
 def plan_through(tr: Trajectory) -> Trajectory:
     """``decode_trajectory(encode_plan(tr))`` without the message: the times to the nanosecond of the Duration,
-    the same values, the same refusals (tests/test_contract.py checks the two agree).  The headless engine's
+    the same values, the same refusals (tests/unit/lc_common/test_contract.py checks the two agree).  The headless engine's
     transport."""
     n = len(tr)
     if n == 0:

@@ -1,0 +1,143 @@
+"""The stages of AccCore.update's pipeline, each alone against closed forms (docs/acc.md): leads, the FSM stage,
+the MPC gate, the fallback law, the governor (D39), the time-gap floor (D40), degraded input and the limiter."""
+import math
+
+import numpy as np
+import pytest
+
+from lc_acc.arbiter import Degraded, Governor, MpcGate, fallback_law, time_gap_floor
+from lc_acc.controllers import accel_to_force, ctg_accel
+from lc_acc.core import AccParams
+from lc_acc.fsm import AccState, AccTransitions
+from lc_acc.leads import Lead, path_lead, path_leads
+from lc_acc.limiter import limit_accel
+from lc_common.cloud import dtype_of
+from lc_common.contract import SENSING_FIELDS
+from lc_common.lanechange import LaneChangeWatch
+from lc_common.road import RoadParams
+from lc_common.vehicle import VehicleParams
+
+P, VEH, ROAD, DT = AccParams(), VehicleParams(), RoadParams(), 0.05
+W = ROAD.lane_width_m
+
+
+def rows(*objs):
+    """(id, x, y, vx[, vy])"""
+    a = np.zeros(len(objs), dtype=dtype_of(SENSING_FIELDS))
+    for i, o in enumerate(objs):
+        vid, x, y, vx, *vy = o
+        a[i] = (vid, x, y, vx, vy[0] if vy else 0.0, 4.8, 1.8)
+    return a
+
+
+def test_leads_the_ego_lane_the_other_lane_while_straddling_and_a_cut_in_seen_coming():
+    objs = rows((1, 60.0, 0.5 * W, 20.0), (2, 40.0, 1.5 * W, 20.0))
+    lead = path_lead(objs, 0.0, 0.5 * W, 0, VEH.length_m, VEH.width_m, ROAD, P.cut_in_horizon_s, P.cut_in_overlap_m)
+    assert lead.id == 1 and lead.gap_m == pytest.approx(60.0 - 4.8 / 2 - VEH.length_m / 2)
+    # straddling the line (centre 0.2 m right of it): the nearer vehicle ahead in the other lane is the lead (D34)
+    lead = path_lead(objs, 0.0, W - 0.2, 0, VEH.length_m, VEH.width_m, ROAD, P.cut_in_horizon_s, P.cut_in_overlap_m)
+    assert lead.id == 2
+    # a car in the next lane moving over at 1 m/s, its side 0.5 m from the line: 0.5 m of it in the ego lane in 1 s
+    objs = rows((1, 60.0, 0.5 * W, 20.0), (3, 30.0, W + 0.9 + 0.5, 20.0, -1.0))
+    lead = path_lead(objs, 0.0, 0.5 * W, 0, VEH.length_m, VEH.width_m, ROAD, P.cut_in_horizon_s, P.cut_in_overlap_m)
+    assert lead.id == 3
+    assert path_lead(objs, 0.0, 0.5 * W, 0, VEH.length_m, VEH.width_m, ROAD, 0.0, P.cut_in_overlap_m).id == 1
+
+
+def test_path_leads_add_the_target_lanes_lead_only_during_a_change_to_another_lane():
+    objs = rows((1, 60.0, 0.5 * W, 20.0), (2, 40.0, 1.5 * W, 20.0))
+    a = Lead(1, 55.0, 20.0)
+    assert path_leads(objs, 0.0, 0, a, None, VEH.length_m, W) == [a]
+    assert path_leads(objs, 0.0, 0, a, 0, VEH.length_m, W) == [a]
+    assert [ld.id for ld in path_leads(objs, 0.0, 0, a, 1, VEH.length_m, W)] == [1, 2]
+    assert path_leads(None, 0.0, 0, None, 1, VEH.length_m, W) == [None]
+
+
+def test_transitions_e4_on_the_indicator_then_e14_once_in_the_lane_and_released_by_the_mpc():
+    tr, warnings = AccTransitions(LaneChangeWatch.of(ROAD)), []
+    y0 = 0.5 * W
+    assert tr.update(False, False, y0, False, None, 25.0, 1.5, P, warnings) == (AccState.CRUISE, None)
+    assert tr.update(True, False, y0, False, None, 25.0, 1.5, P, warnings) == (AccState.LANE_CHANGE, "E4")
+    assert tr.target_lane == 1
+    events = [tr.update(True, False, y, True, None, 25.0, 1.5, P, warnings)[1] for y in np.linspace(y0, 1.5 * W, 40)]
+    assert "E14" not in events                     # lc_mpc still settles the ego: no E14
+    assert tr.update(False, False, 1.5 * W, False, None, 25.0, 1.5, P, warnings) == (AccState.CRUISE, "E14")
+    assert tr.target_lane is None
+
+
+def _mpc_force(a, v=25.0):
+    return accel_to_force(VEH, a, v)
+
+
+def test_the_mpc_gate_forwards_fresh_commands_inside_the_envelope_only():
+    gate, w = MpcGate(P, VEH, DT), []
+    assert gate.accept(_mpc_force(1.0), 0.0, 25.0, False, 0.8, w) == pytest.approx(1.0) and not w
+    assert gate.accept(_mpc_force(1.0), (P.mpc_timeout_periods + 1) * DT, 25.0, False, 1.0, w) is None   # stale
+    assert gate.accept(_mpc_force(1.0), 0.0, 25.0, True, 1.0, w) is None and "emergency" in w[-1]
+    assert gate.accept(_mpc_force(P.envelope_a_max_mps2 + 0.5), 0.0, 25.0, False, P.envelope_a_max_mps2, w) is None
+    assert w[-1].startswith("/mpc/cmd refused")
+    # a step beyond envelope_jerk x dt from the last accepted command is refused, a smaller one is not
+    gate.accept(_mpc_force(0.0), 0.0, 25.0, False, 0.0, w)
+    assert gate.accept(_mpc_force(P.envelope_jerk_mps3 * DT * 1.5), 0.0, 25.0, False, 0.0, w) is None
+    assert gate.accept(_mpc_force(P.envelope_jerk_mps3 * DT * 0.5), 0.0, 25.0, False, 0.0, w) is not None
+
+
+def test_the_fallback_law_is_eq_2_2_7_at_the_short_gap_against_the_nearest_and_flags_an_emergency():
+    a_cruise, v, h = 1.5, 25.0, 0.8
+    path = [Lead(1, 30.0, 24.0), Lead(2, 18.0, 24.5)]
+    a, emergency = fallback_law(path, v, a_cruise, h, P, False)
+    assert a == min(a_cruise, ctg_accel(30.0, v, 24.0, h, P.ctg_lambda), ctg_accel(18.0, v, 24.5, h, P.ctg_lambda))
+    assert not emergency
+    _, emergency = fallback_law([Lead(3, 5.0, 20.0)], v, a_cruise, h, P, False)     # TTC 1 s < 1.5 s
+    assert emergency
+    assert fallback_law([None], v, a_cruise, h, P, False) == (a_cruise, False)
+
+
+def test_the_governor_starts_at_the_speed_moves_at_its_rate_and_follows_a_faster_car_behind():
+    gov = Governor(P, VEH, ROAD, DT)
+    v = 28.0
+    # above the set speed: the cap starts at the speed (no step), then falls at governor_cap_rate_mps2
+    b0 = gov.bound(None, 0.0, 0.5 * W, v, 25.0, None, 0.0)
+    assert gov.cap == pytest.approx(v - P.governor_cap_rate_mps2 * DT)
+    assert b0 == max(P.governor_gain_per_s * (gov.cap - v), 0.0 - P.governor_jerk_mps3 * DT)
+    gov.reset()
+    # a car 20 m behind at 32 m/s in the ego's lane (TTC 5 s > 4 s): no; at 10 m (TTC 2.5 s): the cap rises to it
+    far = rows((9, -20.0 - VEH.length_m, 0.5 * W, 32.0))
+    gov.bound(far, 0.0, 0.5 * W, v, 25.0, None, 0.0)
+    assert not gov.follower_cap
+    cap = gov.cap
+    near = rows((9, -10.0 - VEH.length_m, 0.5 * W, 32.0))
+    gov.bound(near, 0.0, 0.5 * W, v, 25.0, None, 0.0)
+    assert gov.follower_cap and gov.cap == pytest.approx(cap + P.governor_cap_rate_mps2 * DT)   # rises at its rate
+    gov.reset()
+    gov.bound(near, 0.0, 0.5 * W, v, 25.0, None, 0.0)
+    assert gov.cap == 32.0                       # a fresh cap starts at the faster follower's speed
+
+
+def test_the_floor_is_eq_2_2_7_at_h_floor_and_says_when_a_gap_is_already_below_it():
+    v = 25.0
+    floor, below = time_gap_floor([Lead(1, 15.0, 20.0), None], v, P)
+    assert floor == ctg_accel(15.0, v, 20.0, P.floor_time_gap_s, P.floor_lambda_per_s) and not below
+    floor, below = time_gap_floor([Lead(1, 10.0, 25.0)], v, P)        # 0.4 s < 0.5 s
+    assert below
+    off = AccParams(floor_time_gap_s=0.0)
+    assert time_gap_floor([Lead(1, 10.0, 25.0)], v, off) == (math.inf, False)
+
+
+def test_degraded_input_never_accelerates_holds_the_braking_then_brakes_gently_down_to_the_fraction():
+    d = Degraded(P)
+    assert d.accel(0.0, 25.0, 1.0, 0.5) == 0.0                          # the law asks +1: not blind
+    d.clear()
+    assert d.accel(10.0, 25.0, 0.0, -0.6) == -0.6                       # the braking of that moment is kept
+    assert d.accel(10.0 + P.degraded_hold_s, 25.0, 0.0, -0.6) == min(-0.6, P.degraded_a_mps2)
+    slow = P.degraded_speed_fraction * 25.0 - 0.1
+    assert d.accel(20.0, slow, 0.0, -1.0) == 0.0                       # below the fraction: it holds
+
+
+def test_the_limiter_bounds_the_command_and_its_jerk():
+    j_high = P.jerk_high_speed_mps3 * DT
+    assert limit_accel(5.0, 0.0, 25.0, P, DT, False, False, False) == pytest.approx(j_high)
+    assert limit_accel(-9.0, -3.5, 25.0, P, DT, False, False, False) == P.a_min_mps2
+    assert limit_accel(-9.0, -3.5, 25.0, P, DT, True, False, False) == pytest.approx(-3.5 - 4 * j_high)
+    assert limit_accel(-9.0, -3.5, 25.0, P, DT, False, True, False) == pytest.approx(-3.5 - P.floor_jerk_mps3 * DT)
+    assert limit_accel(0.1, 0.2, 25.0, P, DT, False, False, True) == 0.0   # blind: never above 0
