@@ -2,8 +2,11 @@
 """sha256 of the /control/cmd and /sim/ground_truth streams of catalogue runs, graph and headless --record.
 
 A refactoring that must not move a bit (issue 27) is checked by running this before and after: the hashes
-are over each topic's serialized messages in log order, per topic (so the interleaving of two topics that
-share a log time, which depends on which the recorder received first, does not enter).  The bag is read with
+are over each topic's messages in log order, per topic (so the interleaving of two topics that share a log
+time, which depends on which the recorder received first, does not enter).  Each message is hashed by its
+fields (``repr`` of the deserialized message: every float exactly, the cloud's bytes), not by its CDR bytes:
+the headless engine's serializer leaves the CDR alignment padding uninitialised, so two identical headless
+runs differ in those bytes (seen: the two bytes after ``base_link``'s terminator), not in any value.  The bag is read with
 the mcap library directly, not with the project's own reader, so the check does not depend on the code it
 checks.  Last line: one JSON object {scenario: {graph|headless: {topic: sha256}}}.
 
@@ -19,10 +22,14 @@ import sys
 import tempfile
 from pathlib import Path
 
+from geometry_msgs.msg import WrenchStamped
 from mcap.reader import make_reader
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import PointCloud2
 
 ROOT = Path(__file__).resolve().parents[1]
 TOPICS = ("/control/cmd", "/sim/ground_truth")
+TYPES = {"/control/cmd": WrenchStamped, "/sim/ground_truth": PointCloud2}
 DEFAULT = "thesis_ch2,thesis_event3,cut_in,platoon,sumo_cutins"
 
 
@@ -32,7 +39,8 @@ def topic_hashes(bag_dir: Path) -> dict:
     counts = dict.fromkeys(TOPICS, 0)
     with open(mcap, "rb") as f:
         for _schema, channel, message in make_reader(f).iter_messages(topics=list(TOPICS), log_time_order=True):
-            digests[channel.topic].update(message.data)
+            msg = deserialize_message(message.data, TYPES[channel.topic])
+            digests[channel.topic].update(repr(msg).encode())
             counts[channel.topic] += 1
     return {t: f"{digests[t].hexdigest()} ({counts[t]} messages)" for t in TOPICS}
 
@@ -48,14 +56,18 @@ def run(script: str, scenario: str, out: Path, *extra: str) -> Path:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenarios", default=DEFAULT, help=f"comma-separated catalogue names (default {DEFAULT})")
+    ap.add_argument("--engines", default="graph,headless", help="graph, headless or both (default)")
     args = ap.parse_args()
     result = {}
     with tempfile.TemporaryDirectory() as tmp:
         for name in args.scenarios.split(","):
-            graph = topic_hashes(run("run_highway.py", name, Path(tmp) / f"{name}-graph", "--quiet"))
-            headless = topic_hashes(run("run_headless.py", name, Path(tmp) / f"{name}-headless", "--record"))
-            result[name] = {"graph": graph, "headless": headless}
-            print(name, "graph == headless" if graph == headless else "graph != headless", graph, flush=True)
+            result[name] = {}
+            if "graph" in args.engines:
+                result[name]["graph"] = topic_hashes(run("run_highway.py", name, Path(tmp) / f"{name}-graph", "--quiet"))
+            if "headless" in args.engines:
+                result[name]["headless"] = topic_hashes(run("run_headless.py", name, Path(tmp) / f"{name}-headless",
+                                                            "--record"))
+            print(name, result[name], flush=True)
     print(json.dumps(result))
     return 0
 
