@@ -49,7 +49,7 @@ def commands_and_truth(pairs) -> tuple[dict, dict]:
     forces, truth = {}, {}
     for topic, msg in pairs:
         if topic == c.CONTROL_CMD.name:
-            cmd = c.decode_command(msg)
+            cmd = msg.value if isinstance(msg, c.Passed) else c.decode_command(msg)
             forces[cmd.t_ns] = cmd.force_n
         elif topic == c.TRUTH.name:
             rows = msg.value if isinstance(msg, c.Passed) else c.decode_truth(msg)

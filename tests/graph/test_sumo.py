@@ -167,7 +167,10 @@ SHORT = {**yaml.safe_load((REPO / "bringup" / "scenarios" / "sumo_dense_3lane.ya
 
 @pytest.mark.graph
 def test_two_sumo_runs_give_identical_bags(tmp_path):
-    """Lock-step and one seed: SUMO's traffic and the controllers' answers are the same, byte for byte."""
+    """Lock-step and one seed: SUMO's traffic and the controllers' answers are the same, message for message on
+    each topic.  Per topic: two topics that share a log time (a tick's ground truth and its command) are in the
+    bag in the order the recorder received them, which the machine's load decides (issue 28: one fresh clone
+    failed on that order while every topic's messages were identical)."""
     from lc_record.bag import read_bag
     path = tmp_path / "sc.yaml"
     path.write_text(yaml.safe_dump(SHORT))
@@ -178,8 +181,11 @@ def test_two_sumo_runs_give_identical_bags(tmp_path):
         s = summary_of(out)
         assert proc.returncode == 0, s["headline"]
         assert s["traffic"]["engine"] == "sumo" and s["traffic"]["vehicles"] > 40
-        runs.append(list(read_bag(str(out / "bag"), {"/sim/ground_truth", "/control/cmd"})))
-    assert len(runs[0]) > 300 and runs[0] == runs[1]
+        streams = {"/sim/ground_truth": [], "/control/cmd": []}
+        for topic, t, msg in read_bag(str(out / "bag"), set(streams)):
+            streams[topic].append((t, msg))
+        runs.append(streams)
+    assert all(len(s) > 150 for s in runs[0].values()) and runs[0] == runs[1]
 
 
 @pytest.mark.graph

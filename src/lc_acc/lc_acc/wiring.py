@@ -49,7 +49,7 @@ def wire(load) -> Wiring:
         inputs += (Input("mpc", c.MPC_CMD),)
 
     def encode(t_ns: int, out, how: Outputs = EVERY) -> list:
-        msgs = [(c.CONTROL_CMD, c.encode_command(c.Command(t_ns, out.force_n)))]
+        msgs = [(c.CONTROL_CMD, how.emit(c.CONTROL_CMD, c.Command(t_ns, out.force_n), c.encode_command))]
         if how.wanted(c.CONTROL_ACCEL):
             msgs.append((c.CONTROL_ACCEL, c.encode_accel(c.AccelCommand(t_ns, out.status.accel_mps2))))
         msgs.append((c.ACC_STATE, c.encode_state(out.state)))

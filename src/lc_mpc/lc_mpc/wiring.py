@@ -21,7 +21,7 @@ def wire(load) -> Wiring:
                          load(LookupParams, "lookup."), load(SettleParams, "settle."))
 
     def encode(t_ns: int, out, how: Outputs = EVERY) -> list:
-        msgs = [(c.MPC_CMD, c.encode_command(c.Command(t_ns, out.force_n)))]
+        msgs = [(c.MPC_CMD, how.emit(c.MPC_CMD, c.Command(t_ns, out.force_n), c.encode_command))]
         if out.predicted_x_m is not None:
             if how.wanted(c.MPC_PREDICTION):
                 msgs.append((c.MPC_PREDICTION, c.encode_prediction(t_ns, out.predicted_x_m, out.reference.y_m)))

@@ -63,7 +63,7 @@ def series_of(messages) -> dict:
                 r = c.decode_reference(msg)
                 mpc_ref.append((r.t_ns * 1e-9, r.x_ref_m, r.y_m, r.tau_s))
             elif topic == c.CONTROL_CMD.name:
-                cmd = c.decode_command(msg)
+                cmd = _sample(msg, c.decode_command)
                 cmds.append((cmd.t_ns * 1e-9, cmd.force_n))
             elif topic == c.PERCEPTION.name:
                 o = _sample(msg, c.decode_perception)
@@ -71,7 +71,7 @@ def series_of(messages) -> dict:
                 if a.size:
                     track_a[o.t_ns] = (int(a["id"][0]), float(a["x"][0]), float(a["vx"][0]))
             elif topic == c.DRIVER.name:
-                d = c.decode_driver(msg)
+                d = _sample(msg, c.decode_driver)
                 driver.append((d.t_ns * 1e-9, d.steer_wheel_rad, d.set_speed_mps, int(d.left), int(d.right)))
         except c.Refused:
             continue

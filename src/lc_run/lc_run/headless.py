@@ -16,6 +16,7 @@ without --realtime).
 """
 from __future__ import annotations
 
+import functools
 import importlib
 import json
 import time
@@ -52,11 +53,18 @@ def _decoded(decode, msg):
             return exc
     if isinstance(sample, c.Refused):
         return sample
-    for f in fields(sample):
-        v = getattr(sample, f.name)
+    for name in _array_fields(type(sample)):
+        v = getattr(sample, name)
         if isinstance(v, np.ndarray):
             v.flags.writeable = False
     return sample
+
+
+@functools.cache
+def _array_fields(cls: type) -> tuple[str, ...]:
+    """The fields of a sample class that may hold an array (annotated ``np.ndarray``: the object rows, a plan's
+    columns, a prediction's positions)."""
+    return tuple(f.name for f in fields(cls) if "ndarray" in str(f.type))
 
 
 def entry_time_gap(s: dict) -> float | None:

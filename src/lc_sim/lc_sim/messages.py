@@ -2,17 +2,19 @@
 from __future__ import annotations
 
 from lc_common import contract as c
+from lc_common.wiring import EVERY, Outputs
 
 from .models import PSI, R, V, VY, X, Y
 
 
-def odometry(t_ns: int, s):
-    """The ego state s (lc_sim.models' indices) as /vehicle/odom: pose in map, twist in base_link."""
-    return c.encode_odom(c.Odom(t_ns, float(s[X]), float(s[Y]), float(s[PSI]), float(s[V]), float(s[VY]),
-                                float(s[R])))
+def odometry(t_ns: int, s, how: Outputs = EVERY):
+    """The ego state s (lc_sim.models' indices) as /vehicle/odom: pose in map, twist in base_link (or, in the
+    headless engine, the sample its decode would give)."""
+    return how.emit(c.ODOM, c.Odom(t_ns, float(s[X]), float(s[Y]), float(s[PSI]), float(s[V]), float(s[VY]),
+                                   float(s[R])), c.encode_odom)
 
 
-def driver_input(t_ns: int, d):
+def driver_input(t_ns: int, d, how: Outputs = EVERY):
     """/driver/input: the driver model's steering wheel angle, set speed and indicators."""
-    return c.encode_driver(c.DriverInput(t_ns, float(d.steer_wheel_rad), float(d.set_speed_mps), bool(d.left),
-                                         bool(d.right), bool(d.gap_button)))
+    return how.emit(c.DRIVER, c.DriverInput(t_ns, float(d.steer_wheel_rad), float(d.set_speed_mps), bool(d.left),
+                                            bool(d.right), bool(d.gap_button)), c.encode_driver)

@@ -36,13 +36,13 @@ def tick_messages(w: World, sc: Scenario, faults: FaultInjector, wall_s: float, 
     msgs = tick.messages
     stamp = c.to_stamp(t_ns)
     msgs.append((c.CLOCK, Clock(clock=stamp)))
-    odom = odometry(t_ns, w.s)
+    odom = odometry(t_ns, w.s, how)
     if not w.done and faults.delay_odom(odom, wall_s):
         tick.diags.append(c.Diag("fault:odom_delayed", f"/vehicle/odom sent {sc.faults.odom_delay_s * 1e3:g} ms "
                                                        "after its tick (injected)"))
     else:
         msgs.append((c.ODOM, odom))
-    msgs.append((c.DRIVER, driver_input(t_ns, w.drv)))
+    msgs.append((c.DRIVER, driver_input(t_ns, w.drv, how)))
     if sc.driver.person and w.t > c.PERSON_STALE_S and w.driver.stale(w.t) and not w.done:
         tick.diags.append(c.Diag("person:neutral", f"no input from the person for {c.PERSON_STALE_S:g} s "
                                                    "(page or lc_web gone quiet): no steering, indicators off"))

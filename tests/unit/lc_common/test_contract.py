@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from harness import REPO
-from lc_common import contract as c
+from lc_common import cloud, contract as c
 
 SRC = REPO / "src"
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
@@ -356,3 +356,39 @@ def test_the_sim_result_is_a_json_object_or_refused():
     for bad, words in (("not json", "not JSON"), ("[1, 2]", "not a JSON object")):
         with pytest.raises(c.Refused, match=words):
             c.decode_sim_result(String(data=bad))
+
+
+def _edges(lo, hi):
+    """Values at, just inside and just outside a range, and the non-finite ones."""
+    return st.sampled_from([lo, hi, math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf),
+                            math.nextafter(lo, math.inf), math.nextafter(hi, -math.inf), 0.5 * (lo + hi),
+                            math.nan, math.inf, -math.inf])
+
+
+_FIELD_EDGES = {"x": _edges(-c.POS_MAX_M, c.POS_MAX_M), "y": _edges(-c.POS_MAX_M, c.POS_MAX_M),
+                "vx": _edges(c.V_MIN_MPS, c.V_MAX_MPS), "vy": _edges(-c.VY_MAX_MPS, c.VY_MAX_MPS),
+                "ax": _edges(-c.ACCEL_MAX_MPS2, c.ACCEL_MAX_MPS2), "length": _edges(0.0, c.LENGTH_MAX_M),
+                "width": _edges(0.0, c.WIDTH_MAX_M), **{k: _edges(0.0, 1e300) for k in ("var_x", "var_y", "var_vx",
+                                                                                         "var_vy")},
+                "role": st.integers(0, 9), "id": st.integers(0, 2), "lane": st.integers(-3, 3)}
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.sampled_from([c.SENSING_FIELDS, c.TRUTH_FIELDS, c.PERCEPTION_FIELDS]), st.data())
+def test_the_transports_fast_check_accepts_exactly_what_the_full_checks_accept(layout, data):
+    """contract.samples._objects_ok (the in-process transport's fast path) against check_finite + _check_objects
+    on rows at and around every range's edges, with NaN, infinities, unknown roles and repeated ids."""
+    from lc_common.contract.samples import _check_objects, _objects_ok
+    n = data.draw(st.integers(0, 4))
+    arr = np.zeros(n, dtype=cloud.dtype_of(layout))
+    for i in range(n):
+        for name, _ in layout:
+            arr[i][name] = data.draw(_FIELD_EDGES[name]) if data.draw(st.booleans()) else \
+                {"length": 4.8, "width": 1.8, "id": i}.get(name, 0)
+    try:
+        cloud.check_finite(arr)
+        _check_objects(arr, layout, 0)
+        accepted = True
+    except (cloud.CloudError, c.Refused):
+        accepted = False
+    assert _objects_ok(arr, layout) == accepted

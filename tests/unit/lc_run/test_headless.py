@@ -94,6 +94,49 @@ def test_objects_through_equals_decoding_the_encoded_cloud(rows, topic, degraded
         assert got.degraded == want.degraded and got.t_ns == want.t_ns
 
 
+#: any float a message field might carry, edges and non-finite ones included
+wild = st.one_of(st.floats(width=64), st.sampled_from([0.0, -0.0, 3.4028235e38, 3.4028236e38, 1e39, -1e39, 100.0,
+                                                       math.nextafter(100.0, 200.0), 20.0, -20.0, 5.0, 1.0e6]))
+stamps = st.one_of(st.integers(0, c.STAMP_MAX_NS), st.sampled_from([-1, c.STAMP_MAX_NS + 1, 0, 50_000_000]))
+
+
+def _through_equals_codec(topic, sample, decode, encode):
+    """pass_sample's value is exactly decode(encode(sample)): the same fields bit for bit, or the same refusal
+    (an encode that raises, a stamp no message can carry, raises from both)."""
+    try:
+        want = decode(encode(sample))
+    except c.Refused as exc:
+        want = exc
+    except ValueError as exc:                  # encode refuses it (a stamp outside builtin_interfaces/Time)
+        with pytest.raises(type(exc)):
+            c.pass_sample(topic, sample)
+        return
+    got = c.pass_sample(topic, sample).value
+    if isinstance(want, c.Refused):
+        assert isinstance(got, c.Refused) and str(got) == str(want) and got.t_ns == want.t_ns
+    else:
+        assert repr(got) == repr(want) and type(got) is type(want)
+
+
+@settings(max_examples=500, deadline=None)
+@given(stamps, wild, wild, wild, wild, wild, wild)
+def test_odometry_through_equals_decoding_the_encoded_message(t_ns, x, y, yaw, v, vy, r):
+    _through_equals_codec(c.ODOM, c.Odom(t_ns, x, y, yaw, v, vy, r), c.decode_odom, c.encode_odom)
+
+
+@settings(max_examples=500, deadline=None)
+@given(stamps, wild, wild, st.booleans(), st.booleans(), st.booleans())
+def test_driver_input_through_equals_decoding_the_encoded_message(t_ns, steer, v_set, left, right, gap):
+    _through_equals_codec(c.DRIVER, c.DriverInput(t_ns, steer, v_set, left, right, gap), c.decode_driver,
+                          c.encode_driver)
+
+
+@settings(max_examples=300, deadline=None)
+@given(stamps, st.one_of(st.none(), wild), st.sampled_from([c.CONTROL_CMD, c.MPC_CMD]))
+def test_command_through_equals_decoding_the_encoded_message(t_ns, force, topic):
+    _through_equals_codec(topic, c.Command(t_ns, force), c.decode_command, c.encode_command)
+
+
 def test_the_planners_polynomials_are_numpys_bit_for_bit():
     from numpy.polynomial import polynomial as P
     from lc_planner.polynomials import polyval_derivs

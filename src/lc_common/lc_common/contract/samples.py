@@ -7,7 +7,9 @@ The encode / decode of each sample is in :mod:`lc_common.contract.codecs`; the t
 from __future__ import annotations
 
 import enum
+import functools
 import math
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -200,6 +202,37 @@ def _in_range(objs: np.ndarray, name: str, lo: float, hi: float, t_ns: int, open
     if bad.any():
         raise Refused(f"object list: `{name}` {col[bad][0].item()!r} of object {objs['id'][bad][0]} is outside "
                       f"{'(' if open_lo else '['}{lo:g}, {hi:g}]", t_ns)
+
+
+@functools.cache
+def _row_bounds(layout) -> tuple[tuple[int, float, float], ...]:
+    """(column, lo, hi) per ranged field of ``layout`` for :func:`_objects_ok`: the ranges of _check_objects, an
+    open bound moved to the next float inward and an infinite one to the largest finite float (so a NaN or an
+    infinity fails too, as check_finite refuses them)."""
+    ranges = {"x": (-POS_MAX_M, POS_MAX_M), "y": (-POS_MAX_M, POS_MAX_M), "vx": (V_MIN_MPS, V_MAX_MPS),
+              "vy": (-VY_MAX_MPS, VY_MAX_MPS), "length": (math.nextafter(0.0, 1.0), LENGTH_MAX_M),
+              "width": (math.nextafter(0.0, 1.0), WIDTH_MAX_M), "ax": (-ACCEL_MAX_MPS2, ACCEL_MAX_MPS2)}
+    if layout is PERCEPTION_FIELDS:
+        ranges |= {k: (0.0, sys.float_info.max) for k in ("var_x", "var_y", "var_vx", "var_vy")}
+        ranges["role"] = (0, int(max(Role)))
+    names = [name for name, _ in layout]
+    assert names[0] == "id"                                  # _objects_ok reads the id as a row's first value
+    floats = {name for name, kind in layout if kind == FLOAT64}
+    assert floats <= set(ranges), floats - set(ranges)      # every float field has a range: finite is implied
+    return tuple((names.index(k), lo, hi) for k, (lo, hi) in ranges.items() if k in names)
+
+
+def _objects_ok(objs: np.ndarray, layout) -> bool:
+    """True when :func:`_check_objects` (and the finiteness check before it) would accept ``objs``: every ranged
+    field within its range, the ids unique.  The fast path of the in-process transport; on False the full checks
+    run and give the reason."""
+    bounds = _row_bounds(layout)
+    rows = objs.tolist()
+    for row in rows:
+        for i, lo, hi in bounds:
+            if not lo <= row[i] <= hi:
+                return False
+    return len({row[0] for row in rows}) == len(rows)
 
 
 def _check_objects(objs: np.ndarray, layout, t_ns: int) -> None:

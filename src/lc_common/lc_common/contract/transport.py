@@ -9,10 +9,13 @@ import numpy as np
 
 from .. import cloud
 from ..cloud import CloudError
-from .samples import (OBJECTS_MAX, ObjectList, PERCEPTION_FIELDS, PLAN_POINTS_MAX, Refused, Trajectory,
-                      _check_objects, _checked_plan)
-from .topics import LAYOUTS, PERCEPTION, SENSING, TRAJECTORY, TRUTH, Topic
-from .codecs import decode_objects, decode_trajectory, encode_objects, encode_plan
+from .samples import (BASE_LINK, FORCE_MAX_N, OBJECTS_MAX, PERCEPTION_FIELDS, PLAN_POINTS_MAX, POS_MAX_M, STAMP_MAX_NS,
+                      STEER_MAX_RAD, V_MAX_MPS, V_MIN_MPS, VY_MAX_MPS, YAW_RATE_MAX_RPS, Command, DriverInput,
+                      ObjectList, Odom, Refused, Trajectory, _check_objects, _checked_plan, _finite, _objects_ok,
+                      _within)
+from .topics import CONTROL_CMD, DRIVER, LAYOUTS, MPC_CMD, ODOM, PERCEPTION, SENSING, TRAJECTORY, TRUTH, Topic
+from .codecs import (decode_command, decode_driver, decode_objects, decode_odom, decode_trajectory, encode_command,
+                     encode_driver, encode_objects, encode_odom, encode_plan)
 
 
 def objects_through(ol: ObjectList, layout) -> ObjectList:
@@ -24,11 +27,12 @@ def objects_through(ol: ObjectList, layout) -> ObjectList:
     if objs.shape[0] > OBJECTS_MAX:
         raise Refused(f"object list: {objs.shape[0]} points, more than {OBJECTS_MAX}", ol.t_ns)
     objs = objs.copy()
-    try:
-        cloud.check_finite(objs)
-    except CloudError as exc:
-        raise Refused(f"object list: {exc}", ol.t_ns) from None
-    _check_objects(objs, layout, ol.t_ns)
+    if not _objects_ok(objs, layout):      # the full checks give the reason (they refuse what _objects_ok does)
+        try:
+            cloud.check_finite(objs)
+        except CloudError as exc:
+            raise Refused(f"object list: {exc}", ol.t_ns) from None
+        _check_objects(objs, layout, ol.t_ns)
     return ObjectList(ol.t_ns, objs, layout is PERCEPTION_FIELDS and ol.degraded)
 
 
@@ -58,15 +62,68 @@ class Passed:
     value: object
 
 
+def odom_through(o: Odom) -> Odom:
+    """``decode_odom(encode_odom(o))`` without the message: the yaw through its quaternion (z = sin(yaw/2),
+    w = cos(yaw/2), back as 2 atan2(z, w)), the same checks in the same order.  A stamp the message cannot carry
+    goes through the codec (which raises as it does)."""
+    t_ns = o.t_ns
+    if not 0 <= t_ns <= STAMP_MAX_NS:
+        return decode_odom(encode_odom(o))
+    x, y, vx, vy, wz = float(o.x_m), float(o.y_m), float(o.v_mps), float(o.vy_mps), float(o.yaw_rate_rps)
+    qz, qw = math.sin(o.yaw_rad / 2), math.cos(o.yaw_rad / 2)
+    _finite("odometry", x, y, vx, vy, wz, qz, qw, 0.0, 0.0, t_ns=t_ns)
+    _within("odometry speed [m/s]", vx, V_MIN_MPS, V_MAX_MPS, t_ns)
+    _within("odometry lateral speed [m/s]", vy, -VY_MAX_MPS, VY_MAX_MPS, t_ns)
+    _within("odometry yaw rate [rad/s]", wz, -YAW_RATE_MAX_RPS, YAW_RATE_MAX_RPS, t_ns)
+    for name, val in (("x", x), ("y", y)):
+        _within(f"odometry position {name} [m]", val, -POS_MAX_M, POS_MAX_M, t_ns)
+    _within("odometry orientation: quaternion norm", math.hypot(0.0, 0.0, qz, qw), 0.99, 1.01, t_ns)
+    return Odom(t_ns, x, y, 2.0 * math.atan2(qz, qw), vx, vy, wz)
+
+
+#: the largest magnitude a float32 holds: a Joy axis beyond it is stored as an infinity
+_F32_MAX = float(np.finfo(np.float32).max)
+
+
+def driver_through(d: DriverInput) -> DriverInput:
+    """``decode_driver(encode_driver(d))`` without the message: the two axes rounded to float32 as Joy stores
+    them, the same checks.  A value a float32 does not hold, or a stamp the message cannot carry, goes through
+    the codec."""
+    steer, v_set = float(d.steer_wheel_rad), float(d.set_speed_mps)
+    if not (0 <= d.t_ns <= STAMP_MAX_NS and abs(steer) <= _F32_MAX and abs(v_set) <= _F32_MAX):
+        return decode_driver(encode_driver(d))
+    steer, v_set = float(np.float32(steer)), float(np.float32(v_set))
+    t_ns = d.t_ns
+    _finite("driver input", steer, v_set, t_ns=t_ns)
+    _within("driver input: set speed [m/s]", v_set, 0.0, V_MAX_MPS, t_ns)
+    _within("driver input: steering wheel angle [rad]", steer, -STEER_MAX_RAD, STEER_MAX_RAD, t_ns)
+    return DriverInput(t_ns, steer, v_set, bool(int(d.left)), bool(int(d.right)), bool(d.gap_button))
+
+
+def command_through(cmd: Command) -> Command:
+    """``decode_command(encode_command(cmd))`` without the message (a stamp it cannot carry: the codec)."""
+    if not 0 <= cmd.t_ns <= STAMP_MAX_NS:
+        return decode_command(encode_command(cmd))
+    if cmd.force_n is None:
+        return Command(cmd.t_ns, None)
+    force = float(cmd.force_n)
+    if not math.isfinite(force):
+        raise Refused(f"force command refused (frame '{BASE_LINK}', force {force})", cmd.t_ns)
+    _within("force command [N]", force, -FORCE_MAX_N, FORCE_MAX_N, cmd.t_ns)
+    return Command(cmd.t_ns, force)
+
+
 def pass_sample(topic: Topic, sample) -> Passed:
-    """``decoder(topic)(encode(sample))`` for a /planner/trajectory (a Trajectory) or an object list (an
-    ObjectList), computed without building the message."""
+    """``decoder(topic)(encode(sample))`` for the topics of ``PASSABLE`` (an object list, a trajectory, the
+    odometry, the driver's input, a force command), computed without building the message."""
     try:
-        if topic.name == TRAJECTORY.name:
-            return Passed(plan_through(sample))
-        return Passed(objects_through(sample, LAYOUTS[topic.name]))
+        return Passed(_THROUGH[topic.name](sample) if topic.name in _THROUGH else
+                      objects_through(sample, LAYOUTS[topic.name]))
     except Refused as exc:
         return Passed(exc)
 
 
-PASSABLE = (TRAJECTORY.name, SENSING.name, PERCEPTION.name, TRUTH.name)
+_THROUGH = {TRAJECTORY.name: plan_through, ODOM.name: odom_through, DRIVER.name: driver_through,
+            CONTROL_CMD.name: command_through, MPC_CMD.name: command_through}
+PASSABLE = (TRAJECTORY.name, SENSING.name, PERCEPTION.name, TRUTH.name, ODOM.name, DRIVER.name, CONTROL_CMD.name,
+            MPC_CMD.name)
