@@ -30,8 +30,9 @@ def wire(load) -> Wiring:
                               load(VehicleParams, "vehicle."), n.advise_after_s, n.withdraw_after_s)
 
     def encode(t_ns: int, out, how: Outputs = EVERY) -> list:
-        return [(c.MANEUVER_STATE, c.encode_state(out.state)), (c.ADVICE, c.encode_advice(out.advice)),
-                (c.REQUEST, c.encode_request(out.request))]
+        return [(c.MANEUVER_STATE, c.encode_state(out.state)),
+                (c.ADVICE, how.emit(c.ADVICE, out.advice, c.encode_advice)),
+                (c.REQUEST, how.emit(c.REQUEST, out.request, c.encode_request))]
 
     def describe(out) -> str | None:
         tr = out.transition

@@ -49,10 +49,10 @@ def series_of(messages) -> dict:
             elif topic in (c.ACC_STATE.name, c.MANEUVER_STATE.name):
                 (states if topic == c.ACC_STATE.name else mstates).append((t_log * 1e-9, msg.data))
             elif topic == c.ADVICE.name:
-                a = c.decode_advice(msg)
+                a = _sample(msg, c.decode_advice)
                 advice.append((a.t_ns * 1e-9, a.level.name, c.SIDES.get(a.side, "")))
             elif topic == c.REQUEST.name:
-                r = c.decode_request(msg)
+                r = _sample(msg, c.decode_request)
                 if r.phase is c.Phase.START:
                     starts.add(r.t_ns)
             elif topic == c.TRAJECTORY.name:

@@ -104,13 +104,15 @@ def _through_equals_codec(topic, sample, decode, encode):
     """pass_sample's value is exactly decode(encode(sample)): the same fields bit for bit, or the same refusal
     (an encode that raises, a stamp no message can carry, raises from both)."""
     try:
-        want = decode(encode(sample))
-    except c.Refused as exc:
-        want = exc
-    except ValueError as exc:                  # encode refuses it (a stamp outside builtin_interfaces/Time)
+        msg = encode(sample)
+    except Exception as exc:                   # noqa: BLE001 - encode refuses it (a stamp no Time holds, a level)
         with pytest.raises(type(exc)):
             c.pass_sample(topic, sample)
         return
+    try:
+        want = decode(msg)
+    except c.Refused as exc:
+        want = exc
     got = c.pass_sample(topic, sample).value
     if isinstance(want, c.Refused):
         assert isinstance(got, c.Refused) and str(got) == str(want) and got.t_ns == want.t_ns
@@ -135,6 +137,27 @@ def test_driver_input_through_equals_decoding_the_encoded_message(t_ns, steer, v
 @given(stamps, st.one_of(st.none(), wild), st.sampled_from([c.CONTROL_CMD, c.MPC_CMD]))
 def test_command_through_equals_decoding_the_encoded_message(t_ns, force, topic):
     _through_equals_codec(topic, c.Command(t_ns, force), c.decode_command, c.encode_command)
+
+
+numbers = st.one_of(st.none(), wild)
+
+
+@settings(max_examples=500, deadline=None)
+@given(stamps, st.sampled_from(list(c.AdviceLevel) + [7]), st.sampled_from(list(c.ManeuverState)),
+       st.sampled_from(["", "E3", c.ABORT_EVENT]), st.sampled_from([1, -1, 0, 2]), numbers, numbers, numbers, numbers,
+       numbers, st.text(max_size=5))
+def test_advice_through_equals_decoding_the_encoded_message(t_ns, level, state, event, side, v_ef, d, T, ttc, wait,
+                                                            reason):
+    _through_equals_codec(c.ADVICE, c.Advice(t_ns, level, state, event, side, v_ef, d, T, ttc, 2.0, 0.7, math.inf,
+                                             wait, reason), c.decode_advice, c.encode_advice)
+
+
+@settings(max_examples=500, deadline=None)
+@given(stamps, st.sampled_from(list(c.Phase)), st.sampled_from([1, -1]), numbers, wild, wild, wild,
+       st.integers(-1, 50))
+def test_request_through_equals_decoding_the_encoded_message(t_ns, phase, side, v0, v_ef, T, d, b):
+    _through_equals_codec(c.REQUEST, c.Request(t_ns, phase, side, v0, v_ef, T, d, b), c.decode_request,
+                          c.encode_request)
 
 
 def test_the_planners_polynomials_are_numpys_bit_for_bit():

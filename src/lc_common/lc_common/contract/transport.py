@@ -9,13 +9,16 @@ import numpy as np
 
 from .. import cloud
 from ..cloud import CloudError
-from .samples import (BASE_LINK, FORCE_MAX_N, OBJECTS_MAX, PERCEPTION_FIELDS, PLAN_POINTS_MAX, POS_MAX_M, STAMP_MAX_NS,
-                      STEER_MAX_RAD, V_MAX_MPS, V_MIN_MPS, VY_MAX_MPS, YAW_RATE_MAX_RPS, Command, DriverInput,
-                      ObjectList, Odom, Refused, Trajectory, _check_objects, _checked_plan, _finite, _objects_ok,
-                      _within)
-from .topics import CONTROL_CMD, DRIVER, LAYOUTS, MPC_CMD, ODOM, PERCEPTION, SENSING, TRAJECTORY, TRUTH, Topic
-from .codecs import (decode_command, decode_driver, decode_objects, decode_odom, decode_trajectory, encode_command,
-                     encode_driver, encode_objects, encode_odom, encode_plan)
+from .samples import (_ADVICE_NUMBERS, BASE_LINK, FORCE_MAX_N, OBJECTS_MAX, PERCEPTION_FIELDS, PLAN_POINTS_MAX,
+                      PLAN_T_MAX_S, PLAN_T_MIN_S, POS_MAX_M, STAMP_MAX_NS, STEER_MAX_RAD, V_MAX_MPS, V_MIN_MPS,
+                      VY_MAX_MPS, YAW_RATE_MAX_RPS, Advice, AdviceLevel, Command, DriverInput, ManeuverState,
+                      ObjectList, Odom, Phase, Refused, Request, Trajectory, _check_objects, _checked_plan, _finite,
+                      _objects_ok, _within)
+from .topics import (ADVICE, CONTROL_CMD, DRIVER, LAYOUTS, MPC_CMD, ODOM, PERCEPTION, REQUEST, SENSING, TRAJECTORY,
+                     TRUTH, Topic)
+from .codecs import (decode_advice, decode_command, decode_driver, decode_objects, decode_odom, decode_request,
+                     decode_trajectory, encode_advice, encode_command, encode_driver, encode_objects, encode_odom,
+                     encode_plan, encode_request)
 
 
 def objects_through(ol: ObjectList, layout) -> ObjectList:
@@ -113,9 +116,48 @@ def command_through(cmd: Command) -> Command:
     return Command(cmd.t_ns, force)
 
 
+def _number(x) -> float:
+    """A number as it comes back from a KeyValue: ``float(num(x))`` (the shortest repr round-trips exactly)."""
+    return math.inf if x is None else float(x)
+
+
+def advice_through(a: Advice) -> Advice:
+    """``decode_advice(encode_advice(a))`` without the message; anything but a typed advice with a known level,
+    state and side, a stamp a message can carry and string texts goes through the codec."""
+    if not (isinstance(a.level, AdviceLevel) and isinstance(a.state, ManeuverState) and a.side in (1, -1, 0)
+            and 0 <= a.t_ns <= STAMP_MAX_NS and isinstance(a.event, str) and isinstance(a.reason, str)):
+        return decode_advice(encode_advice(a))
+    nums = {k: _number(getattr(a, k)) for k in _ADVICE_NUMBERS}
+    if any(math.isnan(x) for x in nums.values()):
+        raise Refused("advice holds NaN", a.t_ns)
+    if math.isfinite(nums["v_ef"]):
+        _within("advice v_ef [m/s]", nums["v_ef"], 0.0, V_MAX_MPS, a.t_ns)
+    return Advice(a.t_ns, a.level, a.state, a.event, a.side, reason=a.reason, **nums)
+
+
+def request_through(r: Request) -> Request:
+    """``decode_request(encode_request(r))`` without the message (anything unusual: the codec)."""
+    if not (isinstance(r.phase, Phase) and 0 <= r.t_ns <= STAMP_MAX_NS):
+        return decode_request(encode_request(r))
+    if r.phase is Phase.NONE:
+        return Request(r.t_ns, r.phase)
+    if r.side not in (1, -1) or not isinstance(r.obstacle_id, int):
+        return decode_request(encode_request(r))
+    t_ns, v0 = r.t_ns, None if r.v0 is None else float(r.v0)
+    v_ef, T, d = float(r.v_ef), float(r.T), float(r.d)
+    _finite("request", v_ef, T, d, *(() if v0 is None else (v0,)), t_ns=t_ns)
+    _within("request v_ef [m/s]", v_ef, 0.0, V_MAX_MPS, t_ns)
+    _within("request T [s]", T, PLAN_T_MIN_S, PLAN_T_MAX_S, t_ns)
+    _within("request d [m]", d, -POS_MAX_M, POS_MAX_M, t_ns)
+    if v0 is not None:
+        _within("request v0 [m/s]", v0, V_MIN_MPS, V_MAX_MPS, t_ns)
+    return Request(t_ns, r.phase, r.side, v0, v_ef, T, d, int(r.obstacle_id))
+
+
 def pass_sample(topic: Topic, sample) -> Passed:
     """``decoder(topic)(encode(sample))`` for the topics of ``PASSABLE`` (an object list, a trajectory, the
-    odometry, the driver's input, a force command), computed without building the message."""
+    odometry, the driver's input, a force command, the advice, the planner's request), computed without building
+    the message."""
     try:
         return Passed(_THROUGH[topic.name](sample) if topic.name in _THROUGH else
                       objects_through(sample, LAYOUTS[topic.name]))
@@ -124,6 +166,7 @@ def pass_sample(topic: Topic, sample) -> Passed:
 
 
 _THROUGH = {TRAJECTORY.name: plan_through, ODOM.name: odom_through, DRIVER.name: driver_through,
-            CONTROL_CMD.name: command_through, MPC_CMD.name: command_through}
+            CONTROL_CMD.name: command_through, MPC_CMD.name: command_through, ADVICE.name: advice_through,
+            REQUEST.name: request_through}
 PASSABLE = (TRAJECTORY.name, SENSING.name, PERCEPTION.name, TRUTH.name, ODOM.name, DRIVER.name, CONTROL_CMD.name,
-            MPC_CMD.name)
+            MPC_CMD.name, ADVICE.name, REQUEST.name)
