@@ -19,13 +19,13 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectory
 
 from .. import cloud
 from ..cloud import CloudError
-from .samples import (ACCEL_MAX_MPS2, ACC_SOURCES, ACC_STATUS_NAME, ADVICE_MESSAGES, ADVICE_NAME, AccState,
-                      AccStatus, AccelCommand, Advice, AdviceLevel, BASE_LINK, Command, DriverInput, FORCE_MAX_N,
-                      MAP, ManeuverState, MpcReference, OBJECTS_MAX, ObjectList, Odom, PERCEPTION_FIELDS,
-                      PLAN_POINTS_MAX, PLAN_T_MAX_S, PLAN_T_MIN_S, POS_MAX_M, Phase, Prediction, REQUEST_NAME, Ready,
-                      Refused, Request, SENSING_FIELDS, SIDES, SIDE_OF, STAMP_MAX_NS, STEER_MAX_RAD, TRUTH_FIELDS,
-                      Trajectory, VY_MAX_MPS, V_MAX_MPS, V_MIN_MPS, YAW_RATE_MAX_RPS, _ADVICE_NUMBERS,
-                      _check_objects, _checked_plan, _finite, _within, num)
+from .samples import (ACC_SOURCES, ACC_STATUS_NAME, ACCEL_MAX_MPS2, AccelCommand, AccState, AccStatus, Advice,
+                      ADVICE_MESSAGES, ADVICE_NAME, _ADVICE_NUMBERS, AdviceLevel, BASE_LINK, _check_advice_numbers,
+                      _check_objects, _check_request_numbers, _checked_plan, Command, _driver_of, DriverInput,
+                      _finite, _force_of, ManeuverState, MAP, MpcReference, num, ObjectList, OBJECTS_MAX, Odom,
+                      _odom_of, PERCEPTION_FIELDS, Phase, PLAN_POINTS_MAX, POS_MAX_M, Prediction, Ready, Refused,
+                      Request, REQUEST_NAME, SENSING_FIELDS, SIDE_OF, SIDES, STAMP_MAX_NS, Trajectory, TRUTH_FIELDS,
+                      _within)
 from .topics import (ACC_STATUS, ADVICE, CONTROL_ACCEL, CONTROL_CMD, DRIVER, MPC_CMD, MPC_PREDICTION, MPC_REFERENCE,
                      ODOM, PERCEPTION, PERSON, REQUEST, SENSING, TRAJECTORY, TRUTH, Topic)
 
@@ -106,15 +106,7 @@ def decode_odom(msg: Odometry) -> Odom:
     if msg.header.frame_id != MAP:
         raise Refused(f"odometry in frame '{msg.header.frame_id}', expected '{MAP}'", t_ns)
     p, q, tw = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist
-    vals = (p.x, p.y, tw.linear.x, tw.linear.y, tw.angular.z, q.z, q.w)
-    _finite("odometry", *vals, q.x, q.y, t_ns=t_ns)
-    _within("odometry speed [m/s]", tw.linear.x, V_MIN_MPS, V_MAX_MPS, t_ns)
-    _within("odometry lateral speed [m/s]", tw.linear.y, -VY_MAX_MPS, VY_MAX_MPS, t_ns)
-    _within("odometry yaw rate [rad/s]", tw.angular.z, -YAW_RATE_MAX_RPS, YAW_RATE_MAX_RPS, t_ns)
-    for name, val in (("x", p.x), ("y", p.y)):
-        _within(f"odometry position {name} [m]", val, -POS_MAX_M, POS_MAX_M, t_ns)
-    _within("odometry orientation: quaternion norm", math.hypot(q.x, q.y, q.z, q.w), 0.99, 1.01, t_ns)
-    return Odom(t_ns, p.x, p.y, 2.0 * math.atan2(q.z, q.w), tw.linear.x, tw.linear.y, tw.angular.z)
+    return _odom_of(t_ns, p.x, p.y, q.x, q.y, q.z, q.w, tw.linear.x, tw.linear.y, tw.angular.z)
 
 
 def encode_driver(d: DriverInput) -> Joy:
@@ -127,12 +119,8 @@ def decode_driver(msg: Joy) -> DriverInput:
     if len(msg.axes) < 2 or len(msg.buttons) < 2:
         raise Refused(f"driver input needs 2 axes and 2 buttons (axes {list(msg.axes)}, buttons {list(msg.buttons)})",
                       t_ns)
-    steer, v_set = msg.axes[0], msg.axes[1]
-    _finite("driver input", steer, v_set, t_ns=t_ns)
-    _within("driver input: set speed [m/s]", v_set, 0.0, V_MAX_MPS, t_ns)
-    _within("driver input: steering wheel angle [rad]", steer, -STEER_MAX_RAD, STEER_MAX_RAD, t_ns)
-    return DriverInput(t_ns, steer, v_set, bool(msg.buttons[0]), bool(msg.buttons[1]),
-                       len(msg.buttons) > 2 and bool(msg.buttons[2]))
+    return _driver_of(t_ns, msg.axes[0], msg.axes[1], bool(msg.buttons[0]), bool(msg.buttons[1]),
+                      len(msg.buttons) > 2 and bool(msg.buttons[2]))
 
 
 def encode_objects(t_ns: int, objects: np.ndarray, degraded: bool = False) -> PointCloud2:
@@ -166,13 +154,7 @@ def encode_command(c: Command) -> WrenchStamped:
 
 
 def decode_command(msg: WrenchStamped) -> Command:
-    t_ns = _t_of(msg.header.stamp)
-    if msg.header.frame_id == "":
-        return Command(t_ns, None)
-    if msg.header.frame_id != BASE_LINK or not math.isfinite(msg.wrench.force.x):
-        raise Refused(f"force command refused (frame '{msg.header.frame_id}', force {msg.wrench.force.x})", t_ns)
-    _within("force command [N]", msg.wrench.force.x, -FORCE_MAX_N, FORCE_MAX_N, t_ns)
-    return Command(t_ns, float(msg.wrench.force.x))
+    return _force_of(_t_of(msg.header.stamp), msg.header.frame_id, msg.wrench.force.x)
 
 
 def encode_accel(a: AccelCommand) -> AccelStamped:
@@ -243,10 +225,7 @@ def decode_advice(msg: DiagnosticStatus) -> Advice:
     if side not in ("", "left", "right"):
         raise Refused(f"advice side {side!r}", t_ns)
     nums = {k: _num_of(v, k, t_ns, "inf") for k in _ADVICE_NUMBERS}
-    if any(math.isnan(x) for x in nums.values()):
-        raise Refused("advice holds NaN", t_ns)
-    if math.isfinite(nums["v_ef"]):
-        _within("advice v_ef [m/s]", nums["v_ef"], 0.0, V_MAX_MPS, t_ns)
+    _check_advice_numbers(nums, t_ns)
     return Advice(t_ns, level, state, v.get("event", ""), SIDE_OF.get(side, 0), reason=v.get("reason", ""), **nums)
 
 
@@ -274,12 +253,7 @@ def decode_request(msg: DiagnosticStatus) -> Request:
         raise Refused(f"request side {side!r} (left or right)", t_ns)
     v0 = _num_of(v, "v0", t_ns) if "v0" in v else None
     v_ef, T, d = (_num_of(v, k, t_ns) for k in ("v_ef", "T", "d"))
-    _finite("request", v_ef, T, d, *(() if v0 is None else (v0,)), t_ns=t_ns)
-    _within("request v_ef [m/s]", v_ef, 0.0, V_MAX_MPS, t_ns)
-    _within("request T [s]", T, PLAN_T_MIN_S, PLAN_T_MAX_S, t_ns)
-    _within("request d [m]", d, -POS_MAX_M, POS_MAX_M, t_ns)
-    if v0 is not None:
-        _within("request v0 [m/s]", v0, V_MIN_MPS, V_MAX_MPS, t_ns)
+    _check_request_numbers(t_ns, v0, v_ef, T, d)
     try:
         b = int(v.get("obstacle_id", "-1"))
     except ValueError:

@@ -399,3 +399,51 @@ class MpcReference:
 class Ready:
     node: str
     inputs: tuple[str, ...]
+
+
+# -- the checks of a message's numbers, shared by the codecs and the in-process transport ------
+def _odom_of(t_ns: int, x: float, y: float, qx: float, qy: float, qz: float, qw: float, vx: float, vy: float,
+             wz: float) -> Odom:
+    """/vehicle/odom's numbers checked (finite, physical, a unit quaternion) into its sample."""
+    _finite("odometry", x, y, vx, vy, wz, qz, qw, qx, qy, t_ns=t_ns)
+    _within("odometry speed [m/s]", vx, V_MIN_MPS, V_MAX_MPS, t_ns)
+    _within("odometry lateral speed [m/s]", vy, -VY_MAX_MPS, VY_MAX_MPS, t_ns)
+    _within("odometry yaw rate [rad/s]", wz, -YAW_RATE_MAX_RPS, YAW_RATE_MAX_RPS, t_ns)
+    for name, val in (("x", x), ("y", y)):
+        _within(f"odometry position {name} [m]", val, -POS_MAX_M, POS_MAX_M, t_ns)
+    _within("odometry orientation: quaternion norm", math.hypot(qx, qy, qz, qw), 0.99, 1.01, t_ns)
+    return Odom(t_ns, x, y, 2.0 * math.atan2(qz, qw), vx, vy, wz)
+
+
+def _driver_of(t_ns: int, steer: float, v_set: float, left: bool, right: bool, gap: bool) -> DriverInput:
+    """/driver/input's numbers checked into its sample."""
+    _finite("driver input", steer, v_set, t_ns=t_ns)
+    _within("driver input: set speed [m/s]", v_set, 0.0, V_MAX_MPS, t_ns)
+    _within("driver input: steering wheel angle [rad]", steer, -STEER_MAX_RAD, STEER_MAX_RAD, t_ns)
+    return DriverInput(t_ns, steer, v_set, left, right, gap)
+
+
+def _force_of(t_ns: int, frame: str, force: float) -> Command:
+    """A force command's frame and number checked into its sample (frame "": no command this tick)."""
+    if frame == "":
+        return Command(t_ns, None)
+    if frame != BASE_LINK or not math.isfinite(force):
+        raise Refused(f"force command refused (frame '{frame}', force {force})", t_ns)
+    _within("force command [N]", force, -FORCE_MAX_N, FORCE_MAX_N, t_ns)
+    return Command(t_ns, float(force))
+
+
+def _check_advice_numbers(nums: dict, t_ns: int) -> None:
+    if any(math.isnan(x) for x in nums.values()):
+        raise Refused("advice holds NaN", t_ns)
+    if math.isfinite(nums["v_ef"]):
+        _within("advice v_ef [m/s]", nums["v_ef"], 0.0, V_MAX_MPS, t_ns)
+
+
+def _check_request_numbers(t_ns: int, v0: float | None, v_ef: float, T: float, d: float) -> None:
+    _finite("request", v_ef, T, d, *(() if v0 is None else (v0,)), t_ns=t_ns)
+    _within("request v_ef [m/s]", v_ef, 0.0, V_MAX_MPS, t_ns)
+    _within("request T [s]", T, PLAN_T_MIN_S, PLAN_T_MAX_S, t_ns)
+    _within("request d [m]", d, -POS_MAX_M, POS_MAX_M, t_ns)
+    if v0 is not None:
+        _within("request v0 [m/s]", v0, V_MIN_MPS, V_MAX_MPS, t_ns)

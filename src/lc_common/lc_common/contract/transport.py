@@ -9,11 +9,10 @@ import numpy as np
 
 from .. import cloud
 from ..cloud import CloudError
-from .samples import (_ADVICE_NUMBERS, BASE_LINK, FORCE_MAX_N, OBJECTS_MAX, PERCEPTION_FIELDS, PLAN_POINTS_MAX,
-                      PLAN_T_MAX_S, PLAN_T_MIN_S, POS_MAX_M, STAMP_MAX_NS, STEER_MAX_RAD, V_MAX_MPS, V_MIN_MPS,
-                      VY_MAX_MPS, YAW_RATE_MAX_RPS, Advice, AdviceLevel, Command, DriverInput, ManeuverState,
-                      ObjectList, Odom, Phase, Refused, Request, Trajectory, _check_objects, _checked_plan, _finite,
-                      _objects_ok, _within)
+from .samples import (Advice, _ADVICE_NUMBERS, AdviceLevel, BASE_LINK, _check_advice_numbers, _check_objects,
+                      _check_request_numbers, _checked_plan, Command, _driver_of, DriverInput, _force_of,
+                      ManeuverState, ObjectList, OBJECTS_MAX, _objects_ok, Odom, _odom_of, PERCEPTION_FIELDS, Phase,
+                      PLAN_POINTS_MAX, Refused, Request, STAMP_MAX_NS, Trajectory)
 from .topics import (ADVICE, CONTROL_CMD, DRIVER, LAYOUTS, MPC_CMD, ODOM, PERCEPTION, REQUEST, SENSING, TRAJECTORY,
                      TRUTH, Topic)
 from .codecs import (decode_advice, decode_command, decode_driver, decode_objects, decode_odom, decode_request,
@@ -72,16 +71,8 @@ def odom_through(o: Odom) -> Odom:
     t_ns = o.t_ns
     if not 0 <= t_ns <= STAMP_MAX_NS:
         return decode_odom(encode_odom(o))
-    x, y, vx, vy, wz = float(o.x_m), float(o.y_m), float(o.v_mps), float(o.vy_mps), float(o.yaw_rate_rps)
-    qz, qw = math.sin(o.yaw_rad / 2), math.cos(o.yaw_rad / 2)
-    _finite("odometry", x, y, vx, vy, wz, qz, qw, 0.0, 0.0, t_ns=t_ns)
-    _within("odometry speed [m/s]", vx, V_MIN_MPS, V_MAX_MPS, t_ns)
-    _within("odometry lateral speed [m/s]", vy, -VY_MAX_MPS, VY_MAX_MPS, t_ns)
-    _within("odometry yaw rate [rad/s]", wz, -YAW_RATE_MAX_RPS, YAW_RATE_MAX_RPS, t_ns)
-    for name, val in (("x", x), ("y", y)):
-        _within(f"odometry position {name} [m]", val, -POS_MAX_M, POS_MAX_M, t_ns)
-    _within("odometry orientation: quaternion norm", math.hypot(0.0, 0.0, qz, qw), 0.99, 1.01, t_ns)
-    return Odom(t_ns, x, y, 2.0 * math.atan2(qz, qw), vx, vy, wz)
+    return _odom_of(t_ns, float(o.x_m), float(o.y_m), 0.0, 0.0, math.sin(o.yaw_rad / 2), math.cos(o.yaw_rad / 2),
+                    float(o.v_mps), float(o.vy_mps), float(o.yaw_rate_rps))
 
 
 #: the largest magnitude a float32 holds: a Joy axis beyond it is stored as an infinity
@@ -95,12 +86,8 @@ def driver_through(d: DriverInput) -> DriverInput:
     steer, v_set = float(d.steer_wheel_rad), float(d.set_speed_mps)
     if not (0 <= d.t_ns <= STAMP_MAX_NS and abs(steer) <= _F32_MAX and abs(v_set) <= _F32_MAX):
         return decode_driver(encode_driver(d))
-    steer, v_set = float(np.float32(steer)), float(np.float32(v_set))
-    t_ns = d.t_ns
-    _finite("driver input", steer, v_set, t_ns=t_ns)
-    _within("driver input: set speed [m/s]", v_set, 0.0, V_MAX_MPS, t_ns)
-    _within("driver input: steering wheel angle [rad]", steer, -STEER_MAX_RAD, STEER_MAX_RAD, t_ns)
-    return DriverInput(t_ns, steer, v_set, bool(int(d.left)), bool(int(d.right)), bool(d.gap_button))
+    return _driver_of(d.t_ns, float(np.float32(steer)), float(np.float32(v_set)), bool(int(d.left)),
+                      bool(int(d.right)), bool(d.gap_button))
 
 
 def command_through(cmd: Command) -> Command:
@@ -109,11 +96,7 @@ def command_through(cmd: Command) -> Command:
         return decode_command(encode_command(cmd))
     if cmd.force_n is None:
         return Command(cmd.t_ns, None)
-    force = float(cmd.force_n)
-    if not math.isfinite(force):
-        raise Refused(f"force command refused (frame '{BASE_LINK}', force {force})", cmd.t_ns)
-    _within("force command [N]", force, -FORCE_MAX_N, FORCE_MAX_N, cmd.t_ns)
-    return Command(cmd.t_ns, force)
+    return _force_of(cmd.t_ns, BASE_LINK, float(cmd.force_n))
 
 
 def _number(x) -> float:
@@ -128,10 +111,7 @@ def advice_through(a: Advice) -> Advice:
             and 0 <= a.t_ns <= STAMP_MAX_NS and isinstance(a.event, str) and isinstance(a.reason, str)):
         return decode_advice(encode_advice(a))
     nums = {k: _number(getattr(a, k)) for k in _ADVICE_NUMBERS}
-    if any(math.isnan(x) for x in nums.values()):
-        raise Refused("advice holds NaN", a.t_ns)
-    if math.isfinite(nums["v_ef"]):
-        _within("advice v_ef [m/s]", nums["v_ef"], 0.0, V_MAX_MPS, a.t_ns)
+    _check_advice_numbers(nums, a.t_ns)
     return Advice(a.t_ns, a.level, a.state, a.event, a.side, reason=a.reason, **nums)
 
 
@@ -145,12 +125,7 @@ def request_through(r: Request) -> Request:
         return decode_request(encode_request(r))
     t_ns, v0 = r.t_ns, None if r.v0 is None else float(r.v0)
     v_ef, T, d = float(r.v_ef), float(r.T), float(r.d)
-    _finite("request", v_ef, T, d, *(() if v0 is None else (v0,)), t_ns=t_ns)
-    _within("request v_ef [m/s]", v_ef, 0.0, V_MAX_MPS, t_ns)
-    _within("request T [s]", T, PLAN_T_MIN_S, PLAN_T_MAX_S, t_ns)
-    _within("request d [m]", d, -POS_MAX_M, POS_MAX_M, t_ns)
-    if v0 is not None:
-        _within("request v0 [m/s]", v0, V_MIN_MPS, V_MAX_MPS, t_ns)
+    _check_request_numbers(t_ns, v0, v_ef, T, d)
     return Request(t_ns, r.phase, r.side, v0, v_ef, T, d, int(r.obstacle_id))
 
 
