@@ -6,7 +6,7 @@ lock-step order of docs/interfaces.md: each tick's messages go to their subscrib
 lc_perception -> lc_maneuver -> lc_planner -> lc_mpc -> lc_acc), each node steps when its synchroniser has the
 tick complete, and the plant is integrated with /control/cmd's force held, as lc_sim's lock-step does.  Every
 message crosses the contract's encode and decode as it does between processes, so the numbers are the graph's
-bit for bit (tests/unit/lc_run/test_headless.py compares the two on the catalogue).  It writes the same summary.json and,
+bit for bit (tests/graph/test_catalogue.py compares the two on the catalogue).  It writes the same summary.json and,
 with ``record``, the same kind of bag (MCAP, CDR) and report as run_highway, so ``replay_bag --through`` and the
 report work on it.
 
