@@ -4,6 +4,7 @@ process, no DDS: tests/unit/conftest.py refuses to start one) and tests/graph/ (
 browser, Ray or SUMO), each marked by its folder's conftest (``unit`` / ``graph``)."""
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -13,7 +14,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
 #: the graph files by their time on this 2-core machine, heaviest first (tests/graph, --durations=0 of a full run):
-#: with two xdist workers the longest tests start first, so the run does not end on one worker's long test
+#: with two xdist workers handed one test at a time (--maxschedchunk=1) the longest start first, so the run does
+#: not end on one worker's long test
 HEAVIEST_FIRST = ("test_sumo.py", "test_catalogue.py", "test_graph.py", "test_run_stack.py", "test_hostile_graph.py",
                   "test_drive.py", "test_faults.py", "test_sweep_graph.py", "test_replay.py", "test_mpc_e2e.py",
                   "test_events.py", "test_headless_graph.py")
@@ -27,6 +29,19 @@ def pytest_collection_modifyitems(config, items):
         graph = "/tests/graph/" in str(item.path).replace("\\", "/")
         return (0, rank.get(item.path.name, len(rank))) if graph else (1, 0)
     items.sort(key=key)
+
+
+@pytest.fixture(autouse=True)
+def _environment_as_found():
+    """Every test leaves os.environ as it found it.  The ROS harnesses point os.environ at the domain they claim
+    (rclpy in the test process reads it at init) and put it back when they close; a test whose harness did not
+    get that far would leave ROS_DOMAIN_ID behind, and the next claim_domain() in that process would take the
+    stale domain as the user's choice (seen once with two xdist workers: a lock of None)."""
+    saved = dict(os.environ)
+    yield
+    if dict(os.environ) != saved:
+        os.environ.clear()
+        os.environ.update(saved)
 
 
 @pytest.fixture

@@ -67,10 +67,12 @@ class NodeUnderTest:
         return {d.name for d in self.diags}
 
     def close(self) -> int:
-        self.node.destroy_node()
-        self.rclpy.shutdown()
-        os.environ.clear()
-        os.environ.update(self._saved)
+        try:
+            self.node.destroy_node()
+            self.rclpy.shutdown()
+        finally:
+            os.environ.clear()
+            os.environ.update(self._saved)
         self.proc.send_signal(2)
         self.output, _ = self.proc.communicate(timeout=20)
         self._lock.close()

@@ -218,10 +218,12 @@ class PointMassStack:
 
     def close(self) -> dict[str, int]:
         """Stop the nodes (SIGINT); their exit codes."""
-        self.node.destroy_node()
-        self.rclpy.shutdown()
-        os.environ.clear()
-        os.environ.update(self._saved)
+        try:
+            self.node.destroy_node()
+            self.rclpy.shutdown()
+        finally:
+            os.environ.clear()
+            os.environ.update(self._saved)
         for p in self.procs.values():
             if p.poll() is None:
                 p.send_signal(2)

@@ -58,19 +58,41 @@ def derivative(p: VehicleParams, model: str, s: np.ndarray, force_n: float, delt
     return ds
 
 
+def _derivative(p: VehicleParams, bicycle: bool, x: float, y: float, psi: float, v: float, vy: float, r: float,
+                force_n: float, delta_rad: float) -> tuple[float, float, float, float, float, float]:
+    """:func:`derivative` on plain floats, the same operations in the same order (so the same bits): RK4's four
+    evaluations per step without six numpy temporaries each."""
+    dv = (p.transmission_c * force_n - p.damping_n_s_per_m * v) / p.mass_kg
+    if v <= 0.0 and dv < 0.0:
+        dv = 0.0
+    c, sn = math.cos(psi), math.sin(psi)
+    if bicycle and v > MIN_BICYCLE_SPEED_MPS:
+        kf, kr, a, b, m, iz = p.kf_n_per_rad, p.kr_n_per_rad, p.a_m, p.b_m, p.mass_kg, p.iz_kgm2
+        dvy = -(kf + kr) / (m * v) * vy - ((a * kf - b * kr) / (m * v) + v) * r + kf / m * delta_rad
+        dr = -(a * kf - b * kr) / (iz * v) * vy - (a * a * kf + b * b * kr) / (iz * v) * r + a * kf / iz * delta_rad
+        return v * c - vy * sn, v * sn + vy * c, r, dv, dvy, dr
+    return v * c, v * sn, v * math.tan(delta_rad) / p.wheelbase_m, dv, 0.0, 0.0
+
+
 def rk4_step(p: VehicleParams, model: str, s: np.ndarray, force_n: float, delta_rad: float, dt: float) -> np.ndarray:
-    """One fixed RK4 step with the inputs held over the step (zero-order hold)."""
-    k1 = derivative(p, model, s, force_n, delta_rad)
-    k2 = derivative(p, model, s + 0.5 * dt * k1, force_n, delta_rad)
-    k3 = derivative(p, model, s + 0.5 * dt * k2, force_n, delta_rad)
-    k4 = derivative(p, model, s + dt * k3, force_n, delta_rad)
-    out = s + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    """One fixed RK4 step with the inputs held over the step (zero-order hold): s + dt/6 (k1 + 2 k2 + 2 k3 + k4)
+    with k = :func:`derivative`, computed on floats element by element in numpy's order (bit for bit the array
+    formulation: tests/unit/lc_sim/test_sim_models.py)."""
+    bicycle = model == "bicycle"
+    s0 = [float(v) for v in s]
+    h = 0.5 * dt
+    k1 = _derivative(p, bicycle, *s0, force_n, delta_rad)
+    k2 = _derivative(p, bicycle, *[a + h * b for a, b in zip(s0, k1)], force_n, delta_rad)
+    k3 = _derivative(p, bicycle, *[a + h * b for a, b in zip(s0, k2)], force_n, delta_rad)
+    k4 = _derivative(p, bicycle, *[a + dt * b for a, b in zip(s0, k3)], force_n, delta_rad)
+    w = dt / 6.0
+    out = [a + w * (((b1 + 2 * b2) + 2 * b3) + b4) for a, b1, b2, b3, b4 in zip(s0, k1, k2, k3, k4)]
     out[V] = max(out[V], 0.0)
-    if model != "bicycle" or out[V] <= MIN_BICYCLE_SPEED_MPS:
+    if not bicycle or out[V] <= MIN_BICYCLE_SPEED_MPS:
         # no slip states in the kinematic regime: lateral body speed 0, yaw rate = heading rate
         out[VY] = 0.0
         out[R] = out[V] * math.tan(delta_rad) / p.wheelbase_m
-    return out
+    return np.array(out)
 
 
 def yaw_rate_gain(p: VehicleParams, model: str, v: float) -> float:

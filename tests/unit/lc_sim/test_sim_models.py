@@ -89,3 +89,35 @@ def test_the_bicycle_model_is_integrated_only_where_the_10_ms_rk4_step_is_stable
     s = _run("bicycle", [0, 0, 0, 3.0, 0, 0], P.damping_n_s_per_m * 3.0, delta, 5.0)
     assert np.all(np.isfinite(s)) and s[VY] == 0.0
     assert s[R] == pytest.approx(3.0 * math.tan(delta) / P.wheelbase_m, rel=1e-6)
+
+
+def _rk4_arrays(p, model, s, force, delta, dt):
+    """The RK4 step as numpy arrays of lc_sim.models.derivative (eq. 2.1.1-2.1.4): the formulation rk4_step
+    computes on floats."""
+    from lc_sim.models import MIN_BICYCLE_SPEED_MPS, derivative
+    k1 = derivative(p, model, s, force, delta)
+    k2 = derivative(p, model, s + 0.5 * dt * k1, force, delta)
+    k3 = derivative(p, model, s + 0.5 * dt * k2, force, delta)
+    k4 = derivative(p, model, s + dt * k3, force, delta)
+    out = s + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    out[V] = max(out[V], 0.0)
+    if model != "bicycle" or out[V] <= MIN_BICYCLE_SPEED_MPS:
+        out[VY] = 0.0
+        out[R] = out[V] * math.tan(delta) / p.wheelbase_m
+    return out
+
+
+def test_the_float_rk4_step_is_the_array_formulation_bit_for_bit():
+    """rk4_step works on plain floats for speed (issue 28); over random states, forces and steering, both
+    models, above and below the bicycle's speed floor and at a standstill, it is the array formulation to the
+    bit (tobytes, so -0.0 and NaN count too)."""
+    rng = np.random.default_rng(28)
+    for model in ("point_mass", "bicycle"):
+        for _ in range(3000):
+            s = np.array([rng.uniform(-1e3, 1e4), rng.uniform(-2, 12), rng.normal(0, 0.2),
+                          rng.choice([0.0, rng.uniform(0, 6), rng.uniform(0, 45)]), rng.normal(0, 0.5),
+                          rng.normal(0, 0.3)])
+            force, delta = rng.uniform(-3e4, 1e4), rng.normal(0, 0.05)
+            dt = rng.choice([0.01, 0.005, 0.05])
+            assert rk4_step(P, model, s, force, delta, dt).tobytes() == _rk4_arrays(P, model, s, force, delta,
+                                                                                    dt).tobytes()
