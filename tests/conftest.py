@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import sys
+import warnings
 from pathlib import Path
 
 import pytest
@@ -38,6 +39,9 @@ def _environment_as_found():
     get that far would leave ROS_DOMAIN_ID behind, and the next claim_domain() in that process would take the
     stale domain as the user's choice (seen once with two xdist workers: a lock of None)."""
     saved = dict(os.environ)
+    if "ROS_DOMAIN_ID" in saved:
+        warnings.warn(f"ROS_DOMAIN_ID={saved['ROS_DOMAIN_ID']} is set in the test process before this test "
+                      "(a fixture's or the shell's): harnesses claim their own domain regardless")
     yield
     if dict(os.environ) != saved:
         os.environ.clear()

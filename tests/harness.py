@@ -75,3 +75,16 @@ def assert_headless_equals_graph(scenario: str, run_dir: Path) -> int:
     diff = [t for t in sorted(g_truth) if g_truth[t] != h_truth[t]]
     assert not diff, f"ground truth differs from t = {diff[0] * 1e-9:.2f} s ({len(diff)} ticks)"
     return len(g_force)
+
+
+def claim_own_domain():
+    """A free ROS domain and its lock for a harness in this process, whatever ROS_DOMAIN_ID says: a harness must
+    never share a domain with another test's run (claim_domain takes a set ROS_DOMAIN_ID as the user's choice)."""
+    from lc_run.process import claim_domain
+    ambient = os.environ.pop("ROS_DOMAIN_ID", None)
+    try:
+        return claim_domain()
+    finally:
+        if ambient is not None:
+            os.environ["ROS_DOMAIN_ID"] = ambient
+

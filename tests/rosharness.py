@@ -15,8 +15,8 @@ from lc_common.rosnode import ros_environment
 
 class NodeUnderTest:
     def __init__(self, module: str, *ros_args: str):
-        from lc_run.process import claim_domain
-        self.domain, self._lock = claim_domain()
+        from harness import claim_own_domain
+        self.domain, self._lock = claim_own_domain()
         self.env = ros_environment() | {"ROS_DOMAIN_ID": str(self.domain)}
         self._saved = dict(os.environ)
         os.environ.update(self.env)

@@ -95,9 +95,9 @@ class PointMassStack:
     def __init__(self, workdir: Path, overrides: dict[str, list[str]] | None = None, publisher_qos: str = "default"):
         """``publisher_qos``: "default" (rclpy's: reliable, volatile) or "graph" (reliable, transient-local:
         what the nodes needed before issue 17 item 1)."""
-        from lc_run.process import claim_domain
+        from harness import claim_own_domain
         from lc_common.rosnode import ros_environment
-        self.domain, self._lock = claim_domain()
+        self.domain, self._lock = claim_own_domain()
         self.env = ros_environment() | {"ROS_DOMAIN_ID": str(self.domain)}
         self._saved = dict(os.environ)
         os.environ.update(self.env)

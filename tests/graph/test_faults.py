@@ -163,10 +163,10 @@ def test_a_garbled_readiness_message_does_not_kill_the_simulator(tmp_path):
     """Issue 15: a /lockstep/ready that is not JSON killed lc_sim (JSONDecodeError in an unguarded callback)."""
     import rclpy
     from std_msgs.msg import String
-    from lc_run.process import claim_domain
+    from harness import claim_own_domain
     from lc_common.contract import READY
     from lc_common.rosnode import ros_environment
-    domain, lock = claim_domain()
+    domain, lock = claim_own_domain()
     saved = dict(os.environ)
     os.environ.update(ros_environment() | {"ROS_DOMAIN_ID": str(domain)})
     out = tmp_path / "run"

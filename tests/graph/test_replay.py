@@ -15,10 +15,10 @@ def test_replay_republishes_every_recorded_message(tmp_path):
     out = tmp_path / "run"
     assert run_highway("--scenario", "follow_short", "--out", str(out)).returncode == 0
     recorded = summary_of(out)["message_counts"]
-    from lc_run.process import claim_domain
+    from harness import claim_own_domain
     from lc_common.contract import QOS_SUB
     from lc_common.rosnode import ros_environment
-    domain, lock = claim_domain()
+    domain, lock = claim_own_domain()
     env = ros_environment() | {"ROS_DOMAIN_ID": str(domain)}
     saved = dict(os.environ)
     os.environ.update(env)
@@ -158,8 +158,8 @@ def test_plain_replay_skips_unknown_types_with_a_warning(tmp_path):
     bag = _foreign_bag(tmp_path / "foreign.mcap", [("/foo", "foo_msgs/msg/Bar", [b"\0" * 12]),
                                                   ("/odd", "Bar", [b"\0" * 12]),
                                                   ("/vehicle/odom", "nav_msgs/msg/Odometry", [_odom_bytes()] * 3)])
-    from lc_run.process import claim_domain
-    domain, lock = claim_domain()
+    from harness import claim_own_domain
+    domain, lock = claim_own_domain()
     try:
         r = subprocess.run([sys.executable, str(REPO / "bringup" / "replay_bag.py"), str(bag), "--delay", "0"],
                            capture_output=True, text=True, timeout=60, env=os.environ | {"ROS_DOMAIN_ID": str(domain)})
