@@ -88,3 +88,14 @@ def claim_own_domain():
         if ambient is not None:
             os.environ["ROS_DOMAIN_ID"] = ambient
 
+
+def shutdown_ros(node, rclpy, saved_env: dict) -> None:
+    """The end of a harness's ROS side: its node and rclpy down, and os.environ back as it was before the harness
+    pointed it at its domain (even when the teardown raises)."""
+    try:
+        node.destroy_node()
+        rclpy.shutdown()
+    finally:
+        os.environ.clear()
+        os.environ.update(saved_env)
+

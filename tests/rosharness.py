@@ -10,6 +10,7 @@ import time
 
 import numpy as np
 
+from harness import shutdown_ros
 from lc_common.rosnode import ros_environment
 
 
@@ -67,12 +68,7 @@ class NodeUnderTest:
         return {d.name for d in self.diags}
 
     def close(self) -> int:
-        try:
-            self.node.destroy_node()
-            self.rclpy.shutdown()
-        finally:
-            os.environ.clear()
-            os.environ.update(self._saved)
+        shutdown_ros(self.node, self.rclpy, self._saved)
         self.proc.send_signal(2)
         self.output, _ = self.proc.communicate(timeout=20)
         self._lock.close()

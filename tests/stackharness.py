@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from harness import shutdown_ros
+
 NODES = ("lc_perception", "lc_maneuver", "lc_planner", "lc_mpc", "lc_acc")
 MASS_KG, DAMPING, C_TRANS = 1569.0, 25.0, 1.0           # bringup/params/vehicle.yaml (eq. 2.1.1)
 TICK_S = 0.05
@@ -218,12 +220,7 @@ class PointMassStack:
 
     def close(self) -> dict[str, int]:
         """Stop the nodes (SIGINT); their exit codes."""
-        try:
-            self.node.destroy_node()
-            self.rclpy.shutdown()
-        finally:
-            os.environ.clear()
-            os.environ.update(self._saved)
+        shutdown_ros(self.node, self.rclpy, self._saved)
         for p in self.procs.values():
             if p.poll() is None:
                 p.send_signal(2)

@@ -16,7 +16,7 @@ import time
 import numpy as np
 import pytest
 
-from harness import REPO
+from harness import REPO, shutdown_ros
 from stackharness import PointMassStack, sensing_cloud
 
 pytestmark = pytest.mark.graph
@@ -47,8 +47,7 @@ class BicycleStack(PointMassStack):
             start_new_session=True)
 
     def close(self):
-        self.node.destroy_node()
-        self.rclpy.shutdown()
+        shutdown_ros(self.node, self.rclpy, self._saved)     # os.environ back too (it leaked ROS_DOMAIN_ID here)
         p = self.procs["run_stack"]
         p.send_signal(signal.SIGINT)
         code = p.wait(timeout=60)
