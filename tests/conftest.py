@@ -14,24 +14,6 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
-#: the graph files by their time on this 2-core machine, heaviest first (tests/graph, --durations=0 of a full run):
-#: with two xdist workers handed one test at a time (--maxschedchunk=1) the longest start first, so the run does
-#: not end on one worker's long test
-HEAVIEST_FIRST = ("test_sumo.py", "test_catalogue.py", "test_graph.py", "test_run_stack.py", "test_hostile_graph.py",
-                  "test_drive.py", "test_faults.py", "test_sweep_graph.py", "test_replay.py", "test_mpc_e2e.py",
-                  "test_events.py", "test_headless_graph.py")
-
-
-def pytest_collection_modifyitems(config, items):
-    """The graph layer first, its heaviest files first; then the unit layer (each file keeps its own order)."""
-    rank = {name: i for i, name in enumerate(HEAVIEST_FIRST)}
-
-    def key(item):
-        graph = "/tests/graph/" in str(item.path).replace("\\", "/")
-        return (0, rank.get(item.path.name, len(rank))) if graph else (1, 0)
-    items.sort(key=key)
-
-
 @pytest.fixture(autouse=True)
 def _environment_as_found():
     """Every test leaves os.environ as it found it.  The ROS harnesses point os.environ at the domain they claim
