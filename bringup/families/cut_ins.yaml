@@ -11,6 +11,7 @@ base:
   duration_s: 15.0
   dt_s: 0.01
   seed: 0
+  profile: thesis            # the thesis's criteria (lc_sweep --profile regulation: UN R79 / R171)
   road: {lanes: 2, lane_width_m: 3.7}
   ego: {lane: 0, x_m: 0.0, v_mps: 25.0, set_speed_mps: 25.0}
   vehicles:

@@ -10,6 +10,7 @@ base:
   duration_s: 30.0
   dt_s: 0.01
   seed: 81
+  profile: thesis            # the thesis's criteria (lc_sweep --profile regulation: UN R79 / R171)
   road: {lanes: 3, lane_width_m: 3.7}
   ego: {lane: 1, x_m: 0.0, v_mps: 22.0, set_speed_mps: 30.0}
   traffic: {engine: sumo, density_veh_per_km_lane: 20, desired_speed_mps: 22.0, speed_dev: 0.1,

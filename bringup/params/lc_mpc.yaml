@@ -20,8 +20,8 @@ lc_mpc:
       solver: daqp               # daqp: dual active set, exact, p99 < 0.1 ms; osqp: ADMM to eps (docs/mpc.md)
       eps: 0.001                 # OSQP's eps_abs = eps_rel (solver: osqp only)
       time_limit_s: 0.0          # no wall-clock limit in lock-step (reproducible); run_highway --realtime sets 0.02
-      a_min_mps2: -2.94          # acceleration bounds of the moves (D31), the planner's 0.3 g
-      a_max_mps2: 2.94
+      a_min_mps2: -2.0           # deceleration bound of the moves: R171 6.2.4.3 (the thesis's 0.3 g, D31: profiles.yaml)
+      a_max_mps2: 2.94           # the planner's 0.3 g (D31)
     lookup:
       pace_min: 1.0              # x_ref never slower than the plan's pace: a slow driver does not slow the ego (D35)
     settle:                      # after the lateral end, keep control until on the plan's end state (D32)

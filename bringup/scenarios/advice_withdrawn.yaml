@@ -10,6 +10,7 @@ description: >
 duration_s: 12.0
 dt_s: 0.01
 seed: 264907
+profile: thesis              # section 3.2 and the thesis's bounds (bringup/params/profiles.yaml); --profile regulation: expect_under
 road: {lanes: 2, lane_width_m: 3.7}
 ego: {lane: 0, x_m: 0.0, v_mps: 25.92, set_speed_mps: 26.25}
 vehicles:

@@ -11,6 +11,7 @@ description: >
 duration_s: 8.0
 dt_s: 0.01
 seed: 43
+profile: thesis              # section 3.2 and the thesis's bounds (bringup/params/profiles.yaml); --profile regulation: expect_under
 road: {lanes: 2, lane_width_m: 3.7}
 ego: {lane: 0, x_m: 0.0, v_mps: 25.0, set_speed_mps: 26.0, time_gap_s: 1.5}
 vehicles:
@@ -27,3 +28,12 @@ expect:
   max_accel_mps2: 2.943       # 0.3 g: lc_mpc's bound in a lane change (D31)
   min_accel_mps2: -3.5        # ISO 15622
   max_jerk_mps3: 5.1          # lc_mpc's 5 m/s^3 (|dF| <= m j dT, D31) + the drag term alpha a / m
+expect_under:
+  regulation:                 # --profile regulation (issue 29): b 14 m behind at the crossing at 31 m/s, S_rear
+    no_collision: true        # 32 m: wait until b has passed, then E1 (S1, b ahead) is advised
+    first_maneuver_state: S2_WAIT
+    maneuver_states_include: [S2_WAIT, S1_NORMAL_LC]
+    acc_states: [CRUISE, APPROACH, FOLLOW]
+    lane_changes: 0
+    r79_violations: 0
+    final_lane: 0

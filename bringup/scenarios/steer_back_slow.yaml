@@ -7,6 +7,7 @@ description: 'Run 9 of the 10,000-run random_2lane sweep (seed 0), kept as a reg
 duration_s: 12.0
 dt_s: 0.01
 seed: 297856
+profile: thesis              # section 3.2 and the thesis's bounds (bringup/params/profiles.yaml); --profile regulation: expect_under
 road:
   lanes: 2
   lane_width_m: 3.7

@@ -8,6 +8,7 @@ description: >
 duration_s: 45.0
 dt_s: 0.01
 seed: 85
+profile: thesis              # section 3.2 and the thesis's bounds (bringup/params/profiles.yaml); --profile regulation: expect_under
 road: {lanes: 3, lane_width_m: 3.7}
 ego: {lane: 1, x_m: 0.0, v_mps: 24.0, set_speed_mps: 30.0}
 traffic: {engine: sumo, density_veh_per_km_lane: 15, desired_speed_mps: 27.0, speed_dev: 0.15, lc_assertive: 5.0,

@@ -10,6 +10,7 @@ description: 'Run 10 of a 100-run sumo_traffic sweep (seed 0), kept as a regress
 duration_s: 30.0
 dt_s: 0.01
 seed: 983830
+profile: thesis              # section 3.2 and the thesis's bounds (bringup/params/profiles.yaml); --profile regulation: expect_under
 road:
   lanes: 3
   lane_width_m: 3.7

@@ -9,6 +9,7 @@ description: >
 duration_s: 45.0
 dt_s: 0.01
 seed: 86
+profile: thesis              # section 3.2 and the thesis's bounds (bringup/params/profiles.yaml); --profile regulation: expect_under
 road: {lanes: 2, lane_width_m: 3.7}
 ego: {lane: 0, x_m: 0.0, v_mps: 25.0, set_speed_mps: 28.0}
 traffic: {engine: sumo, density_veh_per_km_lane: 8, desired_speed_mps: 25.0, speed_dev: 0.1, ahead_m: 800,

@@ -11,6 +11,7 @@ description: >
 duration_s: 14.0
 dt_s: 0.01
 seed: 71
+profile: thesis              # section 3.2 and the thesis's bounds (bringup/params/profiles.yaml); --profile regulation: expect_under
 road: {lanes: 2, lane_width_m: 3.7}
 ego: {lane: 0, x_m: 0.0, v_mps: 25.0, set_speed_mps: 25.0}
 vehicles:

@@ -26,6 +26,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
+
+from lc_common import rules
 from lc_common.contract import ABORT_EVENT, ManeuverState
 from lc_common.road import RoadParams, lane_centre, lane_index
 from lc_common.vehicle import VehicleParams
@@ -33,11 +35,14 @@ from lc_common.params import param
 from lc_planner import optimal
 from lc_planner.obstacle import Obstacle, PlannerError, Request, plan
 
+from . import regulation
 from .indicators import tiv_s, ttc_s
 
 
 State = ManeuverState   # Table 3.1's states, as the contract carries them on /maneuver/state
 
+
+PROFILES = ("thesis", "regulation")
 
 CHANGE_STATES = {State.S1_NORMAL_LC, State.S3_ACCEL_LEAD_B, State.S4_ACCEL_FOLLOW_B, State.S5_ACCEL_LEAD_B_VDES,
                  State.S6_DECEL_FOLLOW_B, State.S7_ACCEL_LEAD_B_DSTAR}
@@ -64,6 +69,19 @@ class ManeuverParams:
     a_pred_max_mps2: float = param(4.0, "m/s^2", 0.0, 10.0, "tracked: |acceleration| predicted at most this")
     abort_tiv_s: float = param(1.0, "s", 0.1, 5.0, "during a change, a vehicle that entered the target lane "
                                "within this time gap (or TTC <= ttc_min) is a reason to go back (D41)")
+    profile: str = param("thesis", choices=PROFILES,
+                         doc="thesis: section 3.2's TTC and TIV alone; regulation: also UN R79's S_rear and R171's "
+                             "3 m/s^2 for the target lane's rear vehicle at the predicted marking crossing, and "
+                             "R171's lateral bounds on the plan (docs/regulation.md)")
+
+    def check(self) -> None:
+        if self.profile == "regulation":
+            if self.a_lat_max_mps2 > rules.R171_LAT_ACCEL_MPS2 + 1e-12:
+                raise ValueError(f"a_lat_max_mps2: the regulation profile plans at most R171's "
+                                 f"{rules.R171_LAT_ACCEL_MPS2} m/s^2 of lateral acceleration")
+            if self.a_dec_mps2 < -rules.R171_DECEL_MPS2 - 1e-12:
+                raise ValueError(f"a_dec_mps2: the regulation profile plans at most R171's "
+                                 f"{rules.R171_DECEL_MPS2} m/s^2 of deceleration during a change")
 
 
 @dataclass(frozen=True)
@@ -261,18 +279,26 @@ class ManeuverCore:
                 why = f"gap too short (d must be in [{lo:.1f}, {hi:.1f}] m)"
                 continue
             dec = Decision(state, event, side, v_ef, min(max(nominal, lo), hi), T, primary, **ind)
-            why = self._plan_check(s, dec, side) if p.check_plan else ""
+            why, a6 = self._plan_check(s, dec, side) if p.check_plan else ("", None)
+            if not why and p.profile == "regulation":
+                why = regulation.check(self, s, dec, side, cands, a6)
             if not why:
                 return replace(dec, end=self.end_indicators(s, dec, cands))
         return Decision(State.S2_WAIT, event, side, b=primary, reason=f"{event}: {why}", **ind)
 
-    def _plan_check(self, s: Situation, dec: Decision, side: int) -> str:
+    def _request(self, s: Situation, dec: Decision, side: int) -> Request:
+        p, w = self.p, self.road.lane_width_m
+        lane = lane_index(s.y_m, w, self.road.lanes)
+        return Request(s.v_mps, dec.v_ef, dec.T, dec.d, side * w, y0_m=lane_centre(lane, w),
+                       length_m=self.vehicle.length_m, width_m=self.vehicle.width_m, a_acc_mps2=p.a_acc_mps2,
+                       a_dec_mps2=p.a_dec_mps2, n_samples=101)
+
+    def _plan_check(self, s: Situation, dec: Decision, side: int) -> tuple[str, float | None]:
+        """Why lc_planner would find no admissible a6 for the primary b ("" if it does), and the a6."""
         p = self.p
         lane = lane_index(s.y_m, self.road.lane_width_m, self.road.lanes)
         w = self.road.lane_width_m
-        req = Request(s.v_mps, dec.v_ef, dec.T, dec.d, side * w, y0_m=lane_centre(lane, w),
-                      length_m=self.vehicle.length_m, width_m=self.vehicle.width_m, a_acc_mps2=p.a_acc_mps2,
-                      a_dec_mps2=p.a_dec_mps2, n_samples=101)
+        req = self._request(s, dec, side)
         obs = None
         if dec.b is not None:
             b = dec.b
@@ -284,8 +310,8 @@ class ManeuverCore:
         try:
             pl = plan(req, obs)
         except PlannerError as exc:
-            return f"no plan: {exc}"
-        return "" if pl.a6 is not None else f"no plan: {pl.reason}"
+            return f"no plan: {exc}", None
+        return ("", pl.a6) if pl.a6 is not None else (f"no plan: {pl.reason}", None)
 
     def abort_check(self, s: Situation, side: int, planned_ids: frozenset) -> Decision | None:
         """During a change, while the ego's centre is still in its lane (the roles of ``s`` are by that lane):
@@ -303,8 +329,11 @@ class ManeuverCore:
             new = c.id not in planned_ids
             close = ind["pos"] == "alongside" or ind["tiv"] < self.p.abort_tiv_s
             bad = (not ok or close) if new else (ind["pos"] != "alongside" and ind["ttc"] <= self.p.ttc_min_s)
+            how = "entered the target lane" if new else "closes in the target lane"
+            if (not bad and self.p.profile == "regulation" and ind["pos"] == "behind" and c.v_mps >= s.v_mps
+                    and ind["gap"] < rules.s_rear_m(c.v_mps, s.v_mps)):
+                bad, how = True, f"is within R79's S_rear {rules.s_rear_m(c.v_mps, s.v_mps):.1f} m"
             if bad:
-                how = "entered the target lane" if new else "closes in the target lane"
                 return Decision(State.S2_WAIT, ABORT_EVENT, side, b=c,
                                 reason=f"abort: vehicle {c.id} {how} ({ind['pos']}, TTC {ind['ttc']:.2f} s, "
                                        f"TIV {ind['tiv']:.2f} s): steer back", **self._indicators(s, ahead, behind))

@@ -5,11 +5,14 @@ times, lanes, the minimum bumper gap, TTC and time gap to every vehicle of the l
 left or entered, over the ticks when the ego's body covers that vehicle's lane (the
 follower's speed in the time gap, as TIV in section 3.2), the
 ego's peak longitudinal and lateral acceleration and jerk, and lc_mpc's account of
-how it tracked the plan (error at the lateral end and at the hand-back).
+how it tracked the plan (error at the lateral end and at the hand-back), and the judges' figures (UN R79's rear
+gap at the marking crossing, R171's bounds: lc_record.judges).
 """
 from __future__ import annotations
 
 import numpy as np
+
+from .judges import judge_change, lateral_signals
 
 NEIGHBOUR_RANGE_M = 150.0   # vehicles further than this along the road all through the change are not neighbours
 
@@ -75,6 +78,7 @@ def lane_change_metrics(series: dict, transitions: list[dict], mpc_changes: list
     a_lat = np.gradient(vy, t)
     j_lat = np.gradient(a_lat, t)
     j_lon = np.gradient(ego["ax"], t)
+    a_lat_f, j_lat_f = lateral_signals(series)
     out = []
     for start, end in intervals(transitions, float(t[-1])):
         stop = end if end is not None else float(t[-1])
@@ -96,5 +100,6 @@ def lane_change_metrics(series: dict, transitions: list[dict], mpc_changes: list
             rec["mpc"] = {k: mpc.get(k) for k in ("tracked", "how", "lateral_end_s", "release_s",
                                                   "error_at_lateral_end_m", "final_error_m", "final_speed_mps",
                                                   "v_ref_mps", "reason") if k in mpc}
+        rec["judges"] = judge_change(series, rec, lane_width_m, a_lat_f, j_lat_f)
         out.append(rec)
     return out

@@ -9,6 +9,7 @@ import numpy as np
 from lc_common import contract as c
 
 from .bag import read_bag
+from .judges import totals
 from .lanechanges import lane_change_metrics
 
 SERIES_TOPICS = {t.name for t in (c.TRUTH, c.ACC_STATE, c.CONTROL_CMD, c.DRIVER, c.PERCEPTION, c.MANEUVER_STATE,
@@ -194,6 +195,9 @@ def check_expectations(expect: dict, m: dict, collision) -> dict:
         elif key == "final_lane":
             got = m.get(key)
             ok = got == want
+        elif key in ("r79_violations", "r171_violations"):     # at most this many changes break the rule
+            got = m.get("judges", {}).get(key)
+            ok = got is not None and got <= want
         else:
             got, ok = None, False
         res[key] = {"expected": want, "actual": got, "ok": bool(ok)}
@@ -223,6 +227,7 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
     if series_ok:
         m["lane_changes"] = lane_change_metrics(series, nodes.get("lc_acc", {}).get("transitions"),
                                                 nodes.get("lc_mpc", {}).get("changes"), sc.lane_width_m)
+        m["judges"] = totals(m["lane_changes"])
     collision = sim.get("collision")
     expectations = check_expectations(sc.expect, m, collision) if series_ok else {}
     if sim_code == 2 or 2 in proc_codes.values():
@@ -256,7 +261,7 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
         headline += f" at {rtf:.1f}x real time"
     if node_failures:
         headline += " (degraded: " + ", ".join(f"{n} exited {f['exit_code']}" for n, f in node_failures.items()) + ")"
-    return {"scenario": sc.name, "scenario_file": sc.path, "exit_code": code, "headline": headline,
+    return {"scenario": sc.name, "scenario_file": sc.path, "profile": sc.profile, "exit_code": code, "headline": headline,
             "interrupted": interrupted, "sim_exit_code": sim_code, "ros_domain_id": domain,
             "sim_duration_s": sim.get("sim_duration_s"), "wall_time_s": wall_s,
             "sim_wall_time_s": sim.get("wall_time_s"), "real_time_factor": rtf,

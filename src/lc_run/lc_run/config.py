@@ -9,6 +9,7 @@ started with: ``replay_bag --through`` starts its nodes with it).
 from __future__ import annotations
 
 import argparse
+import functools
 import datetime as _dt
 import json
 from pathlib import Path
@@ -95,13 +96,51 @@ def check_envelope(acc: AccParams, tick_s: float, vehicle: dict, mpc_file: Path 
                                                                                    "refuse lc_mpc's commands")
 
 
+PROFILES_FILE = topology.ROAD_PARAMS.parent / "profiles.yaml"
+
+
+@functools.cache
+def _profiles_doc(path: Path, stamp: tuple):
+    return scn.read_yaml(path)      # read once per version of the file (a sweep prepares thousands of runs)
+
+
+def profile_overrides(profile: str, path: Path = PROFILES_FILE) -> dict:
+    """What decision profile ``profile`` changes in the shipped params files, per controller
+    (bringup/params/profiles.yaml; issue 29).  A malformed file is a scn.ScenarioError on its key."""
+    try:
+        st = Path(path).stat()
+    except OSError as exc:
+        raise scn.ScenarioError(str(path), "<root>", f"cannot read the profiles: {exc.strerror}") from None
+    doc = _profiles_doc(Path(path), (st.st_mtime_ns, st.st_size))
+    if not isinstance(doc, dict) or set(doc) != set(scn.PROFILES):
+        raise scn.ScenarioError(str(path), "<root>", f"must map exactly the profiles {list(scn.PROFILES)}")
+    by_name = {s.name: s for s in topology.CONTROLLERS}
+    out = {}
+    for node, values in (doc[profile] or {}).items():
+        if node not in by_name:
+            raise scn.ScenarioError(str(path), f"{profile}.{node}", f"not a controller ({', '.join(by_name)})")
+        if not isinstance(values, dict) or not all(isinstance(k, str) for k in values):
+            raise scn.ScenarioError(str(path), f"{profile}.{node}", "must map parameter names to values")
+        out[by_name[node]] = dict(values)
+    return out
+
+
 def node_overrides(sc, tick_s: float) -> dict:
     """Per controller node, the parameters bringup derives from the scenario beyond the shared road and vehicle
-    files: the control period (lc_sim's tick_s) and the driver's time gap."""
-    return {
-        topology.MPC: {"mpc.tick_s": tick_s},
-        topology.ACC: {"tick_s": tick_s, **{f"acc.{k}": v for k, v in scenario_acc(sc).items()}},
-    }
+    files: its decision profile's (profiles.yaml), the control period (lc_sim's tick_s) and the driver's time
+    gap."""
+    out = profile_overrides(sc.profile)
+    out[topology.MPC] = out.get(topology.MPC, {}) | {"mpc.tick_s": tick_s}
+    out[topology.ACC] = out.get(topology.ACC, {}) | {"tick_s": tick_s,
+                                                     **{f"acc.{k}": v for k, v in scenario_acc(sc).items()}}
+    return out
+
+
+def add_profile_arg(ap: argparse.ArgumentParser, default: str | None = None) -> None:
+    """``--profile thesis|regulation``: the decision profile (bringup/params/profiles.yaml, issue 29)."""
+    ap.add_argument("--profile", choices=scn.PROFILES, default=default,
+                    help="decision profile: regulation (UN R79 / R171) or thesis (section 3.2); default: "
+                         + (default or "the scenario's (profile:, else regulation)"))
 
 
 def seed_arg(text: str) -> int:
@@ -118,14 +157,16 @@ class BadInput(Exception):
     """A scenario, parameter or argument refused before anything starts (exit 2)."""
 
 
-def prepare(scenario, realtime: bool = False, person: bool = False):
+def prepare(scenario, realtime: bool = False, person: bool = False, profile: str | None = None):
     """The scenario (a NAME, a PATH or a parsed Scenario) and the parameters of a run, validated before anything
     starts: (scenario, SimParams, AccParams, shared road and vehicle); BadInput with the file, the key and the
     reason.  ``person``: bringup/drive.py's run, where a person at the page drives (any other run refuses a
-    scenario whose driver is ``person``: nobody would steer)."""
+    scenario whose driver is ``person``: nobody would steer).  ``profile``: run under this decision profile instead of
+    the scenario's own (``--profile``; the expectations written for it, scn.under)."""
     from lc_sim.params import SimParams
     try:
-        sc = scenario if isinstance(scenario, scn.Scenario) else scn.load(scenario)
+        sc = scn.under(scenario if isinstance(scenario, scn.Scenario) else scn.load(scenario), profile)
+        profile_overrides(sc.profile)
         sim = build(SimParams, load_yaml(str(topology.SIM.params_file), topology.SIM.name), owner=str(topology.SIM.params_file))
         acc = acc_params(sc)
         shared = shared_params(sc)

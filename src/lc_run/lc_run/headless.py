@@ -110,8 +110,8 @@ class Engine:
     summary.json (``summary()``) come from the engine afterwards."""
 
     def __init__(self, scenario, seed: int = -1, record: Path | None = None, no_mpc: bool = False,
-                 work_dir: Path | None = None, params_dir: Path | None = None):
-        self.sc, self.sim, self.acc, self.shared = prepare(scenario)
+                 work_dir: Path | None = None, params_dir: Path | None = None, profile: str | None = None):
+        self.sc, self.sim, self.acc, self.shared = prepare(scenario, profile=profile)
         sc, sim = self.sc, self.sim
         self.seed = sc.seed if seed < 0 else seed
         self.tick_s = sim.tick_s
@@ -315,14 +315,14 @@ class Engine:
 
 
 def run_headless(scenario: str, out: Path, seed: int = -1, record: bool = False, no_mpc: bool = False,
-                 prog: str = "run_headless") -> int:
+                 prog: str = "run_headless", profile: str | None = None) -> int:
     """One scenario headless into run directory ``out`` (summary.json; with ``record`` the bag, launch.json,
     the run's params and report.png, as run_highway writes them).  Raises BadInput before anything starts."""
     from lc_record.results import write_results
     t0 = time.perf_counter()
     out.mkdir(parents=True, exist_ok=True)
     eng = Engine(scenario, seed, record=out / "bag" if record else None, no_mpc=no_mpc,
-                 work_dir=out / "sumo" if record else None)
+                 work_dir=out / "sumo" if record else None, profile=profile)
     if record:
         files = write_shared(out / "params", eng.shared)
         write_launch(out, {"scenario": eng.sc.name}, eng.overrides, files, {"engine": "headless"})
@@ -334,16 +334,17 @@ def run_headless(scenario: str, out: Path, seed: int = -1, record: bool = False,
 def main(argv: list[str] | None = None) -> int:
     import argparse
     import sys
-    from .config import check_out, default_out, seed_arg
+    from .config import add_profile_arg, check_out, default_out, seed_arg
     ap = argparse.ArgumentParser(prog="run_headless.py", description=__doc__.split("\n\n")[0])
     ap.add_argument("--scenario", default="thesis_ch2", help="scenario NAME (bringup/scenarios) or PATH")
     ap.add_argument("--out", help="run directory (default runs/<scenario>-<timestamp>-headless/)")
     ap.add_argument("--seed", type=seed_arg, default=-1, help="random seed 0..2^31-1 (default -1: the scenario's)")
     ap.add_argument("--record", action="store_true", help="write the bag and the report, as run_highway does")
     ap.add_argument("--no-mpc", action="store_true", help="without lc_mpc (as run_highway --no-mpc)")
+    add_profile_arg(ap)
     args = ap.parse_args(argv)
     try:
-        name = prepare(args.scenario)[0].name
+        name = prepare(args.scenario, profile=args.profile)[0].name
     except BadInput as exc:
         print(f"run_headless: {exc}", file=sys.stderr)
         return 2
@@ -352,4 +353,4 @@ def main(argv: list[str] | None = None) -> int:
     if bad:
         print(f"run_headless: {bad}", file=sys.stderr)
         return 2
-    return run_headless(args.scenario, out, args.seed, args.record, args.no_mpc)
+    return run_headless(args.scenario, out, args.seed, args.record, args.no_mpc, profile=args.profile)

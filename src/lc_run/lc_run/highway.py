@@ -18,7 +18,7 @@ from lc_common.rosnode import ros_environment
 from lc_record.results import write_results
 
 from . import topology
-from .config import BadInput, check_out, default_out, node_overrides, prepare, seed_arg, write_launch, write_shared
+from .config import BadInput, add_profile_arg, check_out, default_out, node_overrides, prepare, seed_arg, write_launch, write_shared
 from .process import Graph, claim_domain
 
 
@@ -38,6 +38,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                     help="a SUMO scenario's traffic in sumo-gui (needs a display; not needed for tests)")
     ap.add_argument("--no-mpc", action="store_true",
                     help="without lc_mpc: lc_acc's fallback law drives the lane changes (for comparison)")
+    add_profile_arg(ap)
     return ap.parse_args(argv)
 
 
@@ -47,7 +48,7 @@ def main(argv: list[str] | None = None) -> int:
     signal.signal(signal.SIGINT, signal.default_int_handler)
     args = parse_args(argv)
     try:
-        sc, sim, acc, shared = prepare(args.scenario, args.realtime)
+        sc, sim, acc, shared = prepare(args.scenario, args.realtime, profile=args.profile)
     except BadInput as exc:
         print(f"run_highway: {exc}", file=sys.stderr)
         return 2

@@ -12,7 +12,7 @@ float cannot hold; the name is a plain file name (it names the run directory).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +20,8 @@ from lc_common.road import lane_centre
 from lc_common.vehicle import VehicleParams
 
 from .scenario_yaml import MAX_DEPTH, MAX_FILE_BYTES, SCHEMA, ScenarioError, _check_map, read_yaml
+
+PROFILES = ("thesis", "regulation")   # lc_maneuver's decision profiles (maneuver.profile)
 
 __all__ = ["MAX_DEPTH", "MAX_FILE_BYTES", "SCHEMA", "DriverSpec", "FaultSpec", "Scenario", "ScenarioError",
            "SensorSpec", "TrafficSpec", "VehicleSpec", "load", "parse", "read_yaml", "resolve", "scenario_dir"]
@@ -139,6 +141,8 @@ class Scenario:
     lateral_model: str | None = None
     time_gap_s: float | None = None
     expect: dict = field(default_factory=dict)
+    profile: str = "regulation"      # lc_maneuver's decision profile (issue 29): the file's, else regulation
+    expect_under: dict = field(default_factory=dict)   # expectations under the other profile
     faults: FaultSpec = field(default_factory=FaultSpec)
     traffic: TrafficSpec = field(default_factory=TrafficSpec)
 
@@ -217,9 +221,15 @@ def parse(doc: Any, path: str) -> Scenario:
             raise ScenarioError(path, "traffic.engine", "ACC-driven vehicles (vehicles[].acc) need engine scripted")
         if any(v.to_lane is not None for v in vehicles):
             raise ScenarioError(path, "traffic.engine", "with SUMO, cut-ins come from SUMO's drivers, not to_lane")
-    if d.get("expect", {}).get("final_lane", 0) >= lanes:
-        raise ScenarioError(path, "expect.final_lane", f"{d['expect']['final_lane']}: the road has {lanes} lanes "
-                                                      f"(0..{lanes - 1}), so the expectation cannot hold")
+    profile = d.get("profile", "regulation")
+    for key, exp in [("expect", d.get("expect", {}))] + [(f"expect_under.{k}", v)
+                                                         for k, v in d.get("expect_under", {}).items()]:
+        if exp.get("final_lane", 0) >= lanes:
+            raise ScenarioError(path, f"{key}.final_lane", f"{exp['final_lane']}: the road has {lanes} lanes "
+                                                           f"(0..{lanes - 1}), so the expectation cannot hold")
+    if profile in d.get("expect_under", {}):
+        raise ScenarioError(path, f"expect_under.{profile}", f"the file's own profile is {profile}: its "
+                                                             "expectations are `expect`")
     dt = d.get("dt_s", 0.01)
     if d["duration_s"] < dt:
         raise ScenarioError(path, "duration_s", "shorter than one step dt_s")
@@ -227,7 +237,19 @@ def parse(doc: Any, path: str) -> Scenario:
                     lane_width_m=width, ego=ego, set_speed_mps=e["set_speed_mps"], vehicles=tuple(vehicles),
                     driver=drv, sensor=SensorSpec(**d.get("sensor", {})), description=d.get("description", ""),
                     seed=d.get("seed", 0), lateral_model=e.get("lateral_model"), time_gap_s=e.get("time_gap_s"),
-                    expect=d.get("expect", {}), faults=FaultSpec(**d.get("faults", {})), traffic=traffic)
+                    expect=d.get("expect", {}), profile=profile, expect_under=d.get("expect_under", {}), faults=FaultSpec(**d.get("faults", {})), traffic=traffic)
+
+
+def under(sc: Scenario, profile: str | None) -> Scenario:
+    """``sc`` run under ``profile`` (None: its own): the profile set and the expectations written for it
+    (``expect_under``; none if the file has none for it)."""
+    if profile is None or profile == sc.profile:
+        return sc
+    if profile not in PROFILES:
+        raise ScenarioError(sc.path, "profile", f"must be one of {list(PROFILES)}, got {profile!r}")
+    exp = dict(sc.expect_under)
+    exp[sc.profile] = sc.expect
+    return replace(sc, profile=profile, expect=exp.pop(profile, {}), expect_under=exp)
 
 
 def scenario_dir() -> Path:

@@ -161,6 +161,7 @@ SCHEMA: dict[str, Any] = {
     "faults": ({
         "drop_objects_p": (float, False, 0.0, 1.0), "odom_delay_s": (float, False, 0.0, 1.0),
     }, False),
+    "profile": ("choice:thesis|regulation", False),
     "expect": ({
         "no_collision": (bool, False), "acc_states": ("strlist:" + "|".join(st.value for st in AccState), False),
         "max_speed_mps": (float, False, 0.0, 100.0), "max_accel_mps2": (float, False, 0.0, 20.0),
@@ -171,8 +172,11 @@ SCHEMA: dict[str, Any] = {
         "maneuver_states_include": ("strlist:" + "|".join(st.value for st in ManeuverState), False),
         "min_ttc_s": (float, False, 0.0, 100.0), "min_time_gap_s": (float, False, 0.0, 10.0),
         "lane_changes": (int, False, 0, 100), "lane_change_min_time_gap_s": (float, False, 0.0, 10.0),
+        "r79_violations": (int, False, 0, 100), "r171_violations": (int, False, 0, 100),
     }, False),
 }
+# expectations of a run under the other profile (run_highway --profile): the same keys as expect
+SCHEMA["expect_under"] = ({name: SCHEMA["expect"] for name in ("thesis", "regulation")}, False)
 
 
 def _check(path: str, key: str, value: Any, spec: tuple) -> Any:

@@ -1,0 +1,80 @@
+"""The rules of the road a lane change is judged by, as closed forms (no ROS, no state).
+
+The numbers and their sources are collected in ../shared/standards.md (docs/regulation.md says how each is
+used here).  lc_maneuver's regulation profile checks its advice with them on its prediction; lc_record's
+judges apply the same formulas to the ground truth of a run.  A formula is one function, so the two cannot
+disagree about what the rule says; they disagree only where the prediction and the truth do.
+
+* UN R79 5.6.4.8.3 (ACSF category C): when the ego crosses the lane marking, the approaching vehicle in the
+  target lane is at least ``S_rear = dv t_B + dv^2 / (2 a) + v_ego t_G`` behind it, dv = v_rear - v_ego when
+  positive (else 0: the time gap term remains), a = 3 m/s^2, t_B = 0.4 s, t_G = 1.0 s.
+* UN R171 6.2.4: the approaching vehicle in the target lane need not brake harder than 3 m/s^2; here the
+  constant deceleration it needs, after the same t_B, not to reach the ego (a car of the ego's speed).
+* UN R171 6.2.3: lateral acceleration at most 1.5 m/s^2 (on a straight road), lateral jerk at most 5 m/s^3,
+  measured as R79 Annex 8 does: the acceleration low-passed (4th-order Butterworth, 0.5 Hz), the jerk the
+  0.5 s moving average of its derivative.
+* UN R171 6.2.4.3: the ego's deceleration during a lane change at most 2 m/s^2.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+R79_A_MPS2 = 3.0            # the rear vehicle's assumed deceleration (R79 5.6.4.8.3)
+R79_T_B_S = 0.4             # its reaction before braking
+R79_T_G_S = 1.0             # the time gap left after it has braked
+R171_REAR_DECEL_MPS2 = 3.0  # 6.2.4: what the approaching vehicle may need at most
+R171_LAT_ACCEL_MPS2 = 1.5   # 6.2.3 (on a straight road: the curve's own is 0)
+R171_LAT_JERK_MPS3 = 5.0    # 6.2.3 (moving average)
+R171_DECEL_MPS2 = 2.0       # 6.2.4.3: the ego's deceleration during the change
+JERK_WINDOW_S = 0.5         # R79 Annex 8: the jerk's moving average
+ACCEL_CUTOFF_HZ = 0.5       # R79 Annex 8: the lateral acceleration's low-pass
+
+
+def s_rear_m(v_rear_mps: float, v_ego_mps: float) -> float:
+    """R79 5.6.4.8.3's least distance of the approaching vehicle behind the ego, at the marking crossing."""
+    dv = max(v_rear_mps - v_ego_mps, 0.0)
+    return dv * R79_T_B_S + dv * dv / (2.0 * R79_A_MPS2) + max(v_ego_mps, 0.0) * R79_T_G_S
+
+
+def rear_decel_needed_mps2(gap_m: float, v_rear_mps: float, v_ego_mps: float) -> float:
+    """The constant deceleration the vehicle ``gap_m`` (bumper to bumper) behind needs, braking after R79's t_B,
+    to come down to the ego's speed before it reaches the ego (R171 6.2.4's figure): dv^2 / (2 (gap - dv t_B)),
+    0 when it is not faster, infinite when it reaches the ego during its reaction."""
+    dv = v_rear_mps - v_ego_mps
+    if dv <= 0.0:
+        return 0.0
+    room = gap_m - dv * R79_T_B_S
+    return math.inf if room <= 0.0 else dv * dv / (2.0 * room)
+
+
+def moving_average(x: np.ndarray, t: np.ndarray, window_s: float = JERK_WINDOW_S) -> np.ndarray:
+    """The centred moving average of ``x`` over ``window_s`` on the uniform grid ``t`` (the ends averaged over
+    what there is)."""
+    x = np.asarray(x, dtype=float)
+    if x.size < 2:
+        return x.copy()
+    dt = float(t[1] - t[0])
+    n = max(1, int(round(window_s / dt)))
+    if n <= 1:
+        return x.copy()
+    kernel = np.ones(n)
+    return np.convolve(x, kernel, mode="same") / np.convolve(np.ones_like(x), kernel, mode="same")
+
+
+def lateral_accel_filtered(a_lat: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """R79 Annex 8's lateral acceleration: a 4th-order Butterworth low-pass at 0.5 Hz (zero phase, so the
+    peak is not moved in time)."""
+    from scipy.signal import butter, sosfiltfilt
+    a_lat = np.asarray(a_lat, dtype=float)
+    dt = float(t[1] - t[0])
+    if a_lat.size < 16 or not 0 < ACCEL_CUTOFF_HZ < 0.5 / dt:
+        return a_lat.copy()
+    sos = butter(4, ACCEL_CUTOFF_HZ, fs=1.0 / dt, output="sos")
+    return sosfiltfilt(sos, a_lat, padlen=min(3 * 9, a_lat.size - 1))
+
+
+def lateral_jerk(a_lat_filtered: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """R79 Annex 8's lateral jerk: the 0.5 s moving average of the filtered acceleration's derivative."""
+    return moving_average(np.gradient(a_lat_filtered, t), t)

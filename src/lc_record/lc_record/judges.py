@@ -1,0 +1,116 @@
+"""The rules of the road applied to a run's ground truth: UN R79's rear gap and R171's bounds, per lane change.
+
+These judge what happened (lc_sim's ground truth, every vehicle), not what the controllers believed: the same
+closed forms (lc_common.rules) that lc_maneuver's regulation profile applies to its prediction.  Per change
+(the interval of lc_acc's E4 .. E14, lc_record.lanechanges):
+
+* ``r79``: from the tick the ego's side reaches the marking toward the target lane until its centre crosses
+  it, the nearest vehicle behind in the target lane and its gap against S_rear (5.6.4.8.3); the worst tick is
+  reported (``margin_m`` = gap - S_rear, ok when >= 0).  A change that never reached the marking has none.
+* ``r171``: the lateral acceleration (R79 Annex 8's 0.5 Hz low-pass) and jerk (0.5 s moving average) peaks
+  over the change (6.2.3), the deceleration the target lane's nearest rear vehicle would need from the side's
+  crossing to the end (6.2.4), and the ego's strongest deceleration during the change (6.2.4.3).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from lc_common import rules
+
+
+def _lane_of(y: float, w: float) -> int:
+    return int(math.floor(y / w))
+
+
+def _rear(others: dict, k: int, lane: int, x_e: float) -> tuple[int, dict] | None:
+    """The nearest vehicle behind ``x_e`` in ``lane`` at tick ``k``."""
+    best = None
+    for vid, o in others.items():
+        x = o["x"][k]
+        if not np.isfinite(x) or o["lane"][k] != lane or x >= x_e:
+            continue
+        if best is None or x > others[best]["x"][k]:
+            best = vid
+    return None if best is None else (best, others[best])
+
+
+def judge_change(series: dict, rec: dict, lane_width_m: float, a_lat_f: np.ndarray, j_lat: np.ndarray) -> dict:
+    """R79 and R171 figures of one lane-change record (lc_record.lanechanges), from ``series``' ground truth."""
+    t, ego, others = series["t"], series["ego"], series["others"]
+    stop = rec["end_s"] if rec["end_s"] is not None else float(t[-1])
+    ks = np.flatnonzero((t >= rec["start_s"] - 1e-9) & (t <= stop + 1e-9))
+    y0 = (rec["from_lane"] + 0.5) * lane_width_m
+    dy = ego["y"][ks] - y0
+    side = 1 if rec["to_lane"] > rec["from_lane"] else -1 if rec["to_lane"] < rec["from_lane"] else \
+        (1 if dy[np.argmax(np.abs(dy))] > 0 else -1)
+    target = rec["from_lane"] + side
+    line = (rec["from_lane"] + (1 if side > 0 else 0)) * lane_width_m
+    edge = side * (ego["y"][ks] + side * 0.5 * ego["width"][ks] - line)      # >= 0: its side over the line
+    centre = side * (ego["y"][ks] - line)                                    # >= 0: its centre over the line
+    r79 = None
+    over = np.flatnonzero(edge >= 0)
+    rear_from = None
+    if over.size:
+        k_side = over[0]
+        crossed = np.flatnonzero(centre >= 0)
+        k_end = crossed[0] if crossed.size else ks.size - 1
+        rear_from = ks[k_side]
+        worst = None
+        for k in ks[k_side:k_end + 1]:
+            x_e, v_e = ego["x"][k], ego["vx"][k]
+            r = _rear(others, k, target, x_e)
+            if r is None:
+                continue
+            vid, o = r
+            gap = x_e - o["x"][k] - 0.5 * (ego["length"][k] + o["length"][k])
+            need = rules.s_rear_m(o["vx"][k], v_e)
+            if worst is None or gap - need < worst["margin_m"]:
+                worst = {"t_s": float(t[k]), "rear_id": int(vid), "gap_m": float(gap), "s_rear_m": float(need),
+                         "v_rear_mps": float(o["vx"][k]), "v_ego_mps": float(v_e), "margin_m": float(gap - need)}
+        r79 = worst if worst is not None else {"t_s": float(t[ks[k_side]]), "rear_id": None, "margin_m": None}
+        r79["ok"] = bool(r79["margin_m"] is None or r79["margin_m"] >= 0.0)
+    brake = 0.0     # what the rear vehicle needs; infinite (it would reach the ego during its reaction) -> None
+    if rear_from is not None:
+        for k in ks[ks >= rear_from]:
+            r = _rear(others, k, target, ego["x"][k])
+            if r is not None:
+                _, o = r
+                gap = ego["x"][k] - o["x"][k] - 0.5 * (ego["length"][k] + o["length"][k])
+                brake = max(brake, rules.rear_decel_needed_mps2(gap, o["vx"][k], ego["vx"][k]))
+    a_peak = float(np.max(np.abs(a_lat_f[ks]))) if ks.size else 0.0
+    j_peak = float(np.max(np.abs(j_lat[ks]))) if ks.size else 0.0
+    decel = float(max(0.0, -np.min(ego["ax"][ks]))) if ks.size else 0.0
+    r171 = {"lat_accel_mps2": a_peak, "lat_jerk_mps3": j_peak,
+            "rear_decel_needed_mps2": brake if math.isfinite(brake) else None,
+            "decel_mps2": decel,
+            "ok_lat_accel": bool(a_peak <= rules.R171_LAT_ACCEL_MPS2),
+            "ok_lat_jerk": bool(j_peak <= rules.R171_LAT_JERK_MPS3),
+            "ok_rear_decel": bool(brake <= rules.R171_REAR_DECEL_MPS2),
+            "ok_decel": bool(decel <= rules.R171_DECEL_MPS2)}
+    r171["ok"] = bool(all(r171[k] for k in ("ok_lat_accel", "ok_lat_jerk", "ok_rear_decel", "ok_decel")))
+    r171["violated"] = [k[3:] for k in ("ok_lat_accel", "ok_lat_jerk", "ok_rear_decel", "ok_decel") if not r171[k]]
+    return {"target_lane": target, "r79": r79, "r171": r171}
+
+
+def lateral_signals(series: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The ego's lateral acceleration as R79 Annex 8 filters it, and its jerk (0.5 s moving average)."""
+    t, vy = series["t"], series["ego"]["vy"]
+    if len(t) < 3:
+        z = np.zeros(len(t))
+        return z, z
+    a = rules.lateral_accel_filtered(np.gradient(vy, t), t)
+    return a, rules.lateral_jerk(a, t)
+
+
+def totals(changes: list[dict]) -> dict:
+    """A run's judged figures: its changes that broke R79 and R171 (and which R171 bound)."""
+    r79 = [c for c in changes if c.get("judges", {}).get("r79") is not None]
+    bad79 = [c for c in r79 if not c["judges"]["r79"]["ok"]]
+    bad171 = [c for c in changes if "judges" in c and not c["judges"]["r171"]["ok"]]
+    margins = [c["judges"]["r79"]["margin_m"] for c in r79 if c["judges"]["r79"]["margin_m"] is not None]
+    return {"r79_checked": len(r79), "r79_violations": len(bad79),
+            "r79_min_margin_m": min(margins) if margins else None,
+            "r171_violations": len(bad171),
+            "r171_violated": sorted({v for c in bad171 for v in c["judges"]["r171"]["violated"]})}

@@ -1,0 +1,90 @@
+"""lc_maneuver's regulation profile (issue 29): an advice only where UN R79's S_rear and R171's bounds hold at
+the predicted marking crossing; the thesis profile unchanged (docs/regulation.md)."""
+import numpy as np
+import pytest
+
+from lc_common.params import ParamError, build
+from lc_maneuver.fsm import Car, ManeuverCore, ManeuverParams, Situation, State
+from lc_planner.obstacle import Obstacle, Request, plan, trajectory
+
+THESIS = ManeuverCore(build(ManeuverParams, {}))
+REG_P = build(ManeuverParams, {"profile": "regulation", "a_lat_max_mps2": 1.5, "a_dec_mps2": -2.0})
+REG = ManeuverCore(REG_P)
+L, W = 4.8, 3.7
+
+
+def event3(x_b: float, v_b: float = 28.0) -> Situation:
+    """thesis_event3's start: the ego at 25 m/s behind a at 25 m/s (set speed 26), b behind in the left lane."""
+    return Situation(0.0, 1.85, 25.0, 26.0, Car(42.3, 25.0, y_m=1.85, id=1),
+                     left=(None, Car(x_b, v_b, y_m=5.55, id=2)))
+
+
+def hand_s_rear(v_rear: float, v_ego: float) -> float:
+    dv = max(v_rear - v_ego, 0.0)
+    return dv * 0.4 + dv * dv / 6.0 + v_ego * 1.0
+
+
+def test_thesis_event3_is_advised_by_the_thesis_and_waits_under_r79():
+    th = THESIS.decide(event3(-30.0))
+    assert th.state is State.S3_ACCEL_LEAD_B and th.advised
+    reg = REG.decide(event3(-30.0))
+    assert reg.state is State.S2_WAIT and reg.event == "E3"
+    assert "R79" in reg.reason and "S_rear" in reg.reason
+
+
+def test_under_regulation_an_advised_change_keeps_s_rear_at_the_crossing_by_hand():
+    """b moved back metre by metre: the first advised change keeps S_rear to b (constant speed, the tracker's
+    estimate without acceleration or variance) at both the side's and the centre's crossing of the plan
+    lc_planner drives; every closer one was refused for R79."""
+    refused = []
+    for x_b in np.arange(-30.0, -160.0, -1.0):
+        dec = REG.decide(event3(float(x_b)))
+        if dec.advised:
+            break
+        refused.append(dec.reason)
+    else:
+        pytest.fail("no change advised with b up to 160 m behind")
+    assert refused and all("R79" in r for r in refused)
+    req = Request(25.0, dec.v_ef, dec.T, dec.d, W, y0_m=1.85, a_acc_mps2=REG_P.a_acc_mps2,
+                  a_dec_mps2=REG_P.a_dec_mps2, n_samples=101)
+    pl = plan(req, Obstacle(float(x_b), 28.0, 5.55))
+    tr = trajectory(req, pl.a6, np.linspace(0.0, dec.T, 4001))
+    for level in (W / 2 - 0.9, W / 2):        # the side (width 1.8) and the centre reach the line
+        k = int(np.argmax(np.abs(tr.y[0] - 1.85) >= level))
+        gap = tr.x[0][k] - (x_b + 28.0 * tr.t[k]) - L
+        assert gap >= hand_s_rear(28.0, tr.x[1][k]) - 0.05
+    assert abs(tr.y[2]).max() <= 1.5 + 1e-9      # R171 6.2.3 on the plan
+
+
+def test_the_regulation_profile_refuses_the_thesiss_bounds():
+    with pytest.raises(ParamError, match="a_lat_max_mps2"):
+        build(ManeuverParams, {"profile": "regulation"})                       # 0.2 g > 1.5 m/s^2
+    with pytest.raises(ParamError, match="a_dec_mps2"):
+        build(ManeuverParams, {"profile": "regulation", "a_lat_max_mps2": 1.5})  # 0.3 g > 2 m/s^2
+    with pytest.raises(ParamError, match="profile"):
+        build(ManeuverParams, {"profile": "r79"})
+
+
+def test_during_a_change_a_rear_vehicle_inside_s_rear_is_a_reason_to_go_back():
+    """b, planned with, now 20.2 m behind and 3 m/s faster: TTC 6.7 s keeps the thesis's change going (D41);
+    R79's S_rear of 27.7 m turns it into an abort.  The same b 40 m behind is no reason."""
+    close = event3(-25.0)
+    assert THESIS.abort_check(close, 1, frozenset({2})) is None
+    ab = REG.abort_check(close, 1, frozenset({2}))
+    assert ab is not None and "S_rear 27.7" in ab.reason
+    assert REG.abort_check(event3(-50.0), 1, frozenset({2})) is None
+    # a slower rear vehicle inside v t_G is falling back: no abort for it
+    assert REG.abort_check(event3(-25.0, v_b=24.0), 1, frozenset({2})) is None
+
+
+def test_the_lateral_bounds_of_the_quintic_are_its_closed_forms():
+    from lc_maneuver.regulation import lateral_bounds
+    # peak 10 sqrt(3) / 3 dy / T^2: 3.7 m in 3 s is 2.37 m/s^2, in 4 s 1.34 m/s^2 (and its jerk 60 dy / T^3 = 3.5)
+    assert "lateral acceleration 2.37" in lateral_bounds(3.7, 3.0)
+    assert lateral_bounds(3.7, 4.0) == ""
+    # 0.25 m in 1 s: 1.44 m/s^2, a jerk peak of 15 m/s^3; its 0.5 s moving average is largest at the middle,
+    # 15 * |[tau - 3 tau^2 + 2 tau^3] from 0.25 to 0.75| / 0.5 = 15 * 0.375 = 5.625 > 5
+    why = lateral_bounds(0.25, 1.0)
+    assert "lateral jerk" in why and float(why.split("jerk ")[1].split(" ")[0]) == pytest.approx(5.625, abs=0.05)
+    # 0.2 m in 1 s: a peak of 12 m/s^3 over 5, but its average 4.5 is within the bound
+    assert lateral_bounds(0.2, 1.0) == ""
