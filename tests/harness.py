@@ -57,12 +57,12 @@ def commands_and_truth(pairs) -> tuple[dict, dict]:
     return forces, truth
 
 
-def assert_headless_equals_graph(scenario: str, run_dir: Path) -> int:
+def assert_headless_equals_graph(scenario: str, run_dir: Path, profile: str | None = None) -> int:
     """Issue 16's proof that the headless engine is the same system: its /control/cmd force sequence and its
     ground truth equal the graph's run (``run_dir``'s bag) bit for bit.  Returns the number of ticks compared."""
     from lc_record.bag import read_bag
     from lc_run.headless import Engine
-    eng = Engine(scenario)
+    eng = Engine(scenario, profile=profile)
     eng.run()
     h_force, h_truth = commands_and_truth((t, m) for t, _, m in eng.kept)
     g_force, g_truth = commands_and_truth((t, m) for t, _, m in read_bag(str(run_dir / "bag"),

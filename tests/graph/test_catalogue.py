@@ -1,5 +1,6 @@
 """Issue 8's scenario catalogue through the real processes: every expectation of each file
 (exit 0), plus what each scenario is about, read from summary.json and the bag."""
+import json
 import pytest
 
 from harness import assert_headless_equals_graph, run_highway, summary_of
@@ -131,3 +132,17 @@ def test_a_close_cut_in_is_a_lead_before_its_centre_crosses(tmp_path):
     """cut_ins run 33 (issue 16): D43 takes the cutter as the lead early enough to keep 0.5 s (before: 0.15 s)."""
     m = run(tmp_path, "cut_in_close")["metrics"]
     assert m["min_time_gap_s"] >= 0.5 and m["min_accel_mps2"] >= -8.0 - 1e-6 and m["lane_changes"] == []
+
+
+def test_under_the_regulation_profile_thesis_event3_waits_through_the_graph_as_headless(tmp_path):
+    """issue 29: --profile regulation through the real processes: no change (R79's S_rear), the expectations
+    written for that profile met, and the headless engine the same system under it too."""
+    out = tmp_path / "run"
+    proc = run_highway("--scenario", "thesis_event3", "--profile", "regulation", "--out", str(out))
+    s = summary_of(out)
+    assert proc.returncode == 0, (s["headline"], s["expectations"])
+    assert s["profile"] == "regulation" and s["expectations"]["r79_violations"]["ok"]
+    assert s["expectations"]["first_maneuver_state"]["actual"] == "S2_WAIT"
+    launch = json.loads((out / "launch.json").read_text())
+    assert "maneuver.profile" not in json.dumps(launch)          # regulation: the params files as shipped
+    assert assert_headless_equals_graph("thesis_event3", out, profile="regulation") == 201

@@ -38,9 +38,11 @@ def messages(bag, *topics):
 def driven(browser_here, tmp_path_factory):
     """thesis_event3 driven by a "person" at the page: wait for the green arrow, indicator on, steer over, quit.
     20 s instead of the scenario's 10: the person quits, not the scenario's end, even when the machine is busy
-    (seen with two test workers: the page's pace fell to 0.9x real time and the 10 s ran out first)."""
+    (seen with two test workers: the page's pace fell to 0.9x real time and the 10 s ran out first).  The thesis
+    profile: drive's default (regulation) advises no change in thesis_event3 (R79: test_profiles)."""
     out = tmp_path_factory.mktemp("drive") / "run"
-    with page("drive.py", "--scenario", "thesis_event3", "--duration", "20", "--port", "0", "--out", str(out)) as (p, d):
+    with page("drive.py", "--scenario", "thesis_event3", "--profile", "thesis", "--duration", "20", "--port", "0",
+              "--out", str(out)) as (p, d):
         wait_for(d, "window.lc.frame")
         shown = wait_for(d, "document.getElementById('arrow-left').dataset.colour === 'green' && "
                             "[document.getElementById('arrow-left').dataset.tNs, "

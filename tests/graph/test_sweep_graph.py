@@ -47,6 +47,16 @@ def test_a_bad_family_is_refused_with_the_key_and_exit_2(tmp_path, mutate, key):
     assert not (tmp_path / "out").exists()
 
 
+def test_profile_on_a_family_that_draws_it_is_refused_before_anything_starts(tmp_path):
+    doc = scn.read_yaml(fm.resolve("accelerating_b"))
+    doc["params"]["profile"] = {"choice": ["thesis", "regulation"]}
+    f = tmp_path / "drawn.yaml"
+    f.write_text(yaml.safe_dump(doc))
+    proc = sweep("--family", str(f), "--n", "2", "--out", str(tmp_path / "out"), "--profile", "thesis")
+    assert proc.returncode == 2 and "params.profile" in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_sweep_on_ray_gives_the_same_table_with_one_and_two_workers(tmp_path):
     tables = []
     for workers in (1, 2):

@@ -17,6 +17,28 @@ import numpy as np
 STATE_ORDER = ["CRUISE", "APPROACH", "FOLLOW", "LANE_CHANGE"]
 
 
+def judged_line(m: dict) -> str:
+    """The judges' verdict on the run's lane changes (lc_record.judges), one line for the report's title."""
+    changes = m.get("lane_changes") or []
+    if not changes:
+        return "Judged on ground truth: no lane change"
+    parts = []
+    for c in changes:
+        j = c.get("judges", {})
+        r79, r171 = j.get("r79"), j.get("r171", {})
+        if r79 is None:
+            w = "R79 n/a (the line not reached)"
+        elif r79.get("rear_id") is None:
+            w = "R79 ok (nobody behind)"
+        else:
+            w = (f"R79 {'ok' if r79['ok'] else 'VIOLATED'}: vehicle {r79['rear_id']} {r79['gap_m']:.1f} m behind, "
+                 f"S_rear {r79['s_rear_m']:.1f} m")
+        bad = r171.get("violated") or []
+        w += "; R171 " + ("ok" if not bad else "VIOLATED: " + ", ".join(bad))
+        parts.append(f"change at {c['start_s']:.1f} s: {w}")
+    return "Judged on ground truth: " + " | ".join(parts)
+
+
 def write_report(s: dict, png: Path, sc, summary: dict, time_gap_s: float = 1.5,
                  accel_bounds_mps2: tuple[float, float] = (2.0, -3.5)) -> None:
     """Draw the run's series (``summary.load_series``) into ``png``."""
@@ -34,7 +56,8 @@ def write_report(s: dict, png: Path, sc, summary: dict, time_gap_s: float = 1.5,
     for r in range(3):
         for c in range(2):
             axes[r, c] = fig.add_subplot(grid[r, c], sharex=axes[0, 0] if (r or c) else None)
-    fig.suptitle(f"{sc.name}: {summary['headline']}", fontsize=13)
+    fig.suptitle(f"{sc.name} ({summary.get('profile', sc.profile)} profile): {summary['headline']}\n"
+                 f"{judged_line(summary.get('metrics', {}))}", fontsize=13)
 
     ax = axes[0, 0]
     ax.plot(t, ego["vx"], label="ego", lw=2)

@@ -27,7 +27,7 @@ import yaml
 from lc_sim import scenario as scn
 
 from . import topology
-from .config import BadInput, check_out, default_out, prepare, seed_arg
+from .config import BadInput, add_profile_arg, check_out, default_out, prepare, seed_arg
 from .highway import run_graph
 from .process import loopback_port_free
 
@@ -82,6 +82,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--no-mpc", action="store_true", help="without lc_mpc (lc_acc's fallback law in a change)")
     ap.add_argument("--quiet", action="store_true", help="print only the URL and the summary line")
     ap.add_argument("--executor", choices=("single", "events"), default="events", help="as run_highway's")
+    add_profile_arg(ap, "regulation")
     return ap.parse_args(argv)
 
 
@@ -131,7 +132,7 @@ def main(argv: list[str] | None = None) -> int:
     path = out / "scenario.yaml"
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
     try:
-        sc, sim, acc, shared = prepare(str(path), person=True)
+        sc, sim, acc, shared = prepare(str(path), person=True, profile=args.profile)
     except BadInput as exc:
         print(f"drive: {exc}", file=sys.stderr)
         return 2

@@ -26,7 +26,7 @@ from lc_common.vehicle import VehicleParams
 from lc_sim.scenario import ScenarioError, read_yaml
 
 from . import topology
-from .config import check_envelope, write_launch, write_shared
+from .config import add_profile_arg, check_envelope, profile_overrides, write_launch, write_shared
 from .process import Graph, claim_domain
 
 #: what a vehicle publishes for the stack, and what the stack publishes for it
@@ -111,6 +111,7 @@ def parse_args(argv):
                     help="lc_acc's resistance observer time constant [s] (default 0.3; 0 = off: the vehicle is "
                          "exactly eq. 2.1.1 with the vehicle file)")
     ap.add_argument("--duration-s", type=float, default=0.0, help="stop after this long (default 0: until Ctrl-C)")
+    add_profile_arg(ap, "regulation")
     return ap.parse_args(argv)
 
 
@@ -127,6 +128,10 @@ def main(argv=None) -> int:
             raise StackError(f"--duration-s: {a.duration_s}: outside [0, 1e6] s")
         shared = load_shared(a.road, a.vehicle)
         check_params_dir(a.params_dir, shared["vehicle"], a.tick_s)
+        try:
+            profile = profile_overrides(a.profile)
+        except ScenarioError as exc:
+            raise StackError(str(exc)) from None
         if a.record is not None and a.record.exists() and (not a.record.is_dir() or any(a.record.iterdir())):
             raise StackError(f"--record {a.record}: exists and is not an empty directory")
         domain, lock = claim_domain()
@@ -146,6 +151,8 @@ def main(argv=None) -> int:
                 # measured speed (bounds and time gap on the acceleration the ego shows)
                 topology.ACC.name: {"tick_s": a.tick_s, "acc.resistance_observer_s": a.resistance_observer_s,
                                  **({"use_mpc": False} if a.no_mpc else {})}}
+    for spec, values in profile.items():      # --profile (regulation: the files as shipped)
+        per_node[spec.name] = values | per_node.get(spec.name, {})
     write_launch(out, {"stack": True}, {s.name: overrides | per_node.get(s.name, {}) for s in controllers}, files)
     code = 0
     try:

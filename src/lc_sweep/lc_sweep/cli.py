@@ -9,6 +9,7 @@ whatever the number of workers (the ``wall_s`` column aside: it is the machine's
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 import sys
 import time
@@ -83,6 +84,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--search", action="store_true", help="also search for failures (cross-entropy, budget N) "
                                                           "and compare with the plain sampling")
     ap.add_argument("--quiet", action="store_true", help="no progress line")
+    ap.add_argument("--profile", choices=("thesis", "regulation"),
+                    help="decision profile of every run (default: the family's base, profile:, else regulation)")
     args = ap.parse_args(argv)
     if args.n < 1 or args.n > 1_000_000:
         print(f"sweep: --n {args.n}: must be 1..1000000", file=sys.stderr)
@@ -92,6 +95,11 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         fam = load(args.family)
+        if args.profile is not None:
+            if "profile" in fam.params:
+                raise FamilyError(fam.path, "params.profile", "the family draws the profile: --profile would "
+                                                              "override what it draws")
+            fam = dataclasses.replace(fam, base=dict(fam.base, profile=args.profile))
     except FamilyError as exc:
         print(f"sweep: bad family: {exc}", file=sys.stderr)
         return 2
@@ -126,7 +134,8 @@ def main(argv: list[str] | None = None) -> int:
     write_table(rows, out)
     agg = aggregates(rows)
     failures = write_failures(rows, by_run, fam, out, args.seed)
-    summary = {"family": fam.name, "family_file": fam.path, "code": code_version, "n": args.n, "seed": args.seed,
+    summary = {"family": fam.name, "family_file": fam.path, "profile": fam.base.get("profile", "regulation"),
+               "code": code_version, "n": args.n, "seed": args.seed,
                "workers": args.workers, "ray_address": args.ray_address, "wall_s": wall,
                "runs_per_s": args.n / wall if wall > 0 else None,
                "simulated_s": float(sum(r["sim_s"] or 0.0 for r in rows)), **agg, "failure_files": failures}

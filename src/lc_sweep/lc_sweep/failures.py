@@ -26,6 +26,11 @@ def limits(failure: dict) -> dict:
     return {**DEFAULT_FAILURE, **envelope(), **failure}
 
 
+#: R171's bounds on what the system does (the advice's rear vehicle, the speed control during the change); the
+#: lateral ones (acceleration, jerk) measure the driver's steering here and are columns, not failures
+R171_SYSTEM = ("rear_decel", "decel")
+
+
 #: a time gap the ego was handed (a cut-in) and did not let shrink by more than this is not its failure
 HANDED_TOLERANCE_S = 0.02
 
@@ -50,6 +55,14 @@ def failure_kinds(row: dict, failure: dict) -> list[str]:
     if (row["max_accel_mps2"] is not None and row["max_accel_mps2"] > lim["max_accel_mps2"]) or \
             (row["min_accel_mps2"] is not None and row["min_accel_mps2"] < lim["min_accel_mps2"]):
         kinds.append("bound")
+    # every neighbour of a lane change (the car behind in the target lane, one alongside), not only the lead
+    if (row.get("lc_min_ttc_s") is not None and row["lc_min_ttc_s"] < lim["min_ttc_s"]) or \
+            (row.get("lc_min_time_gap_s") is not None and row["lc_min_time_gap_s"] < lim["min_time_gap_s"]):
+        kinds.append("neighbour")
+    if row.get("r79_violations"):
+        kinds.append("r79")
+    if row.get("r171_system"):
+        kinds.append("r171")
     if row.get("error"):
         kinds.append("error")
     return kinds

@@ -6,10 +6,11 @@ import copy
 import json
 import time
 
+from lc_record.judges import totals
 from lc_record.lanechanges import lane_change_metrics
 from lc_record.summary import metrics
 
-from .failures import failure_kinds, handed_gap, invalid, limits, margin
+from .failures import R171_SYSTEM, failure_kinds, handed_gap, invalid, limits, margin
 
 
 # -- one run (in a Ray worker) -------------------------------------------------------------------
@@ -40,6 +41,9 @@ def outcome(eng) -> dict:
                               eng.sc.lane_width_m)
     done = [c for c in lcs if c["end_s"] is not None and c["to_lane"] != c["from_lane"]]
     advised = [t for t, level, _ in s["advice"] if level == "OK"]
+    judged = totals(lcs)
+    r171_system = sorted({v for c in lcs for v in c["judges"]["r171"]["violated"] if v in R171_SYSTEM})
+    nb = [c[k] for c in lcs for k in ("min_ttc_s", "min_time_gap_s")]
     return {**eng.collision_figures(), "time_gap_at_entry_s": entry_time_gap(s),
             "min_gap_m": m.get("min_gap_m"), "min_ttc_s": m.get("min_ttc_s"),
             "min_time_gap_s": m.get("min_time_gap_s"), "max_accel_mps2": m.get("max_accel_mps2"),
@@ -50,21 +54,31 @@ def outcome(eng) -> dict:
             "lc_time_s": done[0]["duration_s"] if done else None,
             "first_maneuver_state": m.get("first_maneuver_state"),
             "maneuver_states": "|".join(m.get("maneuver_states", [])), "final_lane": m.get("final_lane"),
+            "r79_violations": judged["r79_violations"], "r79_min_margin_m": judged["r79_min_margin_m"],
+            "r171_violated": "|".join(judged["r171_violated"]), "r171_system": "|".join(r171_system),
+            "lc_min_ttc_s": _least(nb[0::2]), "lc_min_time_gap_s": _least(nb[1::2]),
             "sim_s": eng.world.t, "error": eng.world.failure}
+
+
+def _least(values) -> float | None:
+    vals = [v for v in values if v is not None]
+    return min(vals) if vals else None
 
 
 def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
     """One sampled scenario through the headless engine: its row.  Never raises: a run that cannot run is a
     row with ``error`` (a failure of kind error)."""
     t0 = time.perf_counter()
-    row = {"run": index, "name": doc["name"], "seed": doc.get("seed", 0)}
+    row = {"run": index, "name": doc["name"], "seed": doc.get("seed", 0), "profile": doc.get("profile", "regulation")}
     row.update({f"p.{k}": _param_value(v) for k, v in drawn.items()})
     row.update(probe(doc))
     out = {"collision": False, "traffic_collision": False, "time_gap_at_entry_s": None, "collision_t_s": None, "collision_with": None, "collision_from": None,
            "min_gap_m": None, "min_ttc_s": None, "min_time_gap_s": None, "max_accel_mps2": None,
            "min_accel_mps2": None, "max_jerk_mps3": None, "advised": False, "first_advice_s": None,
            "lc_started": 0, "lc_completed": 0, "lc_aborted": 0, "lc_time_s": None,
-           "first_maneuver_state": None, "maneuver_states": "", "final_lane": None, "sim_s": None, "error": None}
+           "first_maneuver_state": None, "maneuver_states": "", "final_lane": None, "r79_violations": 0,
+           "r79_min_margin_m": None, "r171_violated": "", "r171_system": "", "lc_min_ttc_s": None,
+           "lc_min_time_gap_s": None, "sim_s": None, "error": None}
     try:
         from lc_sim import scenario as scn
         from lc_run.headless import Engine

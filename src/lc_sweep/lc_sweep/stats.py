@@ -35,6 +35,13 @@ def kinds_count(rows: list[dict]) -> dict[str, int]:
     return kinds
 
 
+def _count(values) -> dict:
+    out: dict = {}
+    for v in values:
+        out[str(v)] = out.get(str(v), 0) + 1
+    return out
+
+
 def aggregates(rows: list[dict]) -> dict:
     """The rates over the valid runs (``invalid``: traffic that ran into itself, counted apart)."""
     n_all = len(rows)
@@ -56,6 +63,10 @@ def aggregates(rows: list[dict]) -> dict:
             "lane_changes_completed": sum(r["lc_completed"] > 0 for r in rows),
             "lane_changes_aborted": sum(r["lc_aborted"] > 0 for r in rows),
             "first_maneuver_state": dict(sorted(states.items())),
+            "profiles": dict(sorted(_count(r.get("profile") for r in rows).items())),
+            "r79_violation_runs": sum(1 for r in rows if r.get("r79_violations")),
+            "r171_violation_runs": sum(1 for r in rows if r.get("r171_system")),
+            "r171_lateral_runs": sum(1 for r in rows if {"lat_accel", "lat_jerk"} & set(str(r.get("r171_violated") or "").split("|"))),
             "percentiles": {k: _pct(r[k] for r in rows) for k in
                             ("min_gap_m", "min_ttc_s", "min_time_gap_s", "max_accel_mps2", "min_accel_mps2",
-                             "max_jerk_mps3", "lc_time_s", "wall_s")}}
+                             "max_jerk_mps3", "lc_time_s", "r79_min_margin_m", "lc_min_time_gap_s", "wall_s")}}

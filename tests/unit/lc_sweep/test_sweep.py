@@ -85,6 +85,33 @@ def test_a_time_gap_a_cut_in_hands_the_ego_is_not_its_failure_unless_it_lets_it_
     assert sw.failure_kinds(shrunk, {}) == ["time_gap"] and sw.failure_kinds(own, {}) == ["time_gap"]
 
 
+def test_the_judges_and_every_neighbour_of_a_change_are_failure_kinds():
+    row = {"collision": False, "min_ttc_s": 5.0, "min_time_gap_s": 1.5, "max_accel_mps2": 1.0, "min_accel_mps2": -1.0,
+           "error": None}
+    assert sw.failure_kinds(row, {}) == []
+    # the car behind in the target lane at 0.4 s (the lead's figures alone would not show it)
+    assert sw.failure_kinds(dict(row, lc_min_time_gap_s=0.4), {}) == ["neighbour"]
+    assert sw.failure_kinds(dict(row, lc_min_ttc_s=0.9), {}) == ["neighbour"]
+    assert sw.failure_kinds(dict(row, lc_min_ttc_s=1.2, lc_min_time_gap_s=0.6), {}) == []
+    assert sw.failure_kinds(dict(row, r79_violations=1), {}) == ["r79"]
+    # R171's bounds on what the system does fail a run; the driver's lateral steering is a column, not a failure
+    assert sw.failure_kinds(dict(row, r171_system="decel"), {}) == ["r171"]
+    assert sw.failure_kinds(dict(row, r171_system="", r171_violated="lat_accel"), {}) == []
+
+
+def test_a_family_may_draw_the_profile_and_the_row_says_which(tmp_path):
+    doc = scn.read_yaml(fm.resolve("accelerating_b"))
+    doc["params"]["profile"] = {"choice": ["thesis", "regulation"]}
+    f = tmp_path / "drawn.yaml"
+    import yaml
+    f.write_text(yaml.safe_dump(doc))
+    fam = fm.load(str(f))
+    drawn = {d["profile"] for d, _ in fam.sample(40, 3)}
+    assert drawn == {"thesis", "regulation"}            # families may draw it
+    row = sw.run_one(0, dict(fam.sample(1, 0)[0][0], profile="regulation"), {}, {})
+    assert row["profile"] == "regulation" and row["error"] is None and row["r79_violations"] == 0
+
+
 def test_the_collision_bound_is_clopper_pearsons():
     assert sw.upper_bound(0, 1000) == pytest.approx(1 - 0.05 ** (1 / 1000), rel=1e-9)   # about 3/n
     from scipy.stats import binom
