@@ -1,5 +1,7 @@
-"""Scenario files event_01 ... event_13 (thesis section 3.3) through the real processes:
-each asserts in its expect block the first state the maneuver module decides."""
+"""Scenario files event_NN (thesis section 3.3) through the real processes: three events whose decisions
+differ (E3 -> S3 leading b, E9 -> S2 waiting, E11 -> S6 following b), each meeting its expect block and the
+headless engine the same system bit for bit (issue 16).  Every event file runs headless in
+tests/unit/lc_run/test_events.py (issue 28)."""
 import pytest
 
 from lc_sim import scenario as scn
@@ -8,14 +10,10 @@ from harness import REPO, assert_headless_equals_graph, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 
-EVENT_FILES = sorted((REPO / "bringup" / "scenarios").glob("event_*.yaml"))
+THROUGH_THE_GRAPH = [REPO / "bringup" / "scenarios" / f"event_{k:02d}.yaml" for k in (3, 9, 11)]
 
 
-def test_there_is_one_file_per_event():
-    assert [f.stem for f in EVENT_FILES] == [f"event_{k:02d}" for k in range(1, 14)]
-
-
-@pytest.mark.parametrize("path", EVENT_FILES, ids=[f.stem for f in EVENT_FILES])
+@pytest.mark.parametrize("path", THROUGH_THE_GRAPH, ids=[f.stem for f in THROUGH_THE_GRAPH])
 def test_event_scenario_passes(path, tmp_path):
     sc = scn.load(str(path))
     out = tmp_path / "run"

@@ -35,10 +35,17 @@ def _check_bag_with_rosbags(bag: Path) -> dict:
     return counts
 
 
-def test_follow_short_end_to_end_and_nothing_lost(tmp_path):
-    out = tmp_path / "run"
+@pytest.fixture(scope="module")
+def follow_short_run(tmp_path_factory):
+    """One follow_short through the real processes, read by the tests below (issue 28: one run, not two)."""
+    out = tmp_path_factory.mktemp("follow_short") / "run"
     proc = run_highway("--scenario", "follow_short", "--out", str(out))
     assert proc.returncode == 0, proc.stdout + proc.stderr
+    return out
+
+
+def test_follow_short_end_to_end_and_nothing_lost(follow_short_run):
+    out = follow_short_run
     s = summary_of(out)
     assert s["collision"] is None and set(s["late_answers"].values()) == {0}
     assert s["metrics"]["acc_states"] == ["CRUISE", "APPROACH", "FOLLOW"]
@@ -173,12 +180,11 @@ def test_thesis_ch2_default_scenario(tmp_path):
     assert m["tracking"]["lead_track_switches"] == 0 and m["tracking"]["lead_track_coverage"] > 0.99
 
 
-def test_every_recorded_message_decodes_with_its_embedded_schema(tmp_path):
+def test_every_recorded_message_decodes_with_its_embedded_schema(follow_short_run):
     """What Foxglove does: parse each channel's ros2msg schema and decode the CDR with it."""
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
-    out = tmp_path / "run"
-    assert run_highway("--scenario", "follow_short", "--out", str(out)).returncode == 0
+    out = follow_short_run
     mcap_file = next((out / "bag").glob("*.mcap"))
     seen = {}
     with open(mcap_file, "rb") as fh:

@@ -14,7 +14,9 @@ from lc_common.cloud import decode
 from lc_common.contract import TRUTH_FIELDS
 from lc_common.contract import stamp_ns
 
-from harness import REPO, run_highway, summary_of
+from lc_run.headless import run_headless
+
+from harness import REPO, assert_headless_equals_graph, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 
@@ -51,14 +53,20 @@ def change_of(bag) -> dict:
 
 
 def run(tmp_path, name: str, gain: float):
+    """The scenario with the driver's steer gain: thesis_event3 at 1.2 (the shipped file) through the real
+    processes, compared with the headless engine bit for bit; the others through the headless engine with its
+    bag (issue 28: the same system, a second instead of fifteen)."""
     doc = yaml.safe_load((SCENARIOS / f"{name}.yaml").read_text())
     doc["driver"]["steer_gain"] = gain
     doc["name"] = f"{name}_gain{gain}"
     path = tmp_path / "sc.yaml"
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
     out = tmp_path / "run"
-    proc = run_highway("--scenario", str(path), "--out", str(out))
-    return proc, summary_of(out), out
+    if (name, gain) == ("thesis_event3", 1.2):
+        proc = run_highway("--scenario", str(path), "--out", str(out))
+        assert assert_headless_equals_graph(str(path), out) == 201
+        return proc.returncode, summary_of(out), out
+    return run_headless(str(path), out, record=True), summary_of(out), out
 
 
 @pytest.mark.parametrize("name", ["thesis_event3", "thesis_event11"])
@@ -69,8 +77,8 @@ def test_over_steering_driver_is_handed_back_within_a_second_and_stays_safe(name
     lateral end (D32, issue 17 item 7), at v_Ef (thesis_event3) or faster (thesis_event11, the driver's pace
     ahead of the plan).  Safe all the same: no collision, a time gap of 0.5 s or more to the plan's neighbours,
     eq. 5.2.1 on every command, the driver never told "unsafe"."""
-    proc, s, out = run(tmp_path, name, 1.2)
-    assert proc.returncode == 0, s["headline"]
+    code, s, out = run(tmp_path, name, 1.2)
+    assert code == 0, s["headline"]
     assert s["late_answers"] == {"/control/cmd": 0, "/maneuver/advice": 0}
     (lc,) = s["metrics"]["lane_changes"]
     assert lc["mpc"]["how"] in ("settled", "timeout")
@@ -94,8 +102,8 @@ def test_under_steering_driver_ends_on_the_plan_and_stays_safe(name, tmp_path):
     the hand-back on the plan's end state, within 1 m of the reference lc_mpc tracks and
     within 0.5 m/s of v_Ef (settled, within the 1 s D32 allows).  Also: no collision, the MPC in charge through
     the change, its bounds on every command, the time gap to every lead above the MPC's h_min."""
-    proc, s, out = run(tmp_path, name, 0.8)
-    assert proc.returncode == 0, s["headline"]
+    code, s, out = run(tmp_path, name, 0.8)
+    assert code == 0, s["headline"]
     assert s["collision"] is None
     c = change_of(out / "bag")
     assert len(c["ticks"]) > 40                                  # the MPC drove the change

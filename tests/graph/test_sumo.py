@@ -223,6 +223,20 @@ def _run_shipped(tmp_path, name):
     return s, load_series(out / "bag")
 
 
+def _run_headless(tmp_path, name):
+    """A shipped SUMO scenario through the headless engine with its bag (issue 28): the same system as the
+    graph (``_run_shipped`` compares the two on sumo_merge_from_beyond, test_two_sumo_runs_give_identical_bags
+    runs the graph twice); here because SUMO's netconvert is a process."""
+    from lc_record.summary import load_series
+    from lc_run.headless import run_headless
+    out = tmp_path / "run"
+    code = run_headless(name, out, record=True)
+    s = summary_of(out)
+    assert code == 0 and s["exit_code"] == 0, (s["headline"], s["expectations"])
+    assert s["traffic"]["engine"] == "sumo" and s["traffic"]["steps"] > 100
+    return s, load_series(out / "bag")
+
+
 def _entries_ahead(series, within_m=80.0):
     """Vehicles that came into the ego's lane ahead of it (within ``within_m``) from another lane, after t = 0."""
     e, seen = series["ego"], set()
@@ -238,7 +252,7 @@ def _entries_ahead(series, within_m=80.0):
 def test_sumo_onramp_vehicles_merge_in_front_of_the_ego(tmp_path):
     """Ramp vehicles (off the road, lane -1, at the start) merge into lane 0, some in front of the ego, which stays
     in lane 0; the time-gap floor's 0.5 s and the emergency bound hold (the file's expectations)."""
-    s, series = _run_shipped(tmp_path, "sumo_onramp")
+    s, series = _run_headless(tmp_path, "sumo_onramp")
     ramp = [vid for vid, o in series["others"].items() if o["lane"][0] < 0]
     merged = [vid for vid in ramp if series["others"][vid]["lane"][-1] >= 0]
     assert len(ramp) == 10 and len(merged) >= 5
@@ -249,14 +263,14 @@ def test_sumo_onramp_vehicles_merge_in_front_of_the_ego(tmp_path):
 @pytest.mark.graph
 def test_sumo_cutins_are_answered_within_the_floor(tmp_path):
     """Assertive SUMO drivers cut in ahead of the ego; it keeps 0.5 s to every lead, changes lanes on the advice."""
-    s, series = _run_shipped(tmp_path, "sumo_cutins")
+    s, series = _run_headless(tmp_path, "sumo_cutins")
     assert len(_entries_ahead(series)) >= 1
     assert s["metrics"]["min_time_gap_s"] >= 0.5 and len(s["metrics"]["lane_changes"]) >= 1
 
 
 @pytest.mark.graph
 def test_sumo_dense_traffic_the_ego_changes_lanes_among_reacting_drivers(tmp_path):
-    s, series = _run_shipped(tmp_path, "sumo_dense_3lane")
+    s, series = _run_headless(tmp_path, "sumo_dense_3lane")
     m = s["metrics"]
     assert len(m["lane_changes"]) >= 1 and m["min_time_gap_s"] >= 0.5
     speeds = np.array([o["vx"] for o in series["others"].values()])

@@ -10,6 +10,7 @@ from lc_common import contract as c
 
 from .bag import read_bag
 from .judges import totals
+from .rss import judge_run
 from .lanechanges import lane_change_metrics
 
 SERIES_TOPICS = {t.name for t in (c.TRUTH, c.ACC_STATE, c.CONTROL_CMD, c.DRIVER, c.PERCEPTION, c.MANEUVER_STATE,
@@ -84,7 +85,8 @@ def series_of(messages) -> dict:
     others = {}
     for vid in ids:
         sel = [r[r["id"] == vid] for r in rows]
-        others[vid] = {k: np.array([s[k][0] if len(s) else np.nan for s in sel]) for k in ("x", "y", "vx", "lane", "length")}
+        others[vid] = {k: np.array([s[k][0] if len(s) else np.nan for s in sel])
+                       for k in ("x", "y", "vx", "vy", "ax", "lane", "length", "width")}
     # true bumper gap to the lead (nearest ahead in the ego's lane) and the lead's speed
     gap = np.full(len(t), np.nan)
     v_lead = np.full(len(t), np.nan)
@@ -228,6 +230,7 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
         m["lane_changes"] = lane_change_metrics(series, nodes.get("lc_acc", {}).get("transitions"),
                                                 nodes.get("lc_mpc", {}).get("changes"), sc.lane_width_m)
         m["judges"] = totals(m["lane_changes"])
+        m["rss"] = judge_run(series, sc.lanes, sc.lane_width_m)   # None without ad-rss (pip install '.[judges]')
     collision = sim.get("collision")
     expectations = check_expectations(sc.expect, m, collision) if series_ok else {}
     if sim_code == 2 or 2 in proc_codes.values():

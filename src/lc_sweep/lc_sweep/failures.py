@@ -63,6 +63,11 @@ def failure_kinds(row: dict, failure: dict) -> list[str]:
         kinds.append("r79")
     if row.get("r171_system"):
         kinds.append("r171")
+    # RSS (highway set): a dangerous situation the ego's lateral move created (its lane change); the ego
+    # closing on a slower car inside the RSS distance is the column rss_ego_created, not a failure: that is the
+    # ACC's gap policy (ISO 15622), which RSS's b_min of 6 m/s^2 after 0.5 s judges stricter
+    if row.get("rss_ego_lateral"):
+        kinds.append("rss")
     if row.get("error"):
         kinds.append("error")
     return kinds

@@ -8,6 +8,7 @@ import time
 
 from lc_record.judges import totals
 from lc_record.lanechanges import lane_change_metrics
+from lc_record.rss import judge_run
 from lc_record.summary import metrics
 
 from .failures import R171_SYSTEM, failure_kinds, handed_gap, invalid, limits, margin
@@ -44,6 +45,8 @@ def outcome(eng) -> dict:
     judged = totals(lcs)
     r171_system = sorted({v for c in lcs for v in c["judges"]["r171"]["violated"] if v in R171_SYSTEM})
     nb = [c[k] for c in lcs for k in ("min_ttc_s", "min_time_gap_s")]
+    rss = judge_run(s, eng.sc.lanes, eng.sc.lane_width_m) or {}
+    hw, df = rss.get("highway", {}), rss.get("default", {})
     return {**eng.collision_figures(), "time_gap_at_entry_s": entry_time_gap(s),
             "min_gap_m": m.get("min_gap_m"), "min_ttc_s": m.get("min_ttc_s"),
             "min_time_gap_s": m.get("min_time_gap_s"), "max_accel_mps2": m.get("max_accel_mps2"),
@@ -57,6 +60,9 @@ def outcome(eng) -> dict:
             "r79_violations": judged["r79_violations"], "r79_min_margin_m": judged["r79_min_margin_m"],
             "r171_violated": "|".join(judged["r171_violated"]), "r171_system": "|".join(r171_system),
             "lc_min_ttc_s": _least(nb[0::2]), "lc_min_time_gap_s": _least(nb[1::2]),
+            "rss_ego_created": hw.get("ego_created"), "rss_ego_lateral": hw.get("ego_lateral"),
+            "rss_other_created": hw.get("other_created"),
+            "rss_ego_improper": hw.get("ego_improper"), "rss_default_ego_created": df.get("ego_created"),
             "sim_s": eng.world.t, "error": eng.world.failure}
 
 
@@ -78,7 +84,8 @@ def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
            "lc_started": 0, "lc_completed": 0, "lc_aborted": 0, "lc_time_s": None,
            "first_maneuver_state": None, "maneuver_states": "", "final_lane": None, "r79_violations": 0,
            "r79_min_margin_m": None, "r171_violated": "", "r171_system": "", "lc_min_ttc_s": None,
-           "lc_min_time_gap_s": None, "sim_s": None, "error": None}
+           "lc_min_time_gap_s": None, "rss_ego_created": None, "rss_ego_lateral": None, "rss_other_created": None, "rss_ego_improper": None,
+           "rss_default_ego_created": None, "sim_s": None, "error": None}
     try:
         from lc_sim import scenario as scn
         from lc_run.headless import Engine

@@ -66,6 +66,11 @@ def aggregates(rows: list[dict]) -> dict:
             "profiles": dict(sorted(_count(r.get("profile") for r in rows).items())),
             "r79_violation_runs": sum(1 for r in rows if r.get("r79_violations")),
             "r171_violation_runs": sum(1 for r in rows if r.get("r171_system")),
+            "rss_ego_created_runs": sum(1 for r in rows if r.get("rss_ego_created")),
+            "rss_ego_lateral_runs": sum(1 for r in rows if r.get("rss_ego_lateral")),
+            "rss_other_created_runs": sum(1 for r in rows if r.get("rss_other_created")),
+            "rss_ego_improper_runs": sum(1 for r in rows if r.get("rss_ego_improper")),
+            "rss_default_ego_created_runs": sum(1 for r in rows if r.get("rss_default_ego_created")),
             "r171_lateral_runs": sum(1 for r in rows if {"lat_accel", "lat_jerk"} & set(str(r.get("r171_violated") or "").split("|"))),
             "percentiles": {k: _pct(r[k] for r in rows) for k in
                             ("min_gap_m", "min_ttc_s", "min_time_gap_s", "max_accel_mps2", "min_accel_mps2",

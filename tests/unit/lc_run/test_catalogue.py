@@ -1,0 +1,136 @@
+"""Issue 8's scenario catalogue through the headless engine, with its bag (run_headless --record): every
+expectation of each file (exit 0), plus what each scenario is about, read from summary.json and the bag.
+
+The headless engine is the node graph bit for bit (issue 16): tests/graph/test_catalogue.py runs the catalogue's
+scenarios through the real processes and compares the two tick by tick, and bench/bag_hashes.py does it for
+any scenario.  What a scenario is about is asserted here, where a run takes a second instead of fifteen
+(issue 28)."""
+import pytest
+
+from lc_run.headless import run_headless
+
+from harness import summary_of
+
+
+def run(tmp_path, name):
+    out = tmp_path / "run"
+    code = run_headless(name, out, record=True)
+    s = summary_of(out)
+    assert code == 0 and s["exit_code"] == 0, (s["headline"], s["expectations"])
+    assert s["engine"] == "headless" and s["lost_messages"] == {}
+    return s
+
+
+def test_cut_in_is_followed_within_the_comfort_bounds(tmp_path):
+    """The cut-in leaves the ego 15 m behind (far below d_set-): the transitional law opens
+    the gap (D37) without braking to far below the lead's 22 m/s - the CTG law, handed a
+    20 m spacing error, took the ego 4.3 m/s below it at the comfort bound."""
+    import numpy as np
+    from lc_record.bag import read_bag
+    from lc_common.cloud import decode
+    from lc_common.contract import TRUTH_FIELDS
+    m = run(tmp_path, "cut_in")["metrics"]
+    assert m["acc_states"] == ["CRUISE", "APPROACH", "FOLLOW"]
+    assert m["min_accel_mps2"] >= -3.5 - 1e-6 and m["min_gap_m"] > 8.0
+    assert m["lane_changes"] == []                     # the ego itself never changes lane
+    v = np.array([(r[r["id"] == 0]["vx"][0], r[r["id"] == 1]["vx"][0]) for r in
+                  (decode(msg, TRUTH_FIELDS) for _, _, msg in read_bag(str(tmp_path / "run" / "bag"),
+                                                                        {"/sim/ground_truth"}))])
+    assert (v[:, 1] - v[:, 0]).max() < 3.0             # never 3 m/s below the lead
+
+
+def test_abort_half_way_releases_the_ego_back_in_its_lane(tmp_path):
+    m = run(tmp_path, "abort_halfway")["metrics"]
+    (lc,) = m["lane_changes"]
+    assert lc["mpc"]["how"] == "abort" and lc["from_lane"] == lc["to_lane"] == 0
+    assert lc["duration_s"] < 3.0                      # ended when the driver gave up, not at a timeout
+    assert m["final_lane"] == 0 and m["acc_states"][-1] == "FOLLOW"   # following vehicle a again
+
+
+def test_three_lanes_take_the_open_side(tmp_path):
+    m = run(tmp_path, "three_lane")["metrics"]
+    (lc,) = m["lane_changes"]
+    assert (lc["from_lane"], lc["to_lane"]) == (1, 0)   # right: b blocks the left
+
+
+def test_b_accelerating_during_the_change_stays_behind(tmp_path):
+    m = run(tmp_path, "b_accelerates")["metrics"]
+    (lc,) = m["lane_changes"]
+    b = lc["neighbours"]["2"]
+    assert b["position_at_start"] == "behind" and b["min_gap_m"] > 2.0
+
+
+def test_signalling_into_an_unsafe_gap_is_warned_and_braked_for(tmp_path):
+    """The driver ignores the advice: lc_maneuver answers ERROR from the first signalled tick,
+    nothing is planned (lc_mpc untracked), lc_acc's fallback brakes for b within the ISO bound."""
+    from lc_record.bag import read_bag
+    s = run(tmp_path, "unsafe_signal")
+    (lc,) = s["metrics"]["lane_changes"]
+    assert lc["mpc"]["tracked"] is False and lc["to_lane"] == 1
+    advice = [(int({kv.key: kv.value for kv in m.values}["stamp_ns"]), m.level[0])
+              for _, _, m in read_bag(str(tmp_path / "run" / "bag"), {"/maneuver/advice"})]
+    errors = [t for t, lvl in advice if lvl == 2]
+    assert errors and abs(min(errors) * 1e-9 - lc["start_s"]) < 0.06      # warned at once
+    assert lc["neighbours"]["1"]["min_gap_m"] > 5.0 and s["metrics"]["min_accel_mps2"] >= -3.5 - 1e-6
+
+
+def test_a_platoon_of_eight_acc_vehicles_does_not_amplify_the_leads_braking(tmp_path):
+    """7 ACC-driven traffic vehicles (lc_acc's core in the plant) and the ego (the lc_acc node
+    behind lc_perception) at h = 1.5 s behind a lead braking 25 -> 15 m/s: the peak spacing
+    error delta = gap - h v (eq. 2.2.5) never grows down the traffic string (eq. 2.2.8, as the
+    in-process test of issue 3), and the ego's stays below the first follower's."""
+    import numpy as np
+    from lc_record.summary import load_series
+    s = run(tmp_path, "platoon")
+    assert s["metrics"]["min_time_gap_s"] > 1.45
+    ser = load_series(tmp_path / "run" / "bag")
+    o, ego = ser["others"], ser["ego"]
+    xs = [o[i]["x"] for i in range(1, 9)] + [ego["x"]]
+    vs = [o[i]["vx"] for i in range(1, 9)] + [ego["vx"]]
+    peaks = np.array([np.abs(xs[i - 1] - xs[i] - 4.8 - 1.5 * vs[i]).max() for i in range(1, 9)])
+    assert min(vs[0]) < 15.01 and min(vs[8]) < 16.0               # the disturbance reached the ego
+    assert peaks[0] > 0.01                                          # measurable at the first follower
+    assert np.all(np.diff(peaks[:7]) <= 1e-4), peaks                # ACC traffic: never amplified
+    assert peaks[7] <= peaks[0], peaks                               # the ego: not above follower 1
+
+
+def test_a_car_entering_the_target_lane_is_answered_by_an_abort_and_the_floor(tmp_path):
+    """Issue 17 item 4 through the real processes: a car moves from lane 2 into lane 1 while the ego changes
+    into it.  lc_maneuver advises an abort (D41) before the ego is over the line, the driver steers back after
+    the reaction time, lc_mpc lets go at the abort.  On 746bbec: 0.499 s, and the ego went on into lane 2 in one
+    LANE_CHANGE of 9 s.  With D41 alone the abort came at 2.65 s, when c's centre crossed into lane 1, and the
+    time-gap floor (D40) had to brake to hold 0.504 s; with D45 c counts in lane 1 while it is still merging:
+    the abort comes at 1.85 s, and the time gap stays above 1.5 s without the floor."""
+    from lc_record.bag import read_bag
+    from lc_common import contract as c
+    s = run(tmp_path, "target_lane_intrusion")
+    m = s["metrics"]
+    (lc,) = m["lane_changes"]
+    assert lc["mpc"]["how"] == "abort" and m["final_lane"] == 0
+    assert m["min_accel_mps2"] >= -8.0 - 1e-6
+    aborts, sources = [], set()
+    for topic, _, msg in read_bag(str(tmp_path / "run" / "bag"), {"/maneuver/advice", "/acc/status"}):
+        if topic == "/acc/status":
+            sources.add(c.decode_acc_status(msg).source)
+        else:
+            a = c.decode_advice(msg)
+            if a.event == c.ABORT_EVENT:
+                assert a.level is c.AdviceLevel.ERROR and a.side == 1 and "entered the target lane" in a.reason
+                aborts.append(a.t_ns * 1e-9)
+    assert aborts and aborts[0] + 0.5 <= lc["mpc"]["release_s"] + 1e-9   # the driver's reaction, then back
+    assert aborts[0] < 2.0 and m["min_time_gap_s"] > 1.5 and "mpc" in sources
+
+
+def test_a_change_begun_after_the_advice_was_withdrawn_is_steered_back(tmp_path):
+    """random_2lane run 163 (issue 16): the advice withdrawn during the driver's reaction; the ERROR says steer
+    back (D41) and the driver does, in lane 0 (before: b ran into the ego at 3.8 s)."""
+    s = run(tmp_path, "advice_withdrawn")
+    (lc,) = s["metrics"]["lane_changes"]
+    assert lc["from_lane"] == lc["to_lane"] == 0 and s["metrics"]["final_lane"] == 0
+    assert s["metrics"]["min_time_gap_s"] > 0.5
+
+
+def test_a_close_cut_in_is_a_lead_before_its_centre_crosses(tmp_path):
+    """cut_ins run 33 (issue 16): D43 takes the cutter as the lead early enough to keep 0.5 s (before: 0.15 s)."""
+    m = run(tmp_path, "cut_in_close")["metrics"]
+    assert m["min_time_gap_s"] >= 0.5 and m["min_accel_mps2"] >= -8.0 - 1e-6 and m["lane_changes"] == []
