@@ -114,7 +114,7 @@ class RssJudge:
 
     def _object(self, oid: int, ego: bool, x: float, y: float, vx: float, vy: float, length: float, width: float,
                 x0: float, road_len: float):
-        ad, P, W = self.ad, self.ad.physics, self.ad.rss.world
+        P, W = self.ad.physics, self.ad.rss.world
         o = W.Object()
         o.object_id = oid
         o.object_type = W.ObjectType.EgoVehicle if ego else W.ObjectType.OtherVehicle

@@ -5,8 +5,6 @@ The headless engine is the node graph bit for bit (issue 16): tests/graph/test_c
 scenarios through the real processes and compares the two tick by tick, and bench/bag_hashes.py does it for
 any scenario.  What a scenario is about is asserted here, where a run takes a second instead of fifteen
 (issue 28)."""
-import pytest
-
 from lc_run.headless import run_headless
 
 from harness import summary_of
