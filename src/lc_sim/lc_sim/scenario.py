@@ -62,6 +62,7 @@ class VehicleSpec:
     acc_set_speed_mps: float = 0.0       # ... and set speed, instead of a profile ...
     acc_following: bool = False          # ... starting in FOLLOW (a formed platoon), not CRUISE
     sumo: bool = False                   # driven by SUMO from where it starts (traffic.engine sumo)
+    lateral_vy_mps: float | None = None  # the lane change at this constant lateral speed (R157's cut-ins)
 
 
 @dataclass(frozen=True)
@@ -139,6 +140,7 @@ class Scenario:
     description: str = ""
     seed: int = 0
     lateral_model: str | None = None
+    controller: str = "stack"          # the ego's longitudinal control: the system, or R157's careful driver
     time_gap_s: float | None = None
     expect: dict = field(default_factory=dict)
     profile: str = "regulation"      # lc_maneuver's decision profile (issue 29): the file's, else regulation
@@ -173,6 +175,10 @@ def parse(doc: Any, path: str) -> Scenario:
             raise ScenarioError(path, f"{key}.acc", "an ACC-driven vehicle has no accel_mps2, speed_profile or to_lane")
         if ("lane_change_at_s" in v or "lane_change_s" in v) and "to_lane" not in v:
             raise ScenarioError(path, f"{key}.to_lane", "a lane change needs the lane it goes to")
+        if "lateral" in v and "to_lane" not in v:
+            raise ScenarioError(path, f"{key}.lateral", "a lateral speed needs a lane change (to_lane)")
+        if "lateral" in v and "lane_change_s" in v:
+            raise ScenarioError(path, f"{key}.lateral", "give lateral.vy_mps or lane_change_s, not both")
         if "to_lane" in v and abs(v["to_lane"] - v["lane"]) != 1:
             raise ScenarioError(path, f"{key}.to_lane", "must be a lane next to vehicles[].lane")
         vehicles.append(VehicleSpec(i + 1, v["lane"], v["x_m"], v["v_mps"], v.get("length_m", 4.8),
@@ -180,7 +186,8 @@ def parse(doc: Any, path: str) -> Scenario:
                                     v.get("lane_change_at_s", 0.0), v.get("lane_change_s", 4.0),
                                     v["acc"]["time_gap_s"] if "acc" in v else None,
                                     v["acc"]["set_speed_mps"] if "acc" in v else 0.0,
-                                    v.get("acc", {}).get("following", False), v.get("driven_by") == "sumo"))
+                                    v.get("acc", {}).get("following", False), v.get("driven_by") == "sumo",
+                                    v.get("lateral", {}).get("vy_mps")))
     targets = [(f"vehicles[{i}].to_lane", v.to_lane) for i, v in enumerate(vehicles) if v.to_lane is not None]
     for key, lane in targets:
         if lane >= lanes:
@@ -236,7 +243,8 @@ def parse(doc: Any, path: str) -> Scenario:
     return Scenario(name=d["name"], path=path, duration_s=d["duration_s"], dt_s=dt, lanes=lanes,
                     lane_width_m=width, ego=ego, set_speed_mps=e["set_speed_mps"], vehicles=tuple(vehicles),
                     driver=drv, sensor=SensorSpec(**d.get("sensor", {})), description=d.get("description", ""),
-                    seed=d.get("seed", 0), lateral_model=e.get("lateral_model"), time_gap_s=e.get("time_gap_s"),
+                    seed=d.get("seed", 0), lateral_model=e.get("lateral_model"),
+                    controller=e.get("controller", "stack"), time_gap_s=e.get("time_gap_s"),
                     expect=d.get("expect", {}), profile=profile, expect_under=d.get("expect_under", {}), faults=FaultSpec(**d.get("faults", {})), traffic=traffic)
 
 

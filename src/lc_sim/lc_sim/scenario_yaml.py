@@ -118,7 +118,7 @@ SCHEMA: dict[str, Any] = {
         "lane": (int, True, 0, 5), "x_m": (float, False, -1e4, 1e4), "v_mps": (float, True, 0.0, 60.0),
         "set_speed_mps": (float, True, 0.0, 60.0), "length_m": _of(VehicleParams, "length_m", False),
         "width_m": _of(VehicleParams, "width_m", False), "lateral_model": ("choice:point_mass|bicycle", False),
-        "time_gap_s": _TIME_GAP,
+        "time_gap_s": _TIME_GAP, "controller": ("choice:stack|cc_driver", False),
     }, True),
     "vehicles": ([{
         "lane": (int, True, 0, 5), "x_m": (float, True, -1e4, 1e4), "v_mps": (float, True, 0.0, 60.0),
@@ -126,6 +126,7 @@ SCHEMA: dict[str, Any] = {
         "length_m": (float, False, 2.0, 25.0), "width_m": (float, False, 1.0, 3.5),
         "to_lane": (int, False, 0, 5), "lane_change_at_s": (float, False, 0.0, 3600.0),
         "lane_change_s": (float, False, 1.0, 12.0), "driven_by": ("choice:script|sumo", False),
+        "lateral": ({"vy_mps": (float, True, 0.1, 5.0)}, False),
         "acc": ({"time_gap_s": _TIME_GAP[:1] + (True,) + _TIME_GAP[2:], "set_speed_mps": (float, True, 0.0, 60.0),
                  "following": (bool, False)}, False),
     }], False),

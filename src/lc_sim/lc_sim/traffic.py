@@ -62,12 +62,18 @@ def motion(spec: VehicleSpec, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np
 
 
 def lateral(spec: VehicleSpec, t: np.ndarray, lane_width_m: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact y(t), vy(t): the lane centre, or the minimum-jerk change to ``to_lane``
+    """Exact y(t), vy(t): the lane centre, the change to ``to_lane`` at a constant lateral speed
+    (``lateral_vy_mps``), or the minimum-jerk change
     y0 + dy (10 s^3 - 15 s^4 + 6 s^5), s = (t - t0) / T clipped to [0, 1]."""
     y0 = lane_centre(spec.lane, lane_width_m)
     if spec.to_lane is None:
         return np.full_like(t, y0), np.zeros_like(t)
     dy = lane_centre(spec.to_lane, lane_width_m) - y0
+    if spec.lateral_vy_mps is not None:      # constant lateral speed (R157's cut-ins): y linear in t
+        T = abs(dy) / spec.lateral_vy_mps
+        s = np.clip((t - spec.lane_change_at_s) / T, 0.0, 1.0)
+        inside = (t >= spec.lane_change_at_s) & (t < spec.lane_change_at_s + T)
+        return y0 + dy * s, np.where(inside, np.sign(dy) * spec.lateral_vy_mps, 0.0)
     T = spec.lane_change_s
     s = np.clip((t - spec.lane_change_at_s) / T, 0.0, 1.0)
     y = y0 + dy * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)

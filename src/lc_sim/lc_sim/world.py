@@ -8,7 +8,7 @@ scenario and seed give the same run.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -96,6 +96,12 @@ class World:
             self.traffic = SumoTraffic(sc, sc.dt_s, self.n_steps, tick_s, work, seed, sumo_gui)
         else:
             self.traffic = Traffic(sc.vehicles, sc.dt_s, self.n_steps, sc.lane_width_m, vehicle, sc.lanes, tick_s)
+        self.cc = None
+        if sc.controller == "cc_driver":          # R157's careful driver drives the ego, in its lane
+            from .ccdriver import CcDriver
+            from .scenario import DriverSpec
+            self.cc = CcDriver(sc.lane_width_m)
+            sc = replace(sc, driver=DriverSpec())
         if sc.driver.person:
             from .person import PersonDriver
             self.driver = PersonDriver(vehicle, sc.set_speed_mps)
@@ -140,6 +146,8 @@ class World:
             return
         vy_map = self.ego_velocity_map()[1]
         self.drv: DriverOutput = self.driver.update(self.t, self.s[Y], self.s[PSI], self.s[V], vy_map)
+        if self.cc is not None:                   # the careful driver's pedal, not the system's command
+            force_n = self._cc_force()
         self.a_ego = longitudinal_accel(self.p, self.s[V], force_n)
         s = rk4_step(self.p, self.model, self.s, force_n, self.drv.front_wheel_rad, self.dt)
         if not np.all(np.isfinite(s)):
@@ -156,6 +164,14 @@ class World:
         if self.sc.driver.person and not 0.0 <= self.s[Y] <= self.sc.lanes * self.sc.lane_width_m:
             # a person can steer anywhere (a driver model keeps to its lanes): off the road the run is over
             self.failure = f"the ego left the road at t = {self.t:.2f} s (y = {self.s[Y]:.2f} m)"
+
+    def _cc_force(self) -> float:
+        tr, k = self.traffic, self.k
+        others = [(int(tr.ids[j]), float(tr.x[k][j]), float(tr.y[k][j]), float(tr.v[k][j]), float(tr.length[j]))
+                  for j in range(len(tr.ids))]
+        a = self.cc.accel(self.t, self.dt, self.s[X], self.s[Y], self.s[V], self.sc.ego.length_m, others)
+        p = self.p
+        return (p.mass_kg * a + p.damping_n_s_per_m * self.s[V]) / p.transmission_c     # eq. 2.1.1 inverted
 
     def _check_collisions(self) -> None:
         tr, k = self.traffic, self.k
