@@ -1,12 +1,11 @@
 """UN R157's careful driver (lc_sim.ccdriver, Annex 4 Appendix 3): its timing and braking against closed forms,
 what it perceives as a cut-in, and an ego it drives (``ego: {controller: cc_driver}``)."""
-import math
 
 import numpy as np
 import pytest
 import yaml
 
-from lc_sim.ccdriver import CcDriver, CcParams, stopping_distance_m
+from lc_sim.ccdriver import CcDriver, stopping_distance_m
 
 W = 3.7
 DT = 0.01
@@ -86,3 +85,20 @@ def test_an_ego_driven_by_the_careful_driver_brakes_for_a_cut_in_and_keeps_its_l
     assert t_seen == pytest.approx((30.0 - 4.8 - 16.0) / 8.0, abs=0.03)
     assert np.all(ego["ax"][(t > 0.2) & (t < t_seen + 1.15 - 0.05)] > -0.05)
     assert ego["ax"].min() < -7.0 and eng.world.collision is None
+
+
+def test_the_new_keys_are_refused_where_they_make_no_sense():
+    from lc_sim import scenario as scn
+    base = {"name": "x", "duration_s": 5.0, "road": {"lanes": 2, "lane_width_m": W},
+            "ego": {"lane": 0, "v_mps": 25.0, "set_speed_mps": 25.0},
+            "vehicles": [{"lane": 1, "x_m": 30.0, "v_mps": 22.0, "to_lane": 0, "lateral": {"vy_mps": 1.0}}]}
+    assert scn.parse(base, "x").vehicles[0].lateral_vy_mps == 1.0
+    for change, key in ((lambda d: d["ego"].update(controller="robot"), "ego.controller"),
+                        (lambda d: d["vehicles"][0].pop("to_lane"), "vehicles[0].lateral"),
+                        (lambda d: d["vehicles"][0].update(lane_change_s=3.0), "vehicles[0].lateral"),
+                        (lambda d: d["vehicles"][0]["lateral"].update(vy_mps=9.0), "vehicles[0].lateral.vy_mps")):
+        doc = yaml.safe_load(yaml.safe_dump(base))
+        change(doc)
+        with pytest.raises(scn.ScenarioError) as err:
+            scn.parse(doc, "x")
+        assert err.value.key == key, (key, str(err.value))

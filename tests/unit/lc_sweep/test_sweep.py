@@ -17,7 +17,7 @@ from lc_sim import scenario as scn
 from harness import REPO
 
 SWEEP = REPO / "bringup" / "sweep.py"
-FAMILIES = ("random_2lane", "random_3lane", "cut_ins", "accelerating_b")
+FAMILIES = ("random_2lane", "random_3lane", "cut_ins", "accelerating_b", "r157_cut_in")
 
 
 def sweep(*args, timeout=600):
@@ -37,6 +37,27 @@ def test_shipped_families_draw_valid_scenarios_deterministically(name):
                 lo, hi = d["uniform"]
                 assert lo <= drawn[key] <= hi
     assert [d["name"] for d, _ in a][:2] == [f"{name}_00000", f"{name}_00001"]
+
+
+def test_r157s_grid_draws_its_cells_and_a_cut_in_at_the_drawn_lateral_speed():
+    """bringup/families/r157_cut_in.yaml: every draw is a cell of the ALKS cut-in grid at highway speed (ego
+    20-36 m/s, 10-50 km/h slower, dx0 0-60 m by 10, 0.5-3.0 m/s lateral by 0.5), and the cutter's lane change
+    is linear in time at that speed (lc_sim.traffic.lateral)."""
+    from lc_sim.traffic import lateral
+    fam = fm.load("r157_cut_in")
+    for doc, drawn in fam.sample(60, 1):
+        sc = scn.parse(doc, doc["name"])
+        ego, cut = sc.ego, sc.vehicles[0]
+        assert ego.v_mps in (20.0, 24.0, 28.0, 32.0, 36.0) and sc.set_speed_mps == ego.v_mps
+        assert round(ego.v_mps - cut.v_mps, 2) in (13.89, 11.11, 8.33, 5.56, 2.78)
+        assert round(cut.x_m - 4.8, 6) in (0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0)
+        assert cut.lateral_vy_mps in (0.5, 1.0, 1.5, 2.0, 2.5, 3.0) and (cut.lane, cut.to_lane) == (1, 0)
+        t = np.arange(0.0, 10.0, 0.01)
+        y, vy = lateral(cut, t, 3.7)
+        moving = (t >= 0.5) & (t < 0.5 + 3.7 / cut.lateral_vy_mps - 0.01)
+        assert np.allclose(vy[moving], -cut.lateral_vy_mps) and np.allclose(y[moving], 5.55 - cut.lateral_vy_mps
+                                                                             * (t[moving] - 0.5))
+        assert y[-1] == pytest.approx(1.85) and vy[-1] == 0.0
 
 
 def test_refs_plus_and_present_p_shape_the_document(tmp_path):
