@@ -148,12 +148,15 @@ def main(argv: list[str] | None = None) -> int:
         write_table(search_rows, out / "search")
         summary["search"]["failure_files"] = write_failures(search_rows, search_docs, fam, out / "search", args.seed)
     (out / "sweep.json").write_text(json.dumps(summary, indent=1))
-    title = (f"{fam.name}: {args.n} runs (seed {args.seed}), {agg['collisions']} collisions "
-             f"(rate <= {agg['collision_rate_upper_95']:.2g} at 95 %), {agg['failures']} failures")
+    title = (f"{fam.name} ({summary['profile']}): {args.n} runs (seed {args.seed}), "
+             f"{agg['ego_responsible_collisions']} ego-responsible collisions (rate <= "
+             f"{agg['ego_responsible_collision_rate_upper_95']:.2g} at 95 %) of {agg['collisions']} "
+             f"{agg['collisions_by_class']}, {agg['failures']} failures")
     write_plot(rows, out, title, search_rows)
     print(f"sweep: {fam.name}: {args.n} runs in {wall:.1f} s ({summary['runs_per_s']:.2f} runs/s, "
-          f"{args.workers} workers); collisions {agg['collisions']} (95 % upper bound "
-          f"{agg['collision_rate_upper_95']:.3g}), failures {agg['failures']} {agg['failures_by_kind']}; {out}")
+          f"{args.workers} workers); ego-responsible collisions {agg['ego_responsible_collisions']} (95 % upper "
+          f"bound {agg['ego_responsible_collision_rate_upper_95']:.3g}) of {agg['collisions']} "
+          f"{agg['collisions_by_class']}, failures {agg['failures']} {agg['failures_by_kind']}; {out}")
     if args.search:
         s = summary["search"]
         print(f"sweep: search: first failure at run {s['first_failure_run']} of {s['runs']} "

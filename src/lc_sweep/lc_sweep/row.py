@@ -47,6 +47,12 @@ def outcome(eng) -> dict:
     nb = [c[k] for c in lcs for k in ("min_ttc_s", "min_time_gap_s")]
     rss = judge_run(s, eng.sc.lanes, eng.sc.lane_width_m) or {}
     hw, df = rss.get("highway", {}), rss.get("default", {})
+    col = eng.world.collision
+    other = None if col is None or col.a != 0 else int(col.b)
+    # RSS on the collision: did the ego create a danger with the vehicle it hit, or not answer one properly?
+    with_it = [e for e in hw.get("episodes", []) if e["vehicle"] == other]
+    rss_ego_responsible = (None if other is None or not hw else
+                           any(e["created_by"] == "ego" or e["ego_proper"] is False for e in with_it))
     return {**eng.collision_figures(), "time_gap_at_entry_s": entry_time_gap(s),
             "min_gap_m": m.get("min_gap_m"), "min_ttc_s": m.get("min_ttc_s"),
             "min_time_gap_s": m.get("min_time_gap_s"), "max_accel_mps2": m.get("max_accel_mps2"),
@@ -63,7 +69,34 @@ def outcome(eng) -> dict:
             "rss_ego_created": hw.get("ego_created"), "rss_ego_lateral": hw.get("ego_lateral"),
             "rss_other_created": hw.get("other_created"),
             "rss_ego_improper": hw.get("ego_improper"), "rss_default_ego_created": df.get("ego_created"),
+            "rss_ego_responsible": rss_ego_responsible,
             "sim_s": eng.world.t, "error": eng.world.failure}
+
+
+def careful_driver_avoids(doc: dict) -> bool | None:
+    """The same scenario with R157's careful driver at the wheel (``ego.controller: cc_driver``): does it end
+    without the ego colliding?  None when the scenario is already the careful driver's."""
+    from lc_sim import scenario as scn
+    from lc_run.headless import Engine
+    if doc.get("ego", {}).get("controller") == "cc_driver":
+        return None
+    cc = copy.deepcopy(doc)
+    cc["ego"]["controller"] = "cc_driver"
+    eng = Engine(scn.parse(cc, cc["name"]))
+    eng.run()
+    col = eng.world.collision
+    return col is None or col.a != 0
+
+
+def collision_class(row: dict) -> str | None:
+    """A collision of the ego, classified (issue 30): ``ego_responsible`` (RSS, highway set: the ego created the
+    danger with the vehicle it hit, or did not answer it properly), else ``preventable`` (R157's careful driver
+    avoids it on the same scenario), else ``unavoidable``."""
+    if not row.get("collision"):
+        return None
+    if row.get("rss_ego_responsible"):
+        return "ego_responsible"
+    return "preventable" if row.get("careful_driver_avoids") else "unavoidable"
 
 
 def _least(values) -> float | None:
@@ -85,7 +118,7 @@ def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
            "first_maneuver_state": None, "maneuver_states": "", "final_lane": None, "r79_violations": 0,
            "r79_min_margin_m": None, "r171_violated": "", "r171_system": "", "lc_min_ttc_s": None,
            "lc_min_time_gap_s": None, "rss_ego_created": None, "rss_ego_lateral": None, "rss_other_created": None, "rss_ego_improper": None,
-           "rss_default_ego_created": None, "sim_s": None, "error": None}
+           "rss_default_ego_created": None, "rss_ego_responsible": None, "sim_s": None, "error": None}
     try:
         from lc_sim import scenario as scn
         from lc_run.headless import Engine
@@ -95,6 +128,13 @@ def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
     except Exception as exc:  # noqa: BLE001 - a run that cannot run is a row, never the end of the sweep
         out["error"] = f"{type(exc).__name__}: {exc}"
     row.update(out)
+    row["careful_driver_avoids"] = None
+    if row["collision"] and not row.get("error"):
+        try:
+            row["careful_driver_avoids"] = careful_driver_avoids(doc)
+        except Exception as exc:  # noqa: BLE001 - the baseline failing is said, the row stays
+            row["error"] = f"careful driver: {type(exc).__name__}: {exc}"
+    row["collision_class"] = collision_class(row)
     kinds = [] if invalid(row) else failure_kinds(row, failure)
     lim = limits(failure)
     row["handed_time_gap"] = bool(row["min_time_gap_s"] is not None and row["min_time_gap_s"] < lim["min_time_gap_s"]

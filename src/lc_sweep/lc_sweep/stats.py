@@ -54,7 +54,14 @@ def aggregates(rows: list[dict]) -> dict:
     states: dict[str, int] = {}
     for r in rows:
         states[str(r["first_maneuver_state"])] = states.get(str(r["first_maneuver_state"]), 0) + 1
-    return {"runs": n_all, "valid_runs": n, "invalid_runs": n_all - n, "collisions": coll, "collision_rate": coll / n if n else None,
+    classes = _count(r.get("collision_class") for r in rows if r["collision"])
+    own = classes.get("ego_responsible", 0)
+    return {"runs": n_all, "valid_runs": n, "invalid_runs": n_all - n,
+            # the headline (issue 30): collisions the ego is responsible for by RSS, with the bound; the total beside
+            "ego_responsible_collisions": own, "ego_responsible_collision_rate": own / n if n else None,
+            "ego_responsible_collision_rate_upper_95": upper_bound(own, n),
+            "collisions_by_class": dict(sorted(classes.items())),
+            "collisions": coll, "collision_rate": coll / n if n else None,
             "collision_rate_upper_95": upper_bound(coll, n), "collisions_struck_from_behind": rear,
             "failures": fail, "failure_rate": fail / n if n else None, "failure_rate_upper_95": upper_bound(fail, n),
             "failures_by_kind": dict(sorted(kinds.items())), "errors": sum(1 for r in rows if r["error"]),

@@ -152,3 +152,27 @@ def test_the_search_finds_a_failure_where_plain_sampling_of_the_same_budget_did_
     later = [r["margin"] for r in rows if r["search_iteration"] == 2]
     assert np.mean(later) < np.mean(first)
     assert all(math.isfinite(r["margin"]) for r in rows)
+
+
+def test_a_collision_is_classified_by_rss_and_the_careful_driver():
+    """issue 30's classes on two hand-made collisions: the ego's driver steering into a car alongside (ignoring
+    the ERROR) is the ego's (RSS: its lateral move created the danger); a car cutting in 10 m ahead at 3 m/s
+    lateral and 10 m/s slower is one the careful driver cannot avoid either (RSS: the cutter created it)."""
+    base = {"duration_s": 6.0, "profile": "regulation", "road": {"lanes": 2, "lane_width_m": 3.7},
+            "driver": {"lane_change": "never"}}
+    steer_in = dict(base, name="steer_in", ego={"lane": 0, "v_mps": 25.0, "set_speed_mps": 25.0},
+                    vehicles=[{"lane": 1, "x_m": 0.0, "v_mps": 25.0}],
+                    driver={"lane_change": "at_time", "at_s": 0.5, "direction": "left", "duration_s": 3.0,
+                            "abort_on_advice": False})
+    row = sw.run_one(0, steer_in, {}, {})
+    assert row["collision"] and row["collision_from"] == "side"
+    assert row["rss_ego_responsible"] is True and row["collision_class"] == "ego_responsible"
+    assert row["careful_driver_avoids"] is True          # keeping its lane, nobody hits it
+    cut = dict(base, name="cut", ego={"lane": 0, "v_mps": 30.0, "set_speed_mps": 30.0},
+               vehicles=[{"lane": 1, "x_m": 14.8, "v_mps": 20.0, "to_lane": 0, "lane_change_at_s": 0.2,
+                          "lateral": {"vy_mps": 3.0}}])
+    row = sw.run_one(1, cut, {}, {})
+    assert row["collision"] and row["rss_ego_responsible"] is False
+    assert row["careful_driver_avoids"] is False and row["collision_class"] == "unavoidable"
+    agg = sw.aggregates([dict(row, invalid=False, failure=True, handed_time_gap=False)])
+    assert agg["collisions_by_class"] == {"unavoidable": 1} and agg["ego_responsible_collisions"] == 0
