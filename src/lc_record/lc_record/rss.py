@@ -59,6 +59,16 @@ DEFAULT = {"ego": RssParams(1.0, 3.5, 4.0, 8.0, 3.0, 0.2, 0.8, 0.1),
 HIGHWAY = {"ego": RssParams(0.5, 2.0, 6.0, 8.0, 4.0, 0.2, 0.8, 0.1),
            "other": RssParams(1.0, 2.0, 6.0, 8.0, 4.0, 0.2, 0.8, 0.1)}
 PARAMETER_SETS = {"default": DEFAULT, "highway": HIGHWAY}
+#: the intermediate steps of ad-rss's unstructured trajectory sets (its documented defaults)
+UNSTRUCTURED_STEPS = {f"vehicle_{k}": n for k, n in (("front_intermediate_yaw_rate_change_ratio_steps", 4),
+                                                      ("back_intermediate_yaw_rate_change_ratio_steps", 0),
+                                                      ("brake_intermediate_acceleration_steps", 3),
+                                                      ("continue_forward_intermediate_acceleration_steps", 0),
+                                                      ("continue_forward_intermediate_yaw_rate_change_ratio_steps", 0))}
+UNSTRUCTURED_STEPS.update({f"pedestrian_{k}_steps": 0 for k in (
+    "continue_forward_intermediate_heading_change_ratio", "continue_forward_intermediate_acceleration",
+    "brake_intermediate_acceleration", "front_intermediate_heading_change_ratio",
+    "back_intermediate_heading_change_ratio")})
 
 
 def available() -> bool:
@@ -82,21 +92,13 @@ def _dynamics(ad, p: RssParams):
     d.lateral_fluctuation_margin = P.Distance(p.margin_m)
     d.max_speed_on_acceleration = P.Speed(100.0)
     d.min_longitudinal_safety_distance = P.Distance(0.0)
-    d.unstructured_settings.drive_away_max_angle = P.Angle(2.0)
-    d.unstructured_settings.vehicle_yaw_rate_change = P.AngularAcceleration(0.3)
-    d.unstructured_settings.vehicle_min_radius = P.Distance(3.5)
-    d.unstructured_settings.vehicle_trajectory_calculation_step = P.Duration(0.2)
-    d.unstructured_settings.vehicle_front_intermediate_yaw_rate_change_ratio_steps = 4
-    d.unstructured_settings.vehicle_back_intermediate_yaw_rate_change_ratio_steps = 0
-    d.unstructured_settings.vehicle_brake_intermediate_acceleration_steps = 3
-    d.unstructured_settings.vehicle_continue_forward_intermediate_acceleration_steps = 0
-    d.unstructured_settings.vehicle_continue_forward_intermediate_yaw_rate_change_ratio_steps = 0
-    d.unstructured_settings.pedestrian_turning_radius = P.Distance(2.0)
-    d.unstructured_settings.pedestrian_continue_forward_intermediate_heading_change_ratio_steps = 0
-    d.unstructured_settings.pedestrian_continue_forward_intermediate_acceleration_steps = 0
-    d.unstructured_settings.pedestrian_brake_intermediate_acceleration_steps = 0
-    d.unstructured_settings.pedestrian_front_intermediate_heading_change_ratio_steps = 0
-    d.unstructured_settings.pedestrian_back_intermediate_heading_change_ratio_steps = 0
+    # the unstructured settings are not used on a structured road, but ad-rss refuses a model without them
+    u = d.unstructured_settings
+    u.drive_away_max_angle, u.vehicle_yaw_rate_change = P.Angle(2.0), P.AngularAcceleration(0.3)
+    u.vehicle_min_radius, u.vehicle_trajectory_calculation_step = P.Distance(3.5), P.Duration(0.2)
+    u.pedestrian_turning_radius = P.Distance(2.0)
+    for name, steps in UNSTRUCTURED_STEPS.items():
+        setattr(u, name, steps)
     return d
 
 
