@@ -211,7 +211,7 @@ class AccCore:
                                                    p.cut_in_overlap_m)
         # 2. the FSM (Fig. 2.6 with E4 / E14)
         state, event = self.transitions.update(inp.left, inp.right, inp.y_m, inp.mpc_force_n is not None, lead, v,
-                                               self.h, p, warnings)
+                                               self.h, p, warnings, inp.t_s)
         emergency = lead is not None and ttc_s(lead.gap_m, v, lead.v_mps) < p.emergency_ttc_s
         v_ref = self._speed_reference(state, inp)
         a_cruise = self.pi.update(v_ref, v, self.dt, self.a_prev,

@@ -107,8 +107,8 @@ class AccTransitions:
         self._lc_over = False
 
     def update(self, left: bool, right: bool, y_m: float, mpc_active: bool, lead, v_mps: float, h_s: float,
-               p, warnings: list) -> tuple[AccState, str | None]:
-        lc = self.watch.update(left, right, y_m)
+               p, warnings: list, t_s: float | None = None) -> tuple[AccState, str | None]:
+        lc = self.watch.update(left, right, y_m, t_s)
         if lc is not None and lc.kind == "ignored":
             warnings.append(f"{lc.reason}: ignored")
         lc_cmd = lc is not None and lc.kind == "start"

@@ -26,6 +26,11 @@ class RoadParams:
                                                        "time counts in the side lane (D45, ``merging_into``); 0: off")
     merge_vy_min_mps: float = param(0.2, "m/s", 0.0, 5.0, "... if it moves towards it at least this fast (below: "
                                                           "a tracker's noise)")
+    intent_offset_m: float = param(0.35, "m", 0.0, 2.0, "a lane change without the indicator (issue 31): the "
+                                   "ego's centre this far off its lane centre ... (0: only the indicator starts "
+                                   "one; lane keeping wanders about 0.3 m)")
+    intent_vy_mps: float = param(0.3, "m/s", 0.0, 3.0, "... moving further off at this lateral speed or more ...")
+    intent_hold_s: float = param(0.1, "s", 0.0, 2.0, "... for this long (lc_common.lanechange)")
 
 
 def lane_index(y_m: float, lane_width_m: float, lanes: int) -> int:

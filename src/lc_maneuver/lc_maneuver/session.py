@@ -122,7 +122,7 @@ class ManeuverSession:
 
     def _step(self, t_ns, objects, odom, driver) -> ManeuverTick:
         t = t_ns * 1e-9
-        lc = self.watch.update(driver.left, driver.right, odom.y_m) if odom is not None and driver is not None else None
+        lc = self.watch.update(driver.left, driver.right, odom.y_m, t) if odom is not None and driver is not None else None
         signalling = driver is not None and (driver.left or driver.right)
         if lc is not None and lc.kind in ("end", "abort"):
             event = CommitEvent.ENDED_SIGNALLING if signalling else CommitEvent.ENDED
@@ -146,6 +146,8 @@ class ManeuverSession:
             dec = self.committed if self.watch.active and self.committed is not None else self.core.decide(sit)
             held_over = self.commit.peek(event) is Commitment.HELD_OVER
             signalled_side = 0 if held_over else (1 if driver.left else (-1 if driver.right else 0))
+            if not signalled_side and self.watch.active and not self.watch.signalled:
+                signalled_side = self.watch.side      # a change steered without the indicator (issue 31)
             signalled = (dec if dec.side == signalled_side else self.core.decide_side(sit, signalled_side)) \
                 if signalled_side else None
             if lc is not None and lc.kind == "start" and signalled is not None and signalled.advised:
@@ -179,8 +181,11 @@ class ManeuverSession:
         # an abort is shown to the driver; the plan of the start is still the one driven until they steer back
         shown = self.aborting or self.committed or dec
         if self.committed is None and level is AdviceLevel.ERROR and unsafe_start:
+            how = "signalled" if self.watch.signalled else "steered without the indicator"
             shown = replace(shown, event=ABORT_EVENT, side=signalled.side,
-                            reason=f"abort: the change signalled is not advised ({signalled.reason}): steer back")
+                            reason=f"abort: the change {how} is not advised ({signalled.reason}): steer back")
+        elif self.watch.active and not self.watch.signalled:
+            shown = replace(shown, reason=f"{shown.reason} (the change is not signalled)".lstrip())
         return self._tick(t_ns, shown, level, phase, odom, [], transition, plan=self.committed or dec)
 
     def _tick(self, t_ns: int, shown: Decision, level: AdviceLevel, phase: Phase, odom: Odom | None,

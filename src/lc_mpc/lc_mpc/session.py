@@ -61,8 +61,8 @@ class MpcSession:
         if odom is None or driver is None:
             return MpcTick(None, diags=[] if self.track is None else [c.Diag(
                 "bad_input", "no valid odometry or driver input: no MPC command (the ACC's fallback takes over)", 2)])
-        lc = self.watch.update(driver.left, driver.right, odom.y_m)
         t_s = t_ns * 1e-9
+        lc = self.watch.update(driver.left, driver.right, odom.y_m, t_s)
         v_prev, self.v_prev = self.v_prev, odom.v_mps
         if lc is not None and lc.kind == "abort" and self.track is not None:
             self.track.record.update(release_s=t_s, how="abort")

@@ -13,7 +13,9 @@ g < 1 under-steers.  T_lc is ``duration_s``, or with ``duration_from_advice`` th
 advised T of the change (the planner's quintic is this same minimum-jerk profile, so
 a driver with g = 1 steers exactly the planned lateral motion, ``signal_s`` late).
 The indicator goes on ``signal_s`` before steering and off once the car is settled
-in the target lane.  With ``abort_at_progress`` the driver gives up when that share of
+in the target lane (``signal: always``); ``never`` steers without it, ``late`` switches it on
+``signal_late_s`` after the steering starts (issue 31).  ``wander_m``: lane keeping drifts slowly
+off the lane centre, by up to that much (three sinusoids of 17, 29 and 43 s, seeded phases).  With ``abort_at_progress`` the driver gives up when that share of
 the lateral distance is covered: indicator off, a minimum-jerk path back to the
 original lane's centre from where they are, and no second attempt.  The same happens, with
 ``abort_on_advice`` (the default), ``reaction_s`` after the system advises an abort (a
@@ -24,6 +26,8 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from lc_common.road import lane_centre
 from lc_common.vehicle import VehicleParams
@@ -53,12 +57,16 @@ LANE_KEEP_OMEGA = 0.8       # rad/s, natural frequency of the lane-keeping loop
 MAX_FRONT_WHEEL_RAD = 0.5   # a driver's hands cannot steer further (about 460 deg at the wheel)
 SETTLED_Y_M = 0.15          # indicator off within this of the target centre ...
 SETTLED_VY_MPS = 0.1        # ... and this lateral speed
+WANDER_PERIODS_S = (17.0, 29.0, 43.0)   # the lane-keeping wander's periods (slow: a driver's drift, not noise)
 
 
 class Driver:
     def __init__(self, spec: DriverSpec, vehicle: VehicleParams, model: str, lane: int,
-                 lane_width_m: float, lanes: int, set_speed_mps: float):
+                 lane_width_m: float, lanes: int, set_speed_mps: float, seed: int = 0):
         self.spec, self.p, self.model = spec, vehicle, model
+        # the lane-keeping wander: three slow sinusoids of random phase, each a third of wander_m (so never more)
+        phases = np.random.default_rng([seed, 31]).uniform(0.0, 2 * math.pi, 3) if spec.wander_m > 0 else ()
+        self.wander = [(spec.wander_m / 3.0, 2 * math.pi / period, ph) for period, ph in zip(WANDER_PERIODS_S, phases)]
         self.w, self.lanes = lane_width_m, lanes
         self.lane = lane
         self.target = lane
@@ -74,6 +82,7 @@ class Driver:
         self.changes = 0
         self.aborted = False
         self.abort_since: float | None = None   # since when the system says abort
+        self.steer_started: list[float] = []    # when each lane change began to be steered (its onset)
 
     def on_advice(self, t: float, advised: bool, side: int, T_s: float = math.nan, abort: bool = False) -> None:
         """The system's advice (side +1 left, -1 right, planned duration T, or abort the change being steered);
@@ -118,6 +127,15 @@ class Driver:
         ddq = (60 * s - 180 * s ** 2 + 120 * s ** 3) * (g / T) ** 2
         return self.y_start + dy * q, dy * dq, dy * ddq
 
+    def _wander(self, t: float) -> tuple[float, float, float]:
+        """The lane-keeping drift off the lane centre: position, speed, acceleration."""
+        y = dy = ddy = 0.0
+        for a, w, ph in self.wander:
+            y += a * math.sin(w * t + ph)
+            dy += a * w * math.cos(w * t + ph)
+            ddy -= a * w * w * math.sin(w * t + ph)
+        return y, dy, ddy
+
     def update(self, t: float, y: float, psi: float, v: float, vy_map: float) -> DriverOutput:
         side = self._want_change(t)
         if side:
@@ -130,8 +148,9 @@ class Driver:
         if (self.phase is Phase.SIGNAL and s.abort_on_advice and self.abort_since is not None
                 and t - self.abort_since >= s.reaction_s):
             self.aborted, self.target, self.phase = True, self.lane, Phase.KEEP   # told before steering: stays
-        if self.phase is Phase.SIGNAL and t - self.t_phase >= s.signal_s:
+        if self.phase is Phase.SIGNAL and t - self.t_phase >= (s.signal_s if s.signal == "always" else 0.0):
             self.phase, self.t_phase = Phase.STEER, t
+            self.steer_started.append(t)
             self.y_start, self.y_goal = lane_centre(self.lane, self.w), lane_centre(self.target, self.w)
         if self.phase is Phase.STEER:
             tau = t - self.t_phase
@@ -146,7 +165,8 @@ class Driver:
                 self.phase = Phase.SETTLE
         else:
             keep = self.target if self.phase is Phase.SETTLE else self.lane
-            delta = self._track(y, psi, v, lane_centre(keep, self.w), 0.0, 0.0)
+            off, d_off, dd_off = self._wander(t) if self.phase is Phase.KEEP else (0.0, 0.0, 0.0)
+            delta = self._track(y, psi, v, lane_centre(keep, self.w) + off, d_off, dd_off)
         if self.phase is Phase.SETTLE:
             e = y - lane_centre(self.target, self.w)
             if abs(e) < SETTLED_Y_M and abs(vy_map) < SETTLED_VY_MPS:
@@ -154,6 +174,11 @@ class Driver:
                 self.changes += 0 if self.aborted else 1
                 self.advice_since = None
         signalling = self.phase in (Phase.SIGNAL, Phase.STEER, Phase.SETTLE)
+        if s.signal == "never":
+            signalling = False
+        elif s.signal == "late":          # the indicator comes signal_late_s after the steering starts
+            signalling = signalling and (self.phase is Phase.SETTLE or
+                                         (self.phase is Phase.STEER and t - self.t_phase >= s.signal_late_s))
         left = signalling and self.target > self.lane
         right = signalling and self.target < self.lane
         return DriverOutput(delta * self.p.steering_ratio, delta, self.set_speed, left, right)

@@ -77,6 +77,9 @@ class DriverSpec:
     duration_from_advice: bool = False   # steer the advised T (the HMI shows it) instead of duration_s
     abort_at_progress: float | None = None   # give up at this share of the lateral distance, steer back
     abort_on_advice: bool = True   # steer back when the system says abort (/maneuver/advice), after reaction_s
+    signal: str = "always"         # the indicator: always (signal_s before steering) | never | late (issue 31)
+    signal_late_s: float = 1.0     # late: the indicator comes this long after the steering starts
+    wander_m: float = 0.0          # lane keeping drifts slowly by up to this off the lane centre (0: none)
 
     @property
     def person(self) -> bool:

@@ -136,7 +136,8 @@ SCHEMA: dict[str, Any] = {
         "steer_gain": (float, False, 0.3, 2.0), "duration_s": (float, False, 2.0, 12.0),
         "signal_s": (float, False, 0.0, 5.0), "duration_from_advice": (bool, False),
         "abort_at_progress": (float, False, 0.05, 0.95),
-        "abort_on_advice": (bool, False),
+        "abort_on_advice": (bool, False), "signal": ("choice:always|never|late", False),
+        "signal_late_s": (float, False, 0.0, 10.0), "wander_m": (float, False, 0.0, 1.0),
     }, False),
     "traffic": ({
         "engine": ("choice:scripted|sumo", True),

@@ -107,7 +107,7 @@ class World:
             self.driver = PersonDriver(vehicle, sc.set_speed_mps)
         else:
             self.driver = Driver(sc.driver, vehicle, self.model, sc.ego.lane, sc.lane_width_m, sc.lanes,
-                                 sc.set_speed_mps)
+                                 sc.set_speed_mps, seed=seed)
         self.drv = self.driver.update(0.0, self.s[Y], 0.0, self.s[V], 0.0)
         self.rng = np.random.default_rng(seed)
         self.collision: Collision | None = None

@@ -70,6 +70,7 @@ def outcome(eng) -> dict:
             "rss_other_created": hw.get("other_created"),
             "rss_ego_improper": hw.get("ego_improper"), "rss_default_ego_created": df.get("ego_created"),
             "rss_ego_responsible": rss_ego_responsible,
+            **_seen(eng, stats),
             "sim_s": eng.world.t, "error": eng.world.failure}
 
 
@@ -99,6 +100,17 @@ def collision_class(row: dict) -> str | None:
     return "preventable" if row.get("careful_driver_avoids") else "unavoidable"
 
 
+def _seen(eng, stats: dict) -> dict:
+    """When the driver began to steer the first change (its onset, the driver model's) and when the system
+    saw it start (lc_acc's E4), with whether it was signalled (issue 31)."""
+    onsets = getattr(eng.world.driver, "steer_started", [])
+    e4 = [tr["t_s"] for tr in stats["lc_acc"].get("transitions", []) if tr["event"] == "E4"]
+    onset = onsets[0] if onsets else None
+    seen = next((t for t in e4 if onset is None or t >= onset - 1.5), None)
+    return {"steer_onset_s": onset, "lc_seen_s": seen,
+            "lc_seen_delay_s": None if onset is None or seen is None else seen - onset}
+
+
 def _least(values) -> float | None:
     vals = [v for v in values if v is not None]
     return min(vals) if vals else None
@@ -118,7 +130,8 @@ def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
            "first_maneuver_state": None, "maneuver_states": "", "final_lane": None, "r79_violations": 0,
            "r79_min_margin_m": None, "r171_violated": "", "r171_system": "", "lc_min_ttc_s": None,
            "lc_min_time_gap_s": None, "rss_ego_created": None, "rss_ego_lateral": None, "rss_other_created": None, "rss_ego_improper": None,
-           "rss_default_ego_created": None, "rss_ego_responsible": None, "sim_s": None, "error": None}
+           "rss_default_ego_created": None, "rss_ego_responsible": None, "steer_onset_s": None, "lc_seen_s": None,
+           "lc_seen_delay_s": None, "sim_s": None, "error": None}
     try:
         from lc_sim import scenario as scn
         from lc_run.headless import Engine

@@ -51,3 +51,59 @@ def test_after_the_end_a_new_edge_starts_again():
     events, w = run([(True, False, 1.85), (True, False, 5.55), (False, False, 5.55), (False, True, 5.55)])
     assert events == [("start", 1, 1), ("end", 1, 1), ("start", -1, 0)]
     assert w.active and w.origin_lane == 1
+
+
+# -- a change without the indicator (issue 31) --------------------------------------------------------------
+DT = 0.05
+
+
+def unsignalled(ys, indicator=lambda k: (False, False), **kw):
+    """The watch over a lateral path ``ys`` (one per tick of 0.05 s) with the intent rule of road.yaml's numbers."""
+    w = LaneChangeWatch(W, 2, tol_m=0.3, abort_depart_m=0.5, intent_offset_m=0.35, intent_vy_mps=0.3,
+                        intent_hold_s=0.1, **kw)
+    out = []
+    for k, y in enumerate(ys):
+        e = w.update(*indicator(k), y, k * DT)
+        if e is not None:
+            out.append((k, e.kind, e.side, e.signalled))
+    return out, w
+
+
+def test_a_steady_drift_off_the_centre_starts_an_unsignalled_change_after_the_hold():
+    # 0.5 m/s to the left from 0.01 m off the centre of lane 0: over 0.35 m at k = 14 (0.36 m); held 0.1 s (two
+    # more ticks at 0.5 m/s >= 0.3): the start at k = 16
+    ys = [1.86 + 0.5 * DT * k for k in range(40)]
+    ev, w = unsignalled(ys)
+    assert ev[0] == (16, "start", 1, False) and w.active and not w.signalled
+    # the same drift to the right, from lane 1: a change to lane 0
+    ev, _ = unsignalled([5.54 - 0.5 * DT * k for k in range(40)])
+    assert ev[0] == (16, "start", -1, False)
+
+
+def test_slow_drifts_and_wander_start_nothing_and_zero_switches_it_off():
+    import math
+    # lane keeping that wanders 0.3 m (the drift of a driver model: 17 s) never reaches 0.35 m
+    wander = [1.85 + 0.3 * math.sin(2 * math.pi * k * DT / 17.0) for k in range(int(120 / DT))]
+    assert unsignalled(wander)[0] == []
+    # 0.6 m off the centre but drifting at 0.2 m/s (below 0.3): nothing
+    slow = [1.85 + 0.2 * DT * k for k in range(60)]
+    assert unsignalled(slow)[0] == []
+    # the same steady drift as above with intent_offset_m = 0 (the thesis's indicator alone): nothing
+    w = LaneChangeWatch(W, 2, intent_offset_m=0.0)
+    assert all(w.update(False, False, 1.85 + 0.5 * DT * k, k * DT) is None for k in range(60))
+    # without the time (old callers) only the indicator starts one
+    w = LaneChangeWatch.of(__import__("lc_common.road", fromlist=["RoadParams"]).RoadParams())
+    assert all(w.update(False, False, 1.85 + 0.5 * DT * k) is None for k in range(60))
+
+
+def test_a_late_indicator_joins_the_change_and_only_steering_back_aborts_an_unsignalled_one():
+    ys = [1.85 + 0.5 * DT * k for k in range(40)]
+    ev, w = unsignalled(ys, indicator=lambda k: (k >= 25, False))     # the indicator at k = 25, after the start
+    assert [e[1] for e in ev] == ["start"] and w.signalled             # no second start: it joined
+    # drifting out, then back: no indicator to switch off; the steer-back rule ends it
+    out = [1.85 + 0.5 * DT * k for k in range(30)]                     # to 2.575 m (0.725 m out)
+    back = [out[-1] - 0.5 * DT * k for k in range(1, 20)]
+    ev, w = unsignalled(out + back)
+    assert [e[1] for e in ev] == ["start", "abort"] and not w.active
+    k_abort = ev[1][0]
+    assert out[-1] - (out + back)[k_abort] > 0.3                       # steered back more than abort_back_m

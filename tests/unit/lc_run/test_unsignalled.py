@@ -1,0 +1,68 @@
+"""Lane changes without the indicator (issue 31), headless: seen in the lateral motion by every node's
+LaneChangeWatch, warned when unsafe, committed and tracked when advised, a late indicator joining, and no
+false start while the driver only wanders."""
+import pytest
+
+from lc_common import contract as c
+from lc_run.headless import Engine
+
+
+def run(name):
+    eng = Engine(name)
+    eng.run()
+    return eng, eng.series(), eng.node_stats()
+
+
+def advice(eng):
+    out = []
+    for topic, t_ns, msg in eng.kept:
+        if topic == c.ADVICE.name:
+            a = msg.value if isinstance(msg, c.Passed) else c.decode_advice(msg)
+            out.append((a.t_ns * 1e-9, a))
+    return out
+
+
+def test_an_unsignalled_change_into_an_unsafe_gap_is_warned_within_half_a_second_of_being_seen():
+    eng, s, st = run("unsignalled_unsafe")
+    start = next(tr["t_s"] for tr in st["lc_acc"]["transitions"] if tr["event"] == "E4")
+    assert not any(s["driver"][k][3] or s["driver"][k][4] for k in range(len(s["driver"])))   # no indicator, ever
+    errors = [(t, a) for t, a in advice(eng) if a.level is c.AdviceLevel.ERROR]
+    assert errors and start - 1e-9 <= errors[0][0] <= start + 0.5
+    assert "steered without the indicator" in errors[0][1].reason and errors[0][1].side == 1
+    assert eng.world.collision is None
+
+
+def test_an_advised_change_without_the_indicator_is_committed_planned_and_tracked():
+    eng, s, st = run("unsignalled_safe")
+    acc = [(tr["event"], tr["state"]) for tr in st["lc_acc"]["transitions"]]
+    assert ("E4", "LANE_CHANGE") in acc and ("E14", "CRUISE") in acc
+    (change,) = st["lc_mpc"]["changes"]
+    assert change.get("tracked", True) and change["how"] in ("settled", "timeout")
+    assert [t for t, a in advice(eng) if a.level is c.AdviceLevel.ERROR] == []
+    assert any("not signalled" in a.reason for _, a in advice(eng))
+    assert eng.world.ego_lane() == 1
+
+
+def test_a_late_indicator_joins_the_change_the_motion_started():
+    eng, s, st = run("late_signal")
+    e4 = [tr for tr in st["lc_acc"]["transitions"] if tr["event"] == "E4"]
+    first_on = next(t for t, _, _, left, _ in s["driver"] if left)
+    assert len(e4) == 1 and e4[0]["t_s"] < first_on           # seen before the indicator came, one change
+    assert len(st["lc_mpc"]["changes"]) == 1 and eng.world.ego_lane() == 1
+
+
+@pytest.mark.parametrize("lanes", [2, 3])
+def test_ten_minutes_of_wandering_lane_keeping_start_no_change(lanes, scenario_file):
+    import yaml
+    from lc_sim import scenario as scn
+    doc = yaml.safe_load(scn.resolve("lane_keeping_wander").read_text())
+    if lanes == 2:
+        doc["road"]["lanes"], doc["ego"]["lane"], doc["vehicles"] = 2, 0, [doc["vehicles"][1] | {"lane": 1}]
+        doc["expect"]["final_lane"] = 0
+    eng = Engine(str(scenario_file(doc)))
+    eng.run()
+    st = eng.node_stats()
+    assert [tr["event"] for tr in st["lc_acc"]["transitions"]] == []
+    assert st["lc_mpc"]["changes"] == []
+    wander = abs(eng.series()["ego"]["y"] - (doc["ego"]["lane"] + 0.5) * 3.7).max()
+    assert 0.2 < wander < 0.35                                   # it did wander, below the 0.35 m threshold
