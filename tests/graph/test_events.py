@@ -1,5 +1,6 @@
-"""Scenario files event_NN (thesis section 3.3) through the real processes: three events whose decisions
-differ (E3 -> S3 leading b, E9 -> S2 waiting, E11 -> S6 following b), each meeting its expect block and the
+"""Scenario files event_NN (thesis section 3.3) through the real processes: two events whose decisions
+differ (E3 -> S3 leading b, E11 -> S6 following b; a waiting S2 runs through the graph in test_catalogue's
+thesis_event3 under the regulation profile), each meeting its expect block and the
 headless engine the same system bit for bit (issue 16).  Every event file runs headless in
 tests/unit/lc_run/test_events.py (issue 28)."""
 import pytest
@@ -10,7 +11,7 @@ from harness import REPO, assert_headless_equals_graph, run_highway, summary_of
 
 pytestmark = pytest.mark.graph
 
-THROUGH_THE_GRAPH = [REPO / "bringup" / "scenarios" / f"event_{k:02d}.yaml" for k in (3, 9, 11)]
+THROUGH_THE_GRAPH = [REPO / "bringup" / "scenarios" / f"event_{k:02d}.yaml" for k in (3, 11)]
 
 
 @pytest.mark.parametrize("path", THROUGH_THE_GRAPH, ids=[f.stem for f in THROUGH_THE_GRAPH])

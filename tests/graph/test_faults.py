@@ -53,9 +53,12 @@ def test_nan_detections_are_refused_and_the_ego_stays_safe(tmp_path):
     path = tmp_path / "sc.yaml"
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
     out = tmp_path / "run"
-    proc = run_highway("--scenario", str(path), "--out", str(out))
+    # the headless engine (issue 28): the nodes' sessions and the contract's decoders, as through the processes
+    # (tests/graph/test_hostile_graph.py refuses bad messages through the real nodes)
+    from lc_run.headless import run_headless
+    code = run_headless(str(path), out)
     s = summary_of(out)
-    assert proc.returncode == 0, s["headline"]
+    assert code == 0, s["headline"]
     refused = s["diagnostics"]["lc_perception"]["bad_objects"]
     assert 30 < refused < 200                            # ~ 1 - 0.9^2 of 501 frames with 2 vehicles
     assert s["metrics"]["acc_states"][-1] == "FOLLOW" and s["metrics"]["min_gap_m"] > 20.0

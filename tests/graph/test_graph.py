@@ -35,15 +35,6 @@ def _check_bag_with_rosbags(bag: Path) -> dict:
     return counts
 
 
-@pytest.fixture(scope="module")
-def follow_short_run(tmp_path_factory):
-    """One follow_short through the real processes, read by the tests below (issue 28: one run, not two)."""
-    out = tmp_path_factory.mktemp("follow_short") / "run"
-    proc = run_highway("--scenario", "follow_short", "--out", str(out))
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    return out
-
-
 def test_follow_short_end_to_end_and_nothing_lost(follow_short_run):
     out = follow_short_run
     s = summary_of(out)

@@ -11,9 +11,8 @@ from harness import REPO, run_highway, summary_of
 pytestmark = pytest.mark.graph
 
 
-def test_replay_republishes_every_recorded_message(tmp_path):
-    out = tmp_path / "run"
-    assert run_highway("--scenario", "follow_short", "--out", str(out)).returncode == 0
+def test_replay_republishes_every_recorded_message(follow_short_run):
+    out = follow_short_run
     recorded = summary_of(out)["message_counts"]
     from harness import claim_own_domain
     from lc_common.contract import QOS_SUB

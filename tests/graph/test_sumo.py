@@ -186,6 +186,8 @@ def test_two_sumo_runs_give_identical_bags(tmp_path):
             streams[topic].append((t, msg))
         runs.append(streams)
     assert all(len(s) > 150 for s in runs[0].values()) and runs[0] == runs[1]
+    # issue 16/18: the headless engine runs the same SUMO traffic (forces and ground truth bit for bit)
+    assert assert_headless_equals_graph(str(path), tmp_path / "run1") > 150
 
 
 @pytest.mark.graph
@@ -210,23 +212,10 @@ def test_sumo_ssm_ttc_agrees_with_ours_when_the_ego_closes_on_a_slower_car(tmp_p
     assert ssm_summary(out / "sumo" / "ssm.xml") == sumo
 
 
-def _run_shipped(tmp_path, name):
-    from lc_record.summary import load_series
-    out = tmp_path / "run"
-    proc = run_highway("--scenario", name, "--out", str(out))
-    s = summary_of(out)
-    assert proc.returncode == 0, (s["headline"], s["expectations"])
-    assert s["traffic"]["engine"] == "sumo" and s["traffic"]["steps"] > 100
-    assert set(s["late_answers"].values()) == {0} and s["lost_messages"] == {}
-    # issue 16/18: the headless engine runs the same SUMO traffic (forces and ground truth bit for bit)
-    assert assert_headless_equals_graph(name, out) > 100
-    return s, load_series(out / "bag")
-
-
 def _run_headless(tmp_path, name):
     """A shipped SUMO scenario through the headless engine with its bag (issue 28): the same system as the
-    graph (``_run_shipped`` compares the two on sumo_merge_from_beyond, test_two_sumo_runs_give_identical_bags
-    runs the graph twice); here because SUMO's netconvert is a process."""
+    graph (test_two_sumo_runs_give_identical_bags runs the graph twice on SUMO traffic and compares it with the
+    headless engine bit for bit); in this layer because SUMO's netconvert is a process."""
     from lc_record.summary import load_series
     from lc_run.headless import run_headless
     out = tmp_path / "run"
@@ -297,7 +286,7 @@ def test_a_car_merging_from_the_lane_beyond_turns_the_advice_to_abort(tmp_path):
     a SUMO car that merged into it from lane 2 at the same time): the left change is aborted before the ego's
     centre leaves lane 0, the time gap never goes below 1 s, and the ERROR comes after the indicator, while the
     car is still in lane 2 by its centre (its centre crosses 7.4 m at 14.6 s)."""
-    s, series = _run_shipped(tmp_path, "sumo_merge_from_beyond")
+    s, series = _run_headless(tmp_path, "sumo_merge_from_beyond")
     m = s["metrics"]
     assert m["min_time_gap_s"] > 1.0 and m["final_lane"] == 0
     hows = [(lc["from_lane"], lc["to_lane"], lc["mpc"]["how"] if lc.get("mpc") else None) for lc in m["lane_changes"]]

@@ -20,7 +20,9 @@ A new indicator edge during a change is ignored (the change in progress is finis
 A driver who does not signal (issue 31) starts a change too: without an indicator, when the ego's centre is
 more than ``intent_offset_m`` off its lane centre and moving further off at ``intent_vy_mps`` or more, held for
 ``intent_hold_s`` (its lateral speed from the odometry's y between ticks, so every node computes the same).
-Lane keeping wanders about 0.3 m and settles back; a lane change does not.  Such a change is ``signalled:
+Lane keeping wanders about 0.3 m and settles back; a lane change does not.  After a change ends or is aborted the
+rule waits until the ego is within ``intent_offset_m`` of a lane centre and no longer moving off it (a car
+still moving out when the driver gave up is not a new change).  Such a change is ``signalled:
 False``: it is aborted only by steering back (there is no indicator to switch off), and an indicator toward
 its side that comes later joins it (from then on it is signalled) instead of starting another.
 """
@@ -49,6 +51,7 @@ class LaneChangeWatch:
         self.signalled = True
         self._last: tuple[float, float] | None = None    # (t, y) of the previous tick
         self._intent_since: tuple[float, int] | None = None   # (t, side) the lateral motion has shown a change
+        self._armed = True        # the lateral motion may start a change (not while still moving out of an abort)
         self.active = False
         self.side = 0
         self.origin_lane = -1
@@ -75,6 +78,9 @@ class LaneChangeWatch:
         lane = lane_index(y_m, self.w, self.lanes)
         off = y_m - self.centre(lane)
         vy = (y_m - last[1]) / (t_s - last[0])
+        if not self._armed:      # after a change ended or was aborted: once near a centre and no longer moving off
+            self._armed = abs(off) < offset_min and vy * (1 if off > 0 else -1) < vy_min
+            return 0
         side = 1 if off > 0 else -1
         if not (abs(off) > offset_min and vy * side >= vy_min and 0 <= lane + side < self.lanes):
             self._intent_since = None
@@ -93,16 +99,16 @@ class LaneChangeWatch:
             if not self.signalled and (left if self.side > 0 else right):
                 self.signalled = True          # the indicator came late: it joins the change in progress
             if abs(y_m - self.centre(self.target_lane)) < self.tol:
-                self.active = False
+                self.active, self._armed = False, False
                 return LaneChangeEvent("end", self.side, self.target_lane)
             progress = (y_m - self.centre(self.origin_lane)) * self.side
             self._furthest = max(self._furthest, progress)
             signalling = left if self.side > 0 else right
             if self.signalled and not signalling and progress < 0.5 * self.w:
-                self.active = False
+                self.active, self._armed = False, False
                 return LaneChangeEvent("abort", self.side, self.origin_lane, "indicator off before the lane line")
             if self._furthest > self.depart and self._furthest - progress > self.back:
-                self.active = False
+                self.active, self._armed = False, False
                 return LaneChangeEvent("abort", self.side, self.origin_lane, "steering back to the original lane")
             return None
         if not (rising_l or rising_r or unsignalled):

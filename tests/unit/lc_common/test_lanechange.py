@@ -107,3 +107,23 @@ def test_a_late_indicator_joins_the_change_and_only_steering_back_aborts_an_unsi
     assert [e[1] for e in ev] == ["start", "abort"] and not w.active
     k_abort = ev[1][0]
     assert out[-1] - (out + back)[k_abort] > 0.3                       # steered back more than abort_back_m
+
+
+def test_after_an_abort_the_motion_starts_nothing_until_the_ego_is_back_near_a_centre():
+    """abort_halfway's pattern: the indicator goes off (abort) while the car still moves out at 0.5 m/s; that
+    outward motion is not a new change.  Within 0.35 m of the centre and no longer moving off, the rule is
+    armed again."""
+    out = [1.86 + 0.5 * DT * k for k in range(20)]                 # to 2.335 m, the indicator on for k < 12
+    back = [out[-1] - 0.25 * DT * k for k in range(1, 60)]         # back to 1.6 m
+    again = [back[-1] + 0.0, 1.6] + [1.6 - 0.5 * DT * k for k in range(1, 30)]   # then off to the right
+    ev, _ = unsignalled(out + back + again, indicator=lambda k: (k < 12, False))
+    kinds = [(e[1], e[2], e[3]) for e in ev]
+    assert kinds[:2] == [("start", 1, True), ("abort", 1, True)]
+    assert kinds[2:] == []                 # lane 0 has no lane to its right: the drift right starts nothing
+    out = [5.54 - 0.5 * DT * k for k in range(20)]                 # lane 1, to the right, indicator k < 12
+    back = [out[-1] + 0.25 * DT * k for k in range(1, 31)]         # back up to 5.44 m
+    again = [back[-1] - 0.5 * DT * k for k in range(1, 41)]        # and off to the right once more
+    ev, _ = unsignalled(out + back + again, indicator=lambda k: (False, k < 12))
+    kinds = [(e[1], e[2], e[3]) for e in ev]
+    assert kinds[0] == ("start", -1, True) and kinds[1] == ("abort", -1, True)
+    assert kinds[2:] == [("start", -1, False)]     # back near lane 1's centre, a new drift is a new change

@@ -52,10 +52,12 @@ def test_a_late_indicator_joins_the_change_the_motion_started():
 
 
 @pytest.mark.parametrize("lanes", [2, 3])
-def test_ten_minutes_of_wandering_lane_keeping_start_no_change(lanes, scenario_file):
+def test_five_minutes_of_wandering_lane_keeping_start_no_change(lanes, scenario_file):
+    """The shipped ten minutes cut to five here (issue 28's suite); bench/false_starts.py runs 30 minutes."""
     import yaml
     from lc_sim import scenario as scn
     doc = yaml.safe_load(scn.resolve("lane_keeping_wander").read_text())
+    doc["duration_s"] = 300.0
     if lanes == 2:
         doc["road"]["lanes"], doc["ego"]["lane"], doc["vehicles"] = 2, 0, [doc["vehicles"][1] | {"lane": 1}]
         doc["expect"]["final_lane"] = 0
