@@ -69,11 +69,11 @@ def _run_twice_at_once(scenario: str, tmp_path: Path) -> list[Path]:
 
 def test_parallel_runs_are_isolated_and_identical(tmp_path):
     """Two runs at once never see each other's topics, and the same scenario gives the same bag."""
-    outs = _run_twice_at_once("follow_short", tmp_path)
+    outs = _run_twice_at_once("event_03", tmp_path)        # 8 s: issue 28 (it was follow_short's 25 s)
     sa, sb = summary_of(outs[0]), summary_of(outs[1])
     assert sa["ros_domain_id"] != sb["ros_domain_id"]
     for s in (sa, sb):  # a run that heard the other would have recorded twice as much
-        assert s["message_counts"]["/sim/ground_truth"]["recorded"] == 501
+        assert s["message_counts"]["/sim/ground_truth"]["recorded"] == 161
     streams = []
     for o in outs:
         msgs = {"/sim/ground_truth": [], "/control/cmd": []}

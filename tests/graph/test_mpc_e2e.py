@@ -66,7 +66,7 @@ def run(tmp_path, name: str, gain: float):
         proc = run_highway("--scenario", str(path), "--out", str(out))
         assert assert_headless_equals_graph(str(path), out) == 201
         return proc.returncode, summary_of(out), out
-    return run_headless(str(path), out, record=True), summary_of(out), out
+    return run_headless(str(path), out, record=True, report=False), summary_of(out), out
 
 
 @pytest.mark.parametrize("name", ["thesis_event3", "thesis_event11"])

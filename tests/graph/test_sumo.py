@@ -219,7 +219,7 @@ def _run_headless(tmp_path, name):
     from lc_record.summary import load_series
     from lc_run.headless import run_headless
     out = tmp_path / "run"
-    code = run_headless(name, out, record=True)
+    code = run_headless(name, out, record=True, report=False)
     s = summary_of(out)
     assert code == 0 and s["exit_code"] == 0, (s["headline"], s["expectations"])
     assert s["traffic"]["engine"] == "sumo" and s["traffic"]["steps"] > 100

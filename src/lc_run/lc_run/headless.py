@@ -315,7 +315,7 @@ class Engine:
 
 
 def run_headless(scenario: str, out: Path, seed: int = -1, record: bool = False, no_mpc: bool = False,
-                 prog: str = "run_headless", profile: str | None = None) -> int:
+                 prog: str = "run_headless", profile: str | None = None, report: bool = True) -> int:
     """One scenario headless into run directory ``out`` (summary.json; with ``record`` the bag, launch.json,
     the run's params and report.png, as run_highway writes them).  Raises BadInput before anything starts."""
     from lc_record.results import write_results
@@ -328,7 +328,7 @@ def run_headless(scenario: str, out: Path, seed: int = -1, record: bool = False,
         write_launch(out, {"scenario": eng.sc.name}, eng.overrides, files, {"engine": "headless"})
     eng.run()
     summary = eng.summary(out / "stats", time.perf_counter() - t0)
-    return write_results(out, eng.sc, eng.acc, eng.series(), summary, prog, report=record)
+    return write_results(out, eng.sc, eng.acc, eng.series(), summary, prog, report=record and report)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -12,7 +12,7 @@ from harness import summary_of
 
 def run(tmp_path, name):
     out = tmp_path / "run"
-    code = run_headless(name, out, record=True)
+    code = run_headless(name, out, record=True, report=False)     # the bag (report.png: test_headless_graph)
     s = summary_of(out)
     assert code == 0 and s["exit_code"] == 0, (s["headline"], s["expectations"])
     assert s["engine"] == "headless" and s["lost_messages"] == {}
