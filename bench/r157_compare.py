@@ -46,6 +46,7 @@ def main() -> dict:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", type=Path, default=ROOT / "runs" / "r157")
+    ap.add_argument("--reuse", action="store_true", help="count the tables already in --out instead of sweeping")
     a = ap.parse_args()
     a.out.mkdir(parents=True, exist_ok=True)
     fam = ROOT / "bringup" / "families" / "r157_cut_in.yaml"
@@ -54,12 +55,16 @@ def main() -> dict:
     doc["base"]["ego"]["controller"] = "cc_driver"
     cc_fam = a.out / "r157_cut_in_careful_driver.yaml"
     cc_fam.write_text(yaml.safe_dump(doc, sort_keys=False))
-    system = sweep(fam, a.n, a.seed, a.workers, a.out / "system")
-    careful = sweep(cc_fam, a.n, a.seed, a.workers, a.out / "careful_driver")
+    if a.reuse:                      # the tables of an earlier run of this script in --out
+        system, careful = (list(csv.DictReader(open(a.out / d / "runs.csv", newline="")))
+                           for d in ("system", "careful_driver"))
+    else:
+        system = sweep(fam, a.n, a.seed, a.workers, a.out / "system")
+        careful = sweep(cc_fam, a.n, a.seed, a.workers, a.out / "careful_driver")
     outcomes = []
     for rs, rc in zip(system, careful):
         assert cell(rs) == cell(rc), "the two sweeps drew different cells"
-        s_hit, c_hit = rs["collision"] == "True", rc["collision"] == "True"
+        s_hit, c_hit = rs["collision"].lower() == "true", rc["collision"].lower() == "true"   # pyarrow's csv
         kind = ("both_collide" if s_hit and c_hit else "only_system_avoids" if c_hit
                 else "only_careful_avoids" if s_hit else "both_avoid")
         outcomes.append({**cell(rs), "outcome": kind, "system_from": rs["collision_from"] or None,

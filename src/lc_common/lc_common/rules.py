@@ -78,3 +78,33 @@ def lateral_accel_filtered(a_lat: np.ndarray, t: np.ndarray) -> np.ndarray:
 def lateral_jerk(a_lat_filtered: np.ndarray, t: np.ndarray) -> np.ndarray:
     """R79 Annex 8's lateral jerk: the 0.5 s moving average of the filtered acceleration's derivative."""
     return moving_average(np.gradient(a_lat_filtered, t), t)
+
+
+# -- RSS (Shalev-Shwartz, Shammah, Shashua 2017), the project's highway set (docs/regulation.md) -------------------
+RSS_HIGHWAY_EGO = {"rho_s": 0.5, "a_acc": 2.0, "b_min": 6.0, "b_max": 8.0, "a_lat": 0.2, "b_lat": 0.8}
+RSS_HIGHWAY_OTHER = {"rho_s": 1.0, "a_acc": 2.0, "b_min": 6.0, "b_max": 8.0, "a_lat": 0.2, "b_lat": 0.8}
+RSS_MU_M = 0.1
+
+
+def rss_lon_safe_m(v_rear: float, v_front: float, rear: dict, front: dict) -> float:
+    """RSS's safe longitudinal distance, rear car behind front car, same direction:
+    [v_r rho + a rho^2 / 2 + (v_r + rho a)^2 / (2 b_min) - v_f^2 / (2 b_max)]+ (the rear's rho, a, b_min; the
+    front's b_max)."""
+    rho, a = rear["rho_s"], rear["a_acc"]
+    v_r, v_f = max(v_rear, 0.0), max(v_front, 0.0)
+    d = v_r * rho + 0.5 * a * rho * rho + (v_r + rho * a) ** 2 / (2.0 * rear["b_min"]) - v_f * v_f / (2.0 * front["b_max"])
+    return max(d, 0.0)
+
+
+def _lat_reach_m(u: float, p: dict) -> float:
+    """How far a car moving toward the other at ``u`` (negative: away) may come toward it: accelerating at a_lat
+    for its response time, then braking laterally at b_lat."""
+    rho, a, b = p["rho_s"], p["a_lat"], p["b_lat"]
+    u1 = u + rho * a
+    return u * rho + 0.5 * a * rho * rho + (u1 * u1 / (2.0 * b) if u1 > 0 else 0.0)
+
+
+def rss_lat_safe_m(u_1: float, u_2: float, p_1: dict, p_2: dict) -> float:
+    """RSS's safe lateral distance of two cars each moving toward the other at ``u_1`` and ``u_2`` [m/s]:
+    mu + [reach_1 + reach_2]+."""
+    return RSS_MU_M + max(_lat_reach_m(u_1, p_1) + _lat_reach_m(u_2, p_2), 0.0)

@@ -42,9 +42,11 @@ def lateral_bounds(dy: float, T: float) -> str:
 def check(core, s, dec, side: int, cands: list, a6: float | None) -> str:
     """Why the regulation profile refuses ``core``'s (a ManeuverCore) decision ``dec`` ("" if it does not), on
     the plan the driver is advised (lc_planner's quintic, eq. 4.1.24 and 4.2.16; ``a6`` the plan check's) and
-    the neighbours' prediction (``core.predict``, the pessimistic side as in ``_window``): R171 6.2.3's lateral acceleration and jerk on the plan, then, at the
-    predicted marking crossing (the ego's side reaching the line, and its centre), R79's S_rear and R171
-    6.2.4's 3 m/s^2 for every candidate behind the ego then (lc_common.rules)."""
+    the neighbours' prediction (``core.predict``, the pessimistic side as in ``_window``): R171 6.2.3's lateral
+    acceleration and jerk on the plan; at the predicted marking crossing (the ego's side reaching the line,
+    and its centre; at the plan's pace and 1.25x and 0.8x it), R79's S_rear and R171 6.2.4's 3 m/s^2 for every
+    candidate behind the ego then; and RSS's safe distances where the move makes the lateral distance
+    unsafe (``rss_check``).  The formulas are lc_common.rules."""
     req = core._request(s, dec, side)
     if a6 is None:
         try:
@@ -58,23 +60,72 @@ def check(core, s, dec, side: int, cands: list, a6: float | None) -> str:
         return why
     w, half_w = core.road.lane_width_m, 0.5 * core.vehicle.width_m
     levels = np.array([0.5 * w - half_w, 0.5 * w]) / abs(req.dy_m)
-    tc = np.interp(levels, _QUINTIC, _TAU) * req.T_s          # when the side and the centre cross
-    k1, k2 = k_terms(req.v0_mps, req.vf_mps, req.T_s, req.d_m, tc, order=1)
+    tc = np.interp(levels, _QUINTIC, _TAU) * req.T_s          # when the side and the centre cross, at the plan's pace
+    for pace in PACES:           # the driver steers faster or slower than planned: the crossing comes earlier or later
+        t = tc / pace
+        k1, k2 = k_terms(req.v0_mps, req.vf_mps, req.T_s, req.d_m, t, order=1)
+        x_e, v_e = k1[0] + a6 * k2[0], k1[1] + a6 * k2[1]
+        for k, what in enumerate(("its side", "its centre")):
+            for b in cands:
+                gap, v_b = _rear_gap(core, s, b, float(t[k]), float(x_e[k]))
+                if gap is None:
+                    continue
+                need = rules.s_rear_m(v_b, float(v_e[k]))
+                if gap < need:
+                    return (f"R79: vehicle {b.id} {gap:.1f} m behind when {what} crosses the line "
+                            f"(in {t[k]:.1f} s at {pace:g}x the plan's pace); S_rear {need:.1f} m")
+                brake = rules.rear_decel_needed_mps2(gap, v_b, float(v_e[k]))
+                if brake > rules.R171_REAR_DECEL_MPS2:
+                    return (f"R171 6.2.4: vehicle {b.id} would brake {brake:.1f} m/s^2 when {what} crosses the "
+                            "line")
+    return rss_check(core, s, req, a6, cands)
+
+
+#: the driver's pace against the plan that the checks cover (the driver model's steer gain is 0.8-1.2)
+PACES = (1.0, 1.25, 0.8)
+
+
+def _rear_gap(core, s, b, t: float, x_e: float) -> tuple[float | None, float]:
+    """The bumper gap of ``b`` behind the ego at ``t`` (None if it is not behind) and its speed, on the
+    pessimistic side of its prediction (the worse of it and its constant speed, sigma_k deviations closer)."""
+    moved, v_b, sigma = core.predict(b, t)
+    moved, v_b = max(moved, b.v_mps * t), max(v_b, b.v_mps)
+    x_b = b.x_m - s.x_m + moved + core.p.sigma_k * sigma
+    if x_b >= x_e:
+        return None, v_b
+    return x_e - x_b - 0.5 * (core.vehicle.length_m + b.length_m), v_b
+
+
+def rss_check(core, s, req, a6: float, cands: list) -> str:
+    """RSS (highway set, lc_common.rules) on the plan: wherever the ego's lateral move makes the lateral
+    distance to a target-lane neighbour unsafe, the longitudinal distance must be safe (else the change would
+    create a dangerous situation, the ego's doing by RSS's blame rule).  The neighbour keeps its lane and its
+    predicted motion (the pessimistic side); the driver's pace 0.8-1.25x the plan's."""
+    T = req.T_s
+    t = np.linspace(0.0, T, 41)
+    k1, k2 = k_terms(req.v0_mps, req.vf_mps, T, req.d_m, t, order=1)
     x_e, v_e = k1[0] + a6 * k2[0], k1[1] + a6 * k2[1]
-    for k, what in enumerate(("its side", "its centre")):
-        t = float(tc[k])
+    for pace in PACES:
+        tau = np.clip(pace * t / T, 0.0, 1.0)
+        y_e = req.y0_m + req.dy_m * (10 * tau ** 3 - 15 * tau ** 4 + 6 * tau ** 5)
+        u_e = abs(req.dy_m) * pace * (30 * tau ** 2 - 60 * tau ** 3 + 30 * tau ** 4) / T     # toward the target
         for b in cands:
-            moved, v_b, sigma = core.predict(b, t)
-            moved, v_b = max(moved, b.v_mps * t), max(v_b, b.v_mps)
-            x_b = b.x_m - s.x_m + moved + core.p.sigma_k * sigma
-            if x_b >= x_e[k]:
-                continue
-            gap = float(x_e[k] - x_b) - 0.5 * (core.vehicle.length_m + b.length_m)
-            need = rules.s_rear_m(v_b, float(v_e[k]))
-            if gap < need:
-                return (f"R79: vehicle {b.id} {gap:.1f} m behind when {what} crosses the line "
-                        f"(in {t:.1f} s); S_rear {need:.1f} m")
-            brake = rules.rear_decel_needed_mps2(gap, v_b, float(v_e[k]))
-            if brake > rules.R171_REAR_DECEL_MPS2:
-                return f"R171 6.2.4: vehicle {b.id} would brake {brake:.1f} m/s^2 when {what} crosses the line"
+            y_b = req.y0_m + req.dy_m
+            for k in range(len(t)):
+                lat_gap = abs(y_b - y_e[k]) - 0.5 * (core.vehicle.width_m + b.width_m)
+                if lat_gap >= rules.rss_lat_safe_m(float(u_e[k]), 0.0, rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER):
+                    continue
+                moved, v_b, sigma = core.predict(b, float(t[k]))
+                rel = b.x_m - s.x_m + moved - float(x_e[k])
+                gap = abs(rel) - 0.5 * (core.vehicle.length_m + b.length_m)
+                if rel > 0:      # b ahead: the ego is the rear car
+                    need = rules.rss_lon_safe_m(float(v_e[k]), v_b, rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER)
+                else:
+                    need = rules.rss_lon_safe_m(v_b, float(v_e[k]), rules.RSS_HIGHWAY_OTHER, rules.RSS_HIGHWAY_EGO)
+                gap -= core.p.sigma_k * sigma
+                if gap < need:
+                    where = "ahead" if rel > 0 else "behind"
+                    return (f"RSS: vehicle {b.id} {gap:.1f} m {where} when the ego moves into its lane "
+                            f"(in {t[k]:.1f} s at {pace:g}x the plan's pace); RSS needs {need:.1f} m")
+                break        # the first laterally unsafe sample of this pace decides for b
     return ""

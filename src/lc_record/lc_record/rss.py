@@ -33,6 +33,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lc_common import rules
+
 RANGE_M = 150.0          # vehicles further along the road than this are not in the world model
 ACCEL_TOL_MPS2 = 0.1     # the ego's acceleration may exceed the restriction by this (one tick's lag)
 
@@ -56,8 +58,12 @@ DEFAULT = {"ego": RssParams(1.0, 3.5, 4.0, 8.0, 3.0, 0.2, 0.8, 0.1),
 #: highway: the ego's system answers within 0.5 s, another driver on the highway within 1 s (attentive,
 #: foot over the pedal), the rear car brakes at least 6 m/s^2 when it must (a firm stop on dry asphalt);
 #: acceleration during the response at ISO 15622's 2 m/s^2; lateral as the defaults
-HIGHWAY = {"ego": RssParams(0.5, 2.0, 6.0, 8.0, 4.0, 0.2, 0.8, 0.1),
-           "other": RssParams(1.0, 2.0, 6.0, 8.0, 4.0, 0.2, 0.8, 0.1)}
+def _of(d: dict) -> RssParams:
+    """lc_common.rules' highway set (the regulation profile's too) as ad-rss dynamics."""
+    return RssParams(d["rho_s"], d["a_acc"], d["b_min"], d["b_max"], 4.0, d["a_lat"], d["b_lat"], rules.RSS_MU_M)
+
+
+HIGHWAY = {"ego": _of(rules.RSS_HIGHWAY_EGO), "other": _of(rules.RSS_HIGHWAY_OTHER)}
 PARAMETER_SETS = {"default": DEFAULT, "highway": HIGHWAY}
 #: the intermediate steps of ad-rss's unstructured trajectory sets (its documented defaults)
 UNSTRUCTURED_STEPS = {f"vehicle_{k}": n for k, n in (("front_intermediate_yaw_rate_change_ratio_steps", 4),

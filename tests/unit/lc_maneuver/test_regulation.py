@@ -35,7 +35,7 @@ def test_thesis_event3_is_advised_by_the_thesis_and_waits_under_r79():
 def test_under_regulation_an_advised_change_keeps_s_rear_at_the_crossing_by_hand():
     """b moved back metre by metre: the first advised change keeps S_rear to b (constant speed, the tracker's
     estimate without acceleration or variance) at both the side's and the centre's crossing of the plan
-    lc_planner drives; every closer one was refused for R79."""
+    lc_planner drives; every closer one was refused for R79 (or, close to the limit, for RSS's distance)."""
     refused = []
     for x_b in np.arange(-30.0, -160.0, -1.0):
         dec = REG.decide(event3(float(x_b)))
@@ -44,7 +44,7 @@ def test_under_regulation_an_advised_change_keeps_s_rear_at_the_crossing_by_hand
         refused.append(dec.reason)
     else:
         pytest.fail("no change advised with b up to 160 m behind")
-    assert refused and all("R79" in r for r in refused)
+    assert refused and all("R79" in r or "RSS" in r for r in refused) and "R79" in refused[0]
     req = Request(25.0, dec.v_ef, dec.T, dec.d, W, y0_m=1.85, a_acc_mps2=REG_P.a_acc_mps2,
                   a_dec_mps2=REG_P.a_dec_mps2, n_samples=101)
     pl = plan(req, Obstacle(float(x_b), 28.0, 5.55))
@@ -88,3 +88,17 @@ def test_the_lateral_bounds_of_the_quintic_are_its_closed_forms():
     assert "lateral jerk" in why and float(why.split("jerk ")[1].split(" ")[0]) == pytest.approx(5.625, abs=0.05)
     # 0.2 m in 1 s: a peak of 12 m/s^3 over 5, but its average 4.5 is within the bound
     assert lateral_bounds(0.2, 1.0) == ""
+
+
+def test_merging_behind_a_slower_car_inside_rsss_distance_is_refused_under_regulation():
+    """S4-like: b 22 m ahead in the left lane at 21 m/s, the ego at 23 m/s, a slower a ahead.  Section 3.2's
+    end gaps hold (TIV > 0.5 s), so the thesis advises; RSS (highway set) needs about 27 m behind b when the
+    ego's move makes the lateral distance unsafe, so the regulation profile waits and says why."""
+    from lc_common import rules
+    sit = Situation(0.0, 1.85, 23.0, 30.0, Car(45.0, 18.0, y_m=1.85, id=1), left=(Car(26.8, 21.0, y_m=5.55, id=2), None))
+    th = THESIS.decide(sit)
+    assert th.advised
+    reg = REG.decide(sit)
+    assert not reg.advised and "RSS" in reg.reason
+    need = rules.rss_lon_safe_m(23.0, 21.0, rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER)
+    assert need == pytest.approx(23 * 0.5 + 0.25 + 24.0 ** 2 / 12 - 21.0 ** 2 / 16)     # RSS's formula by hand

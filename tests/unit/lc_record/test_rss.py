@@ -94,3 +94,16 @@ def test_closing_on_a_slow_car_without_braking_is_the_egos_and_not_proper_brakin
     s = run(lambda t: np.full_like(t, 1.85), lambda t: v, lambda t: ax, t_end=4.0, **slow)
     e = judge_run(s, 2, W)["highway"]["episodes"][0]
     assert (e["created_by"], e["ego_proper"]) == ("ego", True) and e["end_s"] > e["start_s"] + 0.5
+
+
+@pytest.mark.parametrize("v_r,v_f", [(25.0, 25.0), (30.0, 20.0), (20.0, 28.0)])
+def test_the_profiles_closed_form_is_ad_rss_s_highway_distance(v_r, v_f):
+    """lc_common.rules' RSS distance (the regulation profile's) against ad-rss's, the highway set, both roles."""
+    from lc_common import rules
+    j = RssJudge(2, W, HIGHWAY)
+    j.tick(car(0.0, 1.85, v_r, i=0), [car(80.0, 1.85, v_f)])
+    assert j.rows[-1]["by"][1][3] == pytest.approx(
+        rules.rss_lon_safe_m(v_r, v_f, rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER), rel=1e-3, abs=0.01)
+    j.tick(car(80.0, 1.85, v_f, i=0), [car(0.0, 1.85, v_r)])
+    assert j.rows[-1]["by"][1][3] == pytest.approx(
+        rules.rss_lon_safe_m(v_r, v_f, rules.RSS_HIGHWAY_OTHER, rules.RSS_HIGHWAY_EGO), rel=1e-3, abs=0.01)
