@@ -117,6 +117,11 @@ def rss_check(core, s, req, a6: float, cands: list) -> str:
                     continue
                 moved, v_b, sigma = core.predict(b, float(t[k]))
                 rel = b.x_m - s.x_m + moved - float(x_e[k])
+                # the pessimistic side, as _window takes it: an accelerating leader or a braking follower may
+                # stop doing so
+                worse = min if rel > 0 else max
+                moved, v_b = worse(moved, b.v_mps * float(t[k])), worse(v_b, b.v_mps)
+                rel = b.x_m - s.x_m + moved - float(x_e[k])
                 gap = abs(rel) - 0.5 * (core.vehicle.length_m + b.length_m)
                 if rel > 0:      # b ahead: the ego is the rear car
                     need = rules.rss_lon_safe_m(float(v_e[k]), v_b, rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER)
