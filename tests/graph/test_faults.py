@@ -173,15 +173,19 @@ def test_a_garbled_readiness_message_does_not_kill_the_simulator(tmp_path):
     saved = dict(os.environ)
     os.environ.update(ros_environment() | {"ROS_DOMAIN_ID": str(domain)})
     out = tmp_path / "run"
-    p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "event_03", "--out", str(out)],
-                         cwd=REPO, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     rclpy.init()
+    matched = 0
     try:
         node = rclpy.create_node("garbled_publisher")
         pub = node.create_publisher(READY.msg, READY.name, READY.pub_qos)
-        end = time.time() + 60
+        # follow_short's 25 s, not event_03's 8: on a quiet machine the 8 s run once ended before DDS had matched
+        # this publisher with lc_sim's reader (no garbled message arrived, the test failed for nothing)
+        p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "follow_short", "--out", str(out)],
+                             cwd=REPO, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        end = time.time() + 90
         while p.poll() is None and time.time() < end:
             pub.publish(String(data="{this is not json"))
+            matched = max(matched, pub.get_subscription_count())
             rclpy.spin_once(node, timeout_sec=0.1)
         text, _ = p.communicate(timeout=120)
     finally:
@@ -191,6 +195,7 @@ def test_a_garbled_readiness_message_does_not_kill_the_simulator(tmp_path):
         lock.close()
     s = summary_of(out)
     assert p.returncode == 0, text.decode()[-1500:]
+    assert matched >= 1, "the garbled publisher never matched a reader: nothing was tested"
     assert s["diagnostics"]["lc_sim"]["bad_ready"] >= 1 and s["node_exit_codes"]["lc_sim"] == 0
 
 
