@@ -102,7 +102,7 @@ def collision_class(row: dict) -> str | None:
 
 def _seen(eng, stats: dict) -> dict:
     """When the driver began to steer the first change (its onset, the driver model's) and when the system
-    saw it start (lc_acc's E4), with whether it was signalled (issue 31)."""
+    saw it start (lc_acc's E4), and the delay between the two (issue 31; negative: the indicator came first)."""
     onsets = getattr(eng.world.driver, "steer_started", [])
     e4 = [tr["t_s"] for tr in stats["lc_acc"].get("transitions", []) if tr["event"] == "E4"]
     onset = onsets[0] if onsets else None
