@@ -14,7 +14,7 @@ import numpy as np
 
 from lc_common import rules
 from lc_planner.obstacle import PlannerError, plan
-from lc_planner.polynomials import k_terms
+from lc_planner.polynomials import k_terms, lateral
 
 # the lateral quintic's progress s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 (eq. 4.1.24), increasing: its inverse by
 # interpolation gives when the ego reaches a fraction of the lateral move
@@ -106,9 +106,8 @@ def rss_check(core, s, req, a6: float, cands: list) -> str:
     k1, k2 = k_terms(req.v0_mps, req.vf_mps, T, req.d_m, t, order=1)
     x_e, v_e = k1[0] + a6 * k2[0], k1[1] + a6 * k2[1]
     for pace in PACES:
-        tau = np.clip(pace * t / T, 0.0, 1.0)
-        y_e = req.y0_m + req.dy_m * (10 * tau ** 3 - 15 * tau ** 4 + 6 * tau ** 5)
-        u_e = abs(req.dy_m) * pace * (30 * tau ** 2 - 60 * tau ** 3 + 30 * tau ** 4) / T     # toward the target
+        y_e, vy = lateral(req.y0_m, req.dy_m, T, pace * t, order=1)     # the planner's quintic, at this pace
+        u_e = np.sign(req.dy_m) * pace * vy                                # toward the target lane
         for b in cands:
             y_b = req.y0_m + req.dy_m
             for k in range(len(t)):
