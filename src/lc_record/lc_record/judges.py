@@ -20,10 +20,6 @@ import numpy as np
 from lc_common import rules
 
 
-def _lane_of(y: float, w: float) -> int:
-    return int(math.floor(y / w))
-
-
 def _rear(others: dict, k: int, lane: int, x_e: float) -> tuple[int, dict] | None:
     """The nearest vehicle behind ``x_e`` in ``lane`` at tick ``k``."""
     best = None

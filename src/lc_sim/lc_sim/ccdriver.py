@@ -27,7 +27,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
 
 G = 9.81
 
@@ -97,8 +96,3 @@ def stopping_distance_m(v: float, p: CcParams = CcParams()) -> float:
     d_j = v * t_j - p.jerk_mps3 * t_j ** 3 / 6.0
     v1 = v - dv_j
     return v * t_r + d_j + v1 * v1 / (2.0 * p.decel_max_mps2)
-
-
-def others_rows(traffic_rows: np.ndarray):
-    """(id, x, y, vx, length) of the traffic's rows (lc_sim's truth layout), for ``CcDriver``."""
-    return [(int(r["id"]), float(r["x"]), float(r["y"]), float(r["vx"]), float(r["length"])) for r in traffic_rows]
