@@ -35,6 +35,7 @@ lc_acc:
       floor_lambda_per_s: 1.0      # lambda of the floor's law [1/s]
       cut_in_horizon_s: 1.0        # a vehicle whose body is (or within this time, at its lateral speed, will be) in the ego's lane is a lead (D43) [s]
       cut_in_overlap_m: 0.3        # ... by at least this much of its width [m]
+      pass_alongside: true         # D48: a vehicle alongside that the ego clears sooner by driving on is not a lead
       degraded_hold_s: 1.0         # bad/missing objects or driver input: hold (never accelerate) this long [s]
       degraded_a_mps2: -1.0        # ... then brake this gently [m/s^2]; without odometry the command decays to it
       degraded_speed_fraction: 0.8 # ... down to this fraction of the speed when the data went bad, then hold

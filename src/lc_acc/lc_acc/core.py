@@ -29,7 +29,7 @@ from lc_common.vehicle import VehicleParams
 from .arbiter import Blind, Degraded, Governor, MpcGate, fallback_law, time_gap_floor
 from .controllers import CruisePI, accel_to_force, approach_accel, ctg_accel, jerk_limit_mps3
 from .fsm import AccState, AccTransitions
-from .leads import (Lead, covered_lanes, lead_from_roles, nearest, path_lead, path_leads, select_cut_in,
+from .leads import (Lead, Passing, covered_lanes, lead_from_roles, nearest, path_lead, path_leads, select_cut_in,
                     select_follower, select_lead)
 from .limiter import limit_accel
 
@@ -94,6 +94,11 @@ class AccParams:
                                     "at its lateral speed, is a lead (a cut-in, D43) before its centre crosses "
                                     "the line; 0 = the lane of its centre only (the thesis's lead)")
     cut_in_overlap_m: float = param(0.3, "m", 0.05, 2.0, "... by at least this much of its width")
+    pass_alongside: bool = param(True, "", doc="D48: a vehicle alongside the ego (its rear behind the ego's front) "
+                                 "is not a lead when the ego clears it sooner by driving on past it than by "
+                                 "braking at the emergency bound to fall behind it (a slower car moving over "
+                                 "beside the ego is passed, as R157's careful driver does); false = the thesis's "
+                                 "and D43's lead, braked for whatever its position", choices=(True, False))
     floor_jerk_mps3: float = param(25.0, "m/s^3", 1.0, 100.0, "how fast braking beyond the comfort bound builds up "
                                    "when the floor needs it (an emergency brake's build-up, about 0.3 s to -8 m/s^2)")
     floor_lambda_per_s: float = param(1.0, "1/s", 0.05, 10.0, "lambda of the floor's law: the spacing error to "
@@ -208,7 +213,8 @@ class AccCore:
         # 1. the leads (vehicle a, D34's straddling, D43's cut-ins)
         lead = None if objs is None else path_lead(objs, inp.x_m, inp.y_m, lane, self.vehicle.length_m,
                                                    self.vehicle.width_m, self.road, p.cut_in_horizon_s,
-                                                   p.cut_in_overlap_m)
+                                                   p.cut_in_overlap_m,
+                                                   Passing(v, p.emergency_a_min_mps2) if p.pass_alongside else None)
         # 2. the FSM (Fig. 2.6 with E4 / E14)
         state, event = self.transitions.update(inp.left, inp.right, inp.y_m, inp.mpc_force_n is not None, lead, v,
                                                self.h, p, warnings, inp.t_s)

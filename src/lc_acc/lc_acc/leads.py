@@ -21,14 +21,45 @@ class Lead:
     v_mps: float
 
 
-def select_lead(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int, lane_width_m: float) -> Lead | None:
-    """The nearest vehicle ahead (rear bumper ahead of the ego's front bumper) in ``lane``."""
+@dataclass(frozen=True)
+class Passing:
+    """D48: how the ego would clear a vehicle alongside it (its rear bumper behind the ego's front, its front
+    ahead): ``v_mps`` the ego's speed, ``brake_mps2`` (< 0) the deceleration it could fall back with."""
+    v_mps: float
+    brake_mps2: float
+
+
+def passes(objects: np.ndarray, x_ego: float, ego_length_m: float, how: Passing | None) -> np.ndarray:
+    """D48: which of ``objects`` the ego clears sooner by driving on past them than by braking to fall behind
+    them.  Only a vehicle alongside counts (rear bumper behind the ego's front bumper).  Driving on at the
+    present speeds the ego's rear clears its front after ``(front - ego_rear) / (v - v_j)``; braking at
+    ``brake_mps2`` its front falls behind the vehicle's rear when ``d + dv t + brake t^2 / 2 = 0``,
+    ``d = ego_front - rear``.  A slower car moving over beside the ego is passed, as a careful driver does (R157):
+    braking for it holds the ego beside it, where it strikes the ego's side."""
+    if how is None or objects.size == 0:
+        return np.zeros(objects.shape, bool)
+    front, rear = x_ego + 0.5 * ego_length_m, x_ego - 0.5 * ego_length_m
+    d_back = front - (objects["x"] - 0.5 * objects["length"])
+    d_pass = objects["x"] + 0.5 * objects["length"] - rear
+    dv = how.v_mps - objects["vx"]
+    b = -how.brake_mps2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_pass = np.where(dv > 0.0, d_pass / dv, np.inf)
+        t_back = (dv + np.sqrt(np.maximum(dv * dv + 2.0 * b * d_back, 0.0))) / b
+    return (d_back > 0.0) & (t_pass < t_back)
+
+
+def select_lead(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int, lane_width_m: float,
+                passing: Passing | None = None) -> Lead | None:
+    """The nearest vehicle ahead (rear bumper ahead of the ego's front bumper) in ``lane``; with ``passing``, not
+    one alongside that the ego clears sooner by driving on (D48)."""
     if objects.size == 0:
         return None
     lanes = np.floor(objects["y"] / lane_width_m).astype(int)
     gap = (objects["x"] - 0.5 * objects["length"]) - (x_ego + 0.5 * ego_length_m)
     # a vehicle alongside (gap < 0 but its front ahead of our front) still blocks the lane
-    ahead = (lanes == lane) & (objects["x"] + 0.5 * objects["length"] > x_ego + 0.5 * ego_length_m)
+    ahead = (lanes == lane) & (objects["x"] + 0.5 * objects["length"] > x_ego + 0.5 * ego_length_m) & \
+        ~passes(objects, x_ego, ego_length_m, passing)
     if not ahead.any():
         return None
     j = np.flatnonzero(ahead)[np.argmin(gap[ahead])]
@@ -50,9 +81,10 @@ def select_follower(objects: np.ndarray, x_ego: float, ego_length_m: float, lane
 
 
 def select_cut_in(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int, lane_width_m: float,
-                  horizon_s: float, overlap_m: float) -> Lead | None:
+                  horizon_s: float, overlap_m: float, passing: Passing | None = None) -> Lead | None:
     """D43: the nearest vehicle ahead whose body overlaps ``lane`` by at least ``overlap_m`` now, or will at its
-    lateral speed within ``horizon_s`` (a cut-in seen coming, not only once its centre is over the line)."""
+    lateral speed within ``horizon_s`` (a cut-in seen coming, not only once its centre is over the line); with
+    ``passing``, not one alongside that the ego clears sooner by driving on (D48)."""
     if objects.size == 0 or horizon_s <= 0.0:
         return None
     lo, hi = lane * lane_width_m, (lane + 1) * lane_width_m
@@ -64,7 +96,8 @@ def select_cut_in(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: 
     # switches with hysteresis, and a lead that vanished between the two would let the ego cruise at it
     into = np.maximum(overlap(y), overlap(y + objects["vy"] * horizon_s)) >= overlap_m
     gap = (objects["x"] - 0.5 * objects["length"]) - (x_ego + 0.5 * ego_length_m)
-    cand = into & (objects["x"] + 0.5 * objects["length"] > x_ego + 0.5 * ego_length_m)
+    cand = into & (objects["x"] + 0.5 * objects["length"] > x_ego + 0.5 * ego_length_m) & \
+        ~passes(objects, x_ego, ego_length_m, passing)
     if not cand.any():
         return None
     j = np.flatnonzero(cand)[np.argmin(gap[cand])]
@@ -82,30 +115,39 @@ def nearest(*leads: Lead | None) -> Lead | None:
     return min(have, key=lambda ld: ld.gap_m) if have else None
 
 
-def lead_from_roles(objects: np.ndarray, x_ego: float, ego_length_m: float) -> Lead | None:
-    """Vehicle a as lc_perception marked it (so the ACC does not redo the selection)."""
+def lead_from_roles(objects: np.ndarray, x_ego: float, ego_length_m: float,
+                    passing: Passing | None = None) -> Lead | None:
+    """Vehicle a as lc_perception marked it (so the ACC does not redo the selection); with ``passing``, not when
+    it is alongside and the ego clears it sooner by driving on (D48)."""
     a = objects[objects["role"] == Role.A]
-    if a.size == 0:
+    if a.size == 0 or passes(a[:1], x_ego, ego_length_m, passing)[0]:
         return None
     gap = (a["x"][0] - 0.5 * a["length"][0]) - (x_ego + 0.5 * ego_length_m)
     return Lead(int(a["id"][0]), float(max(gap, 0.0)), float(a["vx"][0]))
 
 
 def path_lead(objs: np.ndarray, x_m: float, y_m: float, lane: int, ego_length_m: float, ego_width_m: float,
-              road: RoadParams, cut_in_horizon_s: float, cut_in_overlap_m: float) -> Lead | None:
+              road: RoadParams, cut_in_horizon_s: float, cut_in_overlap_m: float,
+              passing: Passing | None = None) -> Lead | None:
     """The lead the ACC's laws follow: vehicle a (lc_perception's role, else the nearest ahead in the ego's lane),
     the nearer of it and the vehicle ahead in the other lane while the ego straddles a line (D34), and a cut-in
-    seen coming (D43)."""
-    lead = (lead_from_roles(objs, x_m, ego_length_m) if "role" in objs.dtype.names
-            else select_lead(objs, x_m, ego_length_m, lane, road.lane_width_m))
+    seen coming (D43); with ``passing``, none of them alongside the ego that it clears sooner by driving on
+    (D48)."""
+    if "role" not in objs.dtype.names:
+        lead = select_lead(objs, x_m, ego_length_m, lane, road.lane_width_m, passing)
+    else:
+        lead = lead_from_roles(objs, x_m, ego_length_m, passing)
+        if lead is None and (objs["role"] == Role.A).any():
+            # vehicle a is alongside and being passed: the next vehicle ahead in the lane is the lead
+            lead = select_lead(objs, x_m, ego_length_m, lane, road.lane_width_m, passing)
     # D34: straddling a line (an abort, a drift) the vehicle ahead in the other lane is in
     # the path too; by the centre's lane alone the ACC would "lose" it and cruise at it
     for other in covered_lanes(y_m, ego_width_m, road.lane_width_m, road.lanes):
         if other != lane:
-            lead = nearest(lead, select_lead(objs, x_m, ego_length_m, other, road.lane_width_m))
+            lead = nearest(lead, select_lead(objs, x_m, ego_length_m, other, road.lane_width_m, passing))
     if "vy" in objs.dtype.names:
         lead = nearest(lead, select_cut_in(objs, x_m, ego_length_m, lane, road.lane_width_m,
-                                           cut_in_horizon_s, cut_in_overlap_m))
+                                           cut_in_horizon_s, cut_in_overlap_m, passing))
     return lead
 
 

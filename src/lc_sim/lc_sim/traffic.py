@@ -131,7 +131,10 @@ class Traffic:
         for j in self.acc:
             s = self.specs[j]
             h = s.acc_time_gap_s
-            p = build(AccParams, {"time_gap_s": h, "time_gap_options_s": sorted(set(options) | {h})})
+            # the traffic brakes for whoever is alongside in its lane (the thesis's lead, not D48's passing: a
+            # car that drives on past an ego straddling its lane would change every ACC-traffic scenario)
+            p = build(AccParams, {"time_gap_s": h, "time_gap_options_s": sorted(set(options) | {h}),
+                                  "pass_alongside": False})
             # a formed platoon starts FOLLOWing: no cruise transient at t = 0
             core = AccCore(p, dataclasses.replace(self.vehicle, length_m=s.length_m, width_m=s.width_m),
                            self.every * self.dt, road, AccState.FOLLOW if s.acc_following else AccState.CRUISE)
