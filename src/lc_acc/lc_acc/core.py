@@ -214,7 +214,8 @@ class AccCore:
         lead = None if objs is None else path_lead(objs, inp.x_m, inp.y_m, lane, self.vehicle.length_m,
                                                    self.vehicle.width_m, self.road, p.cut_in_horizon_s,
                                                    p.cut_in_overlap_m,
-                                                   Passing(v, p.emergency_a_min_mps2) if p.pass_alongside else None)
+                                                   Passing(v, p.emergency_a_min_mps2, inp.y_m, self.vehicle.width_m)
+                                                   if p.pass_alongside else None)
         # 2. the FSM (Fig. 2.6 with E4 / E14)
         state, event = self.transitions.update(inp.left, inp.right, inp.y_m, inp.mpc_force_n is not None, lead, v,
                                                self.h, p, warnings, inp.t_s)

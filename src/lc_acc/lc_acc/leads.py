@@ -23,30 +23,42 @@ class Lead:
 
 @dataclass(frozen=True)
 class Passing:
-    """D48: how the ego would clear a vehicle alongside it (its rear bumper behind the ego's front, its front
-    ahead): ``v_mps`` the ego's speed, ``brake_mps2`` (< 0) the deceleration it could fall back with."""
+    """D48: the ego's speed ``v_mps``, the deceleration ``brake_mps2`` (< 0) it could fall back with, and its lateral
+    position and width (a vehicle whose body already overlaps the ego's laterally is never passed)."""
     v_mps: float
     brake_mps2: float
+    y_m: float
+    width_m: float
 
 
 def passes(objects: np.ndarray, x_ego: float, ego_length_m: float, how: Passing | None) -> np.ndarray:
-    """D48: which of ``objects`` the ego clears sooner by driving on past them than by braking to fall behind
-    them.  Only a vehicle alongside counts (rear bumper behind the ego's front bumper).  Driving on at the
-    present speeds the ego's rear clears its front after ``(front - ego_rear) / (v - v_j)``; braking at
-    ``brake_mps2`` its front falls behind the vehicle's rear when ``d + dv t + brake t^2 / 2 = 0``,
-    ``d = ego_front - rear``.  A slower car moving over beside the ego is passed, as a careful driver does (R157):
-    braking for it holds the ego beside it, where it strikes the ego's side."""
+    """D48: which of ``objects`` the ego clears sooner by driving on past them than by braking to stay behind
+    them.  With g the gap from the ego's front to a vehicle's rear (< 0: alongside) and dv the ego's closing
+    speed, braking at ``b = -brake_mps2`` keeps the ego behind it only if ``dv^2 <= 2 b g``; otherwise its front
+    is ahead of the vehicle's rear until ``g - dv t + b t^2 / 2 = 0``, ``t_back = (dv + sqrt(dv^2 - 2 b g)) / b``.
+    Driving on at the present speeds its rear clears the vehicle's front after ``t_pass = (front - ego_rear) /
+    dv``.  A vehicle beside the ego's path (no lateral overlap of the bodies yet) that braking cannot stay behind
+    and that is cleared sooner by driving on is passed, as a careful driver does (R157): braking for it holds the
+    ego beside it, where it strikes the ego's side.  One still ahead is passed only if ``t_pass`` is also shorter
+    than the time its side needs to reach the ego's at its lateral speed (else braking at least slows the
+    impact)."""
     if how is None or objects.size == 0:
         return np.zeros(objects.shape, bool)
-    front, rear = x_ego + 0.5 * ego_length_m, x_ego - 0.5 * ego_length_m
-    d_back = front - (objects["x"] - 0.5 * objects["length"])
+    rear = x_ego - 0.5 * ego_length_m
+    g = objects["x"] - 0.5 * objects["length"] - (x_ego + 0.5 * ego_length_m)
     d_pass = objects["x"] + 0.5 * objects["length"] - rear
     dv = how.v_mps - objects["vx"]
     b = -how.brake_mps2
+    disc = dv * dv - 2.0 * b * g                        # > 0: braking cannot keep the ego behind it
+    side = np.abs(objects["y"] - how.y_m) - 0.5 * (objects["width"] + how.width_m)   # between the bodies
+    closing = -objects["vy"] * np.sign(objects["y"] - how.y_m) if "vy" in objects.dtype.names else 0.0 * side
     with np.errstate(divide="ignore", invalid="ignore"):
         t_pass = np.where(dv > 0.0, d_pass / dv, np.inf)
-        t_back = (dv + np.sqrt(np.maximum(dv * dv + 2.0 * b * d_back, 0.0))) / b
-    return (d_back > 0.0) & (t_pass < t_back)
+        t_back = (dv + np.sqrt(np.maximum(disc, 0.0))) / b
+        t_side = np.where(closing > 0.0, side / closing, np.inf)
+    # ahead of the ego, it is passed only if the ego is by before it can reach the ego's side; alongside, braking
+    # only holds the ego beside it for longer
+    return (side > 0.0) & (disc > 0.0) & (dv > 0.0) & (t_pass < t_back) & ((g < 0.0) | (t_pass < t_side))
 
 
 def select_lead(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int, lane_width_m: float,

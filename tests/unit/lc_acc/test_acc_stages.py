@@ -4,12 +4,13 @@ import math
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 from lc_acc.arbiter import Degraded, Governor, MpcGate, fallback_law, time_gap_floor
 from lc_acc.controllers import accel_to_force, ctg_accel
 from lc_acc.core import AccParams
 from lc_acc.fsm import AccState, AccTransitions
-from lc_acc.leads import Lead, path_lead, path_leads
+from lc_acc.leads import Lead, Passing, passes, path_lead, path_leads
 from lc_acc.limiter import limit_accel
 from lc_common.cloud import dtype_of
 from lc_common.contract import SENSING_FIELDS
@@ -42,6 +43,47 @@ def test_leads_the_ego_lane_the_other_lane_while_straddling_and_a_cut_in_seen_co
     lead = path_lead(objs, 0.0, 0.5 * W, 0, VEH.length_m, VEH.width_m, ROAD, P.cut_in_horizon_s, P.cut_in_overlap_m)
     assert lead.id == 3
     assert path_lead(objs, 0.0, 0.5 * W, 0, VEH.length_m, VEH.width_m, ROAD, 0.0, P.cut_in_overlap_m).id == 1
+
+
+def test_d48_a_car_beside_the_path_is_passed_when_driving_on_clears_it_sooner_than_braking_behind_it():
+    """D48 against its closed forms: ego 30 m/s at x = 0, y = W/2 (front 2.4 m, rear -2.4 m), braking at
+    -8 m/s^2; the cars are in the next lane (centre 1.5 W: 1.9 m between the bodies) unless said."""
+    how, L, Y = Passing(30.0, -8.0, 0.5 * W, VEH.width_m), VEH.length_m, 1.5 * W
+    # a car 20 m/s alongside, its centre 1 m ahead: g = -3.8 m, its front 5.8 m ahead of the ego's rear;
+    # drive on: 5.8 / 10 = 0.58 s; brake: -3.8 - 10 t + 4 t^2 = 0 -> t = (10 + sqrt(100 + 60.8)) / 8 = 2.83 s
+    assert passes(rows((3, 1.0, Y, 20.0)), 0.0, L, how)[0]
+    assert not passes(rows((3, 1.0, 0.5 * W + 1.7, 20.0)), 0.0, L, how)[0]     # bodies overlap 0.1 m: never
+    # its rear 0.2 m behind the ego's front and 1 m/s slower: drive on 9.4 / 1 = 9.4 s, brake
+    # (1 + sqrt(1 + 3.2)) / 8 = 0.38 s: it is braked for
+    assert not passes(rows((3, 4.6, Y, 29.0)), 0.0, L, how)[0]
+    # 1 m/s slower, where the two times are equal: centre x with x + 4.8 = (1 + sqrt(1 + 16 (4.8 - x))) / 8
+    x_eq = brentq(lambda x: (x + 4.8) - (1.0 + math.sqrt(1.0 + 16.0 * (4.8 - x))) / 8.0, -4.8, 4.8)
+    assert passes(rows((3, x_eq - 0.01, Y, 29.0)), 0.0, L, how)[0]
+    assert not passes(rows((3, x_eq + 0.01, Y, 29.0)), 0.0, L, how)[0]
+    # ahead: 8.33 m/s slower, g = 1.7 m (centre 6.5 m), so braking cannot stay behind (8.33^2 > 16 * 1.7);
+    # t_back = (8.33 + sqrt(8.33^2 - 27.2)) / 8 = 1.85 s, t_pass = 11.3 / 8.33 = 1.357 s, and its side 3.2 - 1.8
+    # = 1.4 m from the ego's: passed at 1.0 m/s lateral (1.4 s), braked for at 1.1 m/s (1.27 s)
+    assert passes(rows((3, 6.5, 3.2 + 0.5 * W, 21.67, -1.0)), 0.0, L, how)[0]
+    assert not passes(rows((3, 6.5, 3.2 + 0.5 * W, 21.67, -1.1)), 0.0, L, how)[0]
+    # ... and one braking can stay behind (g = 10 m: 8.33^2 < 160) is a lead, whatever its lateral speed
+    assert not passes(rows((3, 14.8, Y, 21.67, 0.0)), 0.0, L, how)[0]
+    # as fast as the ego or faster: never passed; off: the thesis's and D43's lead
+    assert not passes(rows((3, 1.0, Y, 30.0)), 0.0, L, how)[0]
+    assert not passes(rows((3, 1.0, Y, 20.0)), 0.0, L, None)[0]
+    # the cut-in of issue 30's class 6 (its side 0.3 m into the ego's lane, moving in, 10 m/s slower, alongside):
+    # with D48 no lead, so lc_acc does not brake the ego into its path; without it, a lead at gap 0
+    objs = rows((3, 1.0, W + 0.6, 20.0, -1.0))
+    args = (objs, 0.0, 0.5 * W, 0, VEH.length_m, VEH.width_m, ROAD, P.cut_in_horizon_s, P.cut_in_overlap_m)
+    assert path_lead(*args, how) is None
+    assert path_lead(*args).gap_m == 0.0 and path_lead(*args).id == 3
+    # vehicle a (lc_perception's role) beside the ego and passed: the next car ahead in the lane is the lead
+    from lc_common.contract import PERCEPTION_FIELDS, Role
+    objs = np.zeros(2, dtype=dtype_of(PERCEPTION_FIELDS))
+    objs["id"], objs["x"], objs["y"], objs["vx"], objs["length"], objs["width"] = [3, 4], [1.0, 50.0], \
+        [W + 0.6, 0.5 * W], [20.0, 25.0], 4.8, 1.8
+    objs["role"] = [Role.A, Role.NONE]
+    assert path_lead(*((objs,) + args[1:]), how).id == 4
+    assert path_lead(*((objs,) + args[1:])).id == 3
 
 
 def test_path_leads_add_the_target_lanes_lead_only_during_a_change_to_another_lane():

@@ -132,3 +132,32 @@ def test_a_close_cut_in_is_a_lead_before_its_centre_crosses(tmp_path):
     """cut_ins run 33 (issue 16): D43 takes the cutter as the lead early enough to keep 0.5 s (before: 0.15 s)."""
     m = run(tmp_path, "cut_in_close")["metrics"]
     assert m["min_time_gap_s"] >= 0.5 and m["min_accel_mps2"] >= -8.0 - 1e-6 and m["lane_changes"] == []
+
+
+def _without_d48(tmp_path):
+    """bringup/params with lc_acc's pass_alongside off (the lead before D48)."""
+    import shutil
+    from harness import REPO
+    d = tmp_path / "params"
+    shutil.copytree(REPO / "bringup" / "params", d)
+    f = d / "lc_acc.yaml"
+    text = f.read_text()
+    assert "pass_alongside: true" in text
+    f.write_text(text.replace("pass_alongside: true", "pass_alongside: false"))
+    return d
+
+
+def test_a_cutter_the_ego_is_alongside_is_passed_not_braked_for_until_it_strikes(tmp_path):
+    """Issue 30's class 6 (D48): a car 10 m/s slower moving over beside the ego.  Braking for it (at gap 0 once
+    alongside) held the ego beside it until it struck; driving on clears it.  With pass_alongside off the same
+    runs collide."""
+    from lc_run.headless import Engine
+    for name, t_hit in (("cut_in_alongside", 2.41), ("cut_in_alongside_slow", 4.31)):
+        m = run(tmp_path / name, name)["metrics"]
+        assert m["acc_states"] == ["CRUISE"] and m["lane_changes"] == []   # never a lead: it is passed
+        assert m["min_accel_mps2"] > -1.0
+        e = Engine(name, params_dir=_without_d48(tmp_path / name))
+        e.run()
+        assert e.world.collision is not None and abs(e.world.collision.t_s - t_hit) < 0.05
+        s = e.series()
+        assert s["ego"]["ax"].min() < -7.5                   # it braked at the emergency bound, beside the car
