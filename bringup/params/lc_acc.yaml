@@ -33,9 +33,10 @@ lc_acc:
       floor_time_gap_s: 0.5        # time-gap floor below every source, eq. 2.2.7 at this h, down to the emergency bound (D40) [s]
       floor_jerk_mps3: 25.0        # build-up of braking beyond the comfort bound when the floor needs it [m/s^3]
       floor_lambda_per_s: 1.0      # lambda of the floor's law [1/s]
+      floor_margin_s: 0.05         # the floor's law aims this far above the floor (its braking builds up above it) [s]
       cut_in_horizon_s: 1.0        # a vehicle whose body is (or within this time, at its lateral speed, will be) in the ego's lane is a lead (D43) [s]
       cut_in_overlap_m: 0.3        # ... by at least this much of its width [m]
-      pass_alongside: true         # D48: a vehicle alongside that the ego clears sooner by driving on is not a lead
+      pass_alongside: true         # D48: a car beside the path that braking cannot stay behind and driving on clears sooner is passed, not a lead
       degraded_hold_s: 1.0         # bad/missing objects or driver input: hold (never accelerate) this long [s]
       degraded_a_mps2: -1.0        # ... then brake this gently [m/s^2]; without odometry the command decays to it
       degraded_speed_fraction: 0.8 # ... down to this fraction of the speed when the data went bad, then hold

@@ -258,6 +258,16 @@ def test_sumo_cutins_are_answered_within_the_floor(tmp_path):
 
 
 @pytest.mark.graph
+def test_the_floor_keeps_half_a_second_to_a_sumo_car_braking_ahead_of_the_new_lane(tmp_path):
+    """Issue 30's class 4 (sumo_traffic run 512): the ego enters the new lane behind a SUMO car that brakes; the
+    floor, aimed 0.05 s above 0.5 s, brakes earlier than it did (0.494 s at -5.57 m/s^2 aimed at 0.5 s) and the
+    time gap stays above the floor.  The closed loop without the margin: tests/unit/lc_acc/test_acc_control.py."""
+    s, _ = _run_headless(tmp_path, "sumo_floor_braking_lead")
+    m = s["metrics"]
+    assert len(m["lane_changes"]) == 1 and m["min_time_gap_s"] >= 0.5 and m["min_accel_mps2"] > -5.5
+
+
+@pytest.mark.graph
 def test_sumo_dense_traffic_the_ego_changes_lanes_among_reacting_drivers(tmp_path):
     s, series = _run_headless(tmp_path, "sumo_dense_3lane")
     m = s["metrics"]

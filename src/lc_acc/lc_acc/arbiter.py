@@ -116,13 +116,16 @@ class Governor:
 
 
 def time_gap_floor(path: list[Lead | None], v: float, p) -> tuple[float, bool]:
-    """D40: the least of eq. 2.2.7 at h_floor against each lead in the path (inf: none, or the floor off), and
-    whether a lead is already closer than the floor.  eq. 2.2.7 gives delta' = -lambda delta: a time gap above the
-    floor stays above it as long as the braking is physically there (down to the emergency bound)."""
+    """D40: the least of eq. 2.2.7 at h_floor + margin against each lead in the path (inf: none, or the floor
+    off), and whether a lead is already closer than the floor itself.  eq. 2.2.7 gives delta' = -lambda delta: a
+    time gap above the law's h stays above it as long as the braking is physically there (down to the emergency
+    bound).  The braking builds up at a finite jerk, and the gap closes meanwhile: the law aims ``floor_margin_s``
+    above the floor, so that build-up is spent above it (issue 30's class 4)."""
     floor, below = math.inf, False
     if p.floor_time_gap_s > 0:
+        h = p.floor_time_gap_s + p.floor_margin_s
         for ld in filter(None, path):
-            floor = min(floor, ctg_accel(ld.gap_m, v, ld.v_mps, p.floor_time_gap_s, p.floor_lambda_per_s))
+            floor = min(floor, ctg_accel(ld.gap_m, v, ld.v_mps, h, p.floor_lambda_per_s))
             below = below or ld.gap_m < p.floor_time_gap_s * v
     return floor, below
 

@@ -94,15 +94,18 @@ class AccParams:
                                     "at its lateral speed, is a lead (a cut-in, D43) before its centre crosses "
                                     "the line; 0 = the lane of its centre only (the thesis's lead)")
     cut_in_overlap_m: float = param(0.3, "m", 0.05, 2.0, "... by at least this much of its width")
-    pass_alongside: bool = param(True, "", doc="D48: a vehicle alongside the ego (its rear behind the ego's front) "
-                                 "is not a lead when the ego clears it sooner by driving on past it than by "
-                                 "braking at the emergency bound to fall behind it (a slower car moving over "
-                                 "beside the ego is passed, as R157's careful driver does); false = the thesis's "
-                                 "and D43's lead, braked for whatever its position", choices=(True, False))
+    pass_alongside: bool = param(True, "", doc="D48: a vehicle beside the ego's path (no lateral overlap yet) that "
+                                 "braking at the emergency bound cannot stay behind is not a lead when driving "
+                                 "on clears it sooner (and, while it is ahead, before its side can reach the "
+                                 "ego's): a slower car moving over beside the ego is passed, as R157's careful "
+                                 "driver does; false = the thesis's and D43's lead, braked for wherever it is")
     floor_jerk_mps3: float = param(25.0, "m/s^3", 1.0, 100.0, "how fast braking beyond the comfort bound builds up "
                                    "when the floor needs it (an emergency brake's build-up, about 0.3 s to -8 m/s^2)")
     floor_lambda_per_s: float = param(1.0, "1/s", 0.05, 10.0, "lambda of the floor's law: the spacing error to "
                                       "the floor decays at this rate, so a time gap above the floor stays above it")
+    floor_margin_s: float = param(0.05, "s", 0.0, 0.5, "the floor's law aims this far above floor_time_gap_s, so "
+                                  "the jerk-limited build-up of its braking is spent above the floor (issue 30's "
+                                  "class 4: 0 undershot it by up to 1.6 %)")
 
     resistance_observer_s: float = param(0.0, "s", 0.0, 10.0,
                                          "time constant of the resistance observer; 0 = off (the plant is eq. "

@@ -416,3 +416,31 @@ def test_a_cut_in_is_a_lead_once_its_body_will_be_in_the_lane_within_the_horizon
     assert cut(-1.3, horizon=0.0) is None          # D43 off: the thesis's lead only
     o = objects((8, 30.0, 4.3, 20.0))              # its body already 0.3 m over the line (4.3 - 0.9 = 3.4)
     assert select_cut_in(o, 0.0, 4.8, 0, 3.7, 1.0, 0.3).id == 8
+
+
+def _floor_loop(margin_s: float, h0_s: float, a_lead_mps2: float, v0: float = 25.0) -> float:
+    """The ego's AccCore (FOLLOW, h 1.5 s) 0.5-0.6 s behind a lead that brakes at ``a_lead_mps2`` for 1.5 s;
+    both integrated at 10 ms with the command applied as the ego's acceleration.  Returns the least time gap."""
+    p, veh, road, dt = AccParams(floor_margin_s=margin_s), VehicleParams(), RoadParams(), 0.05
+    core = AccCore(p, veh, dt, road, AccState.FOLLOW)
+    y = 0.5 * road.lane_width_m
+    xe, ve, xl, vl, least = 0.0, v0, h0_s * v0 + veh.length_m, v0, math.inf
+    obj = np.zeros(1, dtype=dtype_of(SENSING_FIELDS))
+    for k in range(120):
+        obj[0] = (1, xl, y, vl, 0.0, veh.length_m, veh.width_m)
+        a = core.update(AccInput(k * dt, xe, y, ve, v0, obj)).a_des_mps2
+        for _ in range(5):
+            al = a_lead_mps2 if k * dt < 1.5 else 0.0
+            xl, vl = xl + vl * 0.01, max(vl + al * 0.01, 0.0)
+            xe, ve = xe + ve * 0.01, max(ve + a * 0.01, 0.0)
+            least = min(least, (xl - xe - veh.length_m) / ve)
+    return least
+
+
+def test_the_floor_aims_above_the_floor_so_its_braking_build_up_never_takes_the_gap_below_it():
+    """Issue 30's class 4: the floor's law at exactly 0.5 s undershot it (the sumo_traffic failures, 0.492-0.4999
+    s), because its braking builds up at 25 m/s^3 while the gap closes.  Aimed 0.05 s above the floor, the gap
+    stays at 0.5 s or more, however hard the lead brakes (down to the ego's emergency bound)."""
+    cases = [(h0, a) for h0 in (0.51, 0.53, 0.56, 0.6) for a in (-3.0, -6.0, -8.0)]
+    assert min(_floor_loop(0.05, h0, a) for h0, a in cases) >= 0.5
+    assert _floor_loop(0.0, 0.51, -3.0) < 0.495                  # without the margin: under the floor

@@ -156,12 +156,18 @@ def test_the_governor_starts_at_the_speed_moves_at_its_rate_and_follows_a_faster
     assert gov.cap == 32.0                       # a fresh cap starts at the faster follower's speed
 
 
-def test_the_floor_is_eq_2_2_7_at_h_floor_and_says_when_a_gap_is_already_below_it():
+def test_the_floor_is_eq_2_2_7_at_h_floor_plus_its_margin_and_says_when_a_gap_is_already_below_the_floor():
     v = 25.0
     floor, below = time_gap_floor([Lead(1, 15.0, 20.0), None], v, P)
-    assert floor == ctg_accel(15.0, v, 20.0, P.floor_time_gap_s, P.floor_lambda_per_s) and not below
+    # 0.55 s: delta = 0.55 * 25 - 15 = -1.25 m, u = -(5 + 1.0 * -1.25) / 0.55 = -6.818 m/s^2
+    assert P.floor_time_gap_s + P.floor_margin_s == pytest.approx(0.55)
+    assert floor == pytest.approx(-(5.0 - 1.25) / 0.55) and not below
+    floor, below = time_gap_floor([Lead(1, 13.0, 25.0)], v, P)        # 0.52 s: inside the margin, not below
+    assert floor == pytest.approx(-(0.55 * 25.0 - 13.0) / 0.55) and not below
     floor, below = time_gap_floor([Lead(1, 10.0, 25.0)], v, P)        # 0.4 s < 0.5 s
     assert below
+    assert time_gap_floor([Lead(1, 15.0, 20.0)], v, AccParams(floor_margin_s=0.0))[0] == \
+        ctg_accel(15.0, v, 20.0, P.floor_time_gap_s, P.floor_lambda_per_s)
     off = AccParams(floor_time_gap_s=0.0)
     assert time_gap_floor([Lead(1, 10.0, 25.0)], v, off) == (math.inf, False)
 
