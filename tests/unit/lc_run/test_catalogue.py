@@ -134,16 +134,16 @@ def test_a_close_cut_in_is_a_lead_before_its_centre_crosses(tmp_path):
     assert m["min_time_gap_s"] >= 0.5 and m["min_accel_mps2"] >= -8.0 - 1e-6 and m["lane_changes"] == []
 
 
-def _without_d48(tmp_path):
-    """bringup/params with lc_acc's pass_alongside off (the lead before D48)."""
+def _params_with(tmp_path, old: str, new: str):
+    """A copy of bringup/params with ``old`` replaced by ``new`` in lc_acc.yaml (which must hold it)."""
     import shutil
     from harness import REPO
     d = tmp_path / "params"
     shutil.copytree(REPO / "bringup" / "params", d)
     f = d / "lc_acc.yaml"
     text = f.read_text()
-    assert "pass_alongside: true" in text
-    f.write_text(text.replace("pass_alongside: true", "pass_alongside: false"))
+    assert old in text
+    f.write_text(text.replace(old, new))
     return d
 
 
@@ -156,8 +156,21 @@ def test_a_cutter_the_ego_is_alongside_is_passed_not_braked_for_until_it_strikes
         m = run(tmp_path / name, name)["metrics"]
         assert m["acc_states"] == ["CRUISE"] and m["lane_changes"] == []   # never a lead: it is passed
         assert m["min_accel_mps2"] > -1.0
-        e = Engine(name, params_dir=_without_d48(tmp_path / name))
+        e = Engine(name, params_dir=_params_with(tmp_path / name, "pass_alongside: true", "pass_alongside: false"))
         e.run()
         assert e.world.collision is not None and abs(e.world.collision.t_s - t_hit) < 0.05
         s = e.series()
         assert s["ego"]["ax"].min() < -7.5                   # it braked at the emergency bound, beside the car
+
+
+def test_a_change_ending_behind_b_keeps_the_floor_now_that_the_floor_aims_above_it(tmp_path):
+    """Issue 30's class 3 (random_2lane run 5588): an S6 change that ends close behind b.  lc_mpc's h_min is soft
+    and the floor aimed at exactly 0.5 s: 0.484 s.  Aimed 0.05 s above (floor_margin_s), the gap stays above the
+    floor; with the margin at 0 the run falls below it again."""
+    from lc_run.headless import Engine
+    from lc_sweep.row import outcome
+    m = run(tmp_path, "behind_b_at_the_floor")["metrics"]
+    assert m["first_maneuver_state"] == "S6_DECEL_FOLLOW_B" and m["min_time_gap_s"] >= 0.5
+    e = Engine("behind_b_at_the_floor", params_dir=_params_with(tmp_path, "floor_margin_s: 0.05", "floor_margin_s: 0.0"))
+    e.run()
+    assert 0.47 < outcome(e)["min_time_gap_s"] < 0.5
