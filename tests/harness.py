@@ -42,6 +42,19 @@ def summary_of(out: Path) -> dict:
     return json.loads((out / "summary.json").read_text())
 
 
+def params_with(tmp_path: Path, file: str, old: str, new: str) -> Path:
+    """A copy of bringup/params in ``tmp_path``/params with ``old`` replaced by ``new`` in ``file`` (which must hold
+    it): a run with one shipped parameter changed (``Engine(..., params_dir=...)``)."""
+    import shutil
+    d = tmp_path / "params"
+    shutil.copytree(REPO / "bringup" / "params", d)
+    f = d / file
+    text = f.read_text()
+    assert old in text, (file, old)
+    f.write_text(text.replace(old, new))
+    return d
+
+
 def commands_and_truth(pairs) -> tuple[dict, dict]:
     """/control/cmd force by tick and the ground-truth rows' bytes by tick, from (topic, message) pairs (a bag's
     messages, or the headless engine's, whose object lists may be in-process samples)."""

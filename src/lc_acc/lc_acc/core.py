@@ -23,7 +23,7 @@ import numpy as np
 from lc_common.indicators import ttc_s
 from lc_common.lanechange import LaneChangeWatch
 from lc_common.params import param
-from lc_common.road import RoadParams, lane_index
+from lc_common.road import RoadParams, lane_centre, lane_index
 from lc_common.vehicle import VehicleParams
 
 from .arbiter import Blind, Degraded, Governor, MpcGate, fallback_law, time_gap_floor
@@ -99,6 +99,9 @@ class AccParams:
                                  "on clears it sooner (and, while it is ahead, before its side can reach the "
                                  "ego's): a slower car moving over beside the ego is passed, as R157's careful "
                                  "driver does; false = the thesis's and D43's lead, braked for wherever it is")
+    drift_vy_mps: float = param(0.3, "m/s", 0.0, 3.0, "issue 31: while the ego moves toward the next lane this "
+                                "fast (off its lane centre toward it) and no change is seen yet, the vehicle ahead "
+                                "there is in the time-gap floor's path; 0 = off")
     floor_jerk_mps3: float = param(25.0, "m/s^3", 1.0, 100.0, "how fast braking beyond the comfort bound builds up "
                                    "when the floor needs it (an emergency brake's build-up, about 0.3 s to -8 m/s^2)")
     floor_lambda_per_s: float = param(1.0, "1/s", 0.05, 10.0, "lambda of the floor's law: the spacing error to "
@@ -178,6 +181,7 @@ class AccCore:
         self.resistance_n = 0.0                  # the observer's estimate (0 when it is off)
         self._applied: tuple[float, float, float] | None = None   # (t_s, v_mps, force_n) of the last command
         self._last_source = ""
+        self._y_last: tuple[float, float] | None = None   # (t_s, y_m) of the previous tick: the ego's lateral speed
         self._lc_v_ef: float | None = None       # the advised v_Ef of the change in progress
 
     @property
@@ -228,6 +232,11 @@ class AccCore:
                                   p.emergency_a_min_mps2 if emergency else p.a_min_mps2, p.a_max_mps2)
         target = self.target_lane if state is AccState.LANE_CHANGE else None
         path = path_leads(objs, inp.x_m, lane, lead, target, self.vehicle.length_m, self.road.lane_width_m)
+        drift = self._drift_lane(inp, lane)
+        # issue 31 (D49): moving toward the next lane with no change seen yet (no indicator, or before the lateral
+        # motion counts as one), the vehicle ahead there is the floor's too
+        drift_lead = None if drift is None or target is not None or objs is None else \
+            select_lead(objs, inp.x_m, self.vehicle.length_m, drift, self.road.lane_width_m)
         # 3. the state's law (in LANE_CHANGE: lc_mpc through its gate, else the fallback)
         a, source, emergency = self._law(state, inp, lead, path, a_cruise, emergency, warnings)
         # 4. the arbiter's bounds below every source: the governor (D39), the time-gap floor (D40)
@@ -236,6 +245,8 @@ class AccCore:
             if bound < a:
                 a, source = bound, "governor"
         floor, below = time_gap_floor(path, v, p)
+        # a gap the ego is making by steering in is restored (down to the emergency bound), not "handed over"
+        floor = min(floor, time_gap_floor([drift_lead], v, p)[0])
         if floor < a:
             a, source = floor, "floor"
             warnings.append(f"time-gap floor: braking at {a:.3g} m/s^2 to keep {p.floor_time_gap_s:g} s")
@@ -257,6 +268,21 @@ class AccCore:
         self.last_speed = (inp.t_s, v)
         self._applied = (inp.t_s, v, force)
         return AccOutput(state, event, a, force, source, lead, emergency, warnings)
+
+    def _drift_lane(self, inp: AccInput, lane: int) -> int | None:
+        """The lane the ego is moving toward (``drift_vy_mps`` or faster, off its lane centre toward it), else
+        None.  Lane keeping wanders at a few cm/s; a lane change's lateral speed passes 0.3 m/s about 0.6 s after
+        the driver starts to steer, about 0.7 s before the lateral motion is taken as a change (D47)."""
+        last, self._y_last = self._y_last, (inp.t_s, inp.y_m)
+        if self.p.drift_vy_mps <= 0 or last is None or not 0 < inp.t_s - last[0] <= 3 * self.dt + 1e-9:
+            return None
+        vy = (inp.y_m - last[1]) / (inp.t_s - last[0])
+        side = 1 if vy > 0 else -1
+        off = (inp.y_m - lane_centre(lane, self.road.lane_width_m)) * side
+        target = lane + side
+        if abs(vy) >= self.p.drift_vy_mps and off > 0 and 0 <= target < self.road.lanes:
+            return target
+        return None
 
     def _gap_button(self, pressed: bool) -> None:
         """The time-gap button's rising edge selects the next of ``time_gap_options_s``."""

@@ -7,7 +7,7 @@ any scenario.  What a scenario is about is asserted here, where a run takes a se
 (issue 28)."""
 from lc_run.headless import run_headless
 
-from harness import summary_of
+from harness import params_with, summary_of
 
 
 def run(tmp_path, name):
@@ -134,19 +134,6 @@ def test_a_close_cut_in_is_a_lead_before_its_centre_crosses(tmp_path):
     assert m["min_time_gap_s"] >= 0.5 and m["min_accel_mps2"] >= -8.0 - 1e-6 and m["lane_changes"] == []
 
 
-def _params_with(tmp_path, old: str, new: str):
-    """A copy of bringup/params with ``old`` replaced by ``new`` in lc_acc.yaml (which must hold it)."""
-    import shutil
-    from harness import REPO
-    d = tmp_path / "params"
-    shutil.copytree(REPO / "bringup" / "params", d)
-    f = d / "lc_acc.yaml"
-    text = f.read_text()
-    assert old in text
-    f.write_text(text.replace(old, new))
-    return d
-
-
 def test_a_cutter_the_ego_is_alongside_is_passed_not_braked_for_until_it_strikes(tmp_path):
     """Issue 30's class 6 (D48): a car 10 m/s slower moving over beside the ego.  Braking for it (at gap 0 once
     alongside) held the ego beside it until it struck; driving on clears it.  With pass_alongside off the same
@@ -156,7 +143,7 @@ def test_a_cutter_the_ego_is_alongside_is_passed_not_braked_for_until_it_strikes
         m = run(tmp_path / name, name)["metrics"]
         assert m["acc_states"] == ["CRUISE"] and m["lane_changes"] == []   # never a lead: it is passed
         assert m["min_accel_mps2"] > -1.0
-        e = Engine(name, params_dir=_params_with(tmp_path / name, "pass_alongside: true", "pass_alongside: false"))
+        e = Engine(name, params_dir=params_with(tmp_path / name, "lc_acc.yaml", "pass_alongside: true", "pass_alongside: false"))
         e.run()
         assert e.world.collision is not None and abs(e.world.collision.t_s - t_hit) < 0.05
         s = e.series()
@@ -171,6 +158,6 @@ def test_a_change_ending_behind_b_keeps_the_floor_now_that_the_floor_aims_above_
     from lc_sweep.row import outcome
     m = run(tmp_path, "behind_b_at_the_floor")["metrics"]
     assert m["first_maneuver_state"] == "S6_DECEL_FOLLOW_B" and m["min_time_gap_s"] >= 0.5
-    e = Engine("behind_b_at_the_floor", params_dir=_params_with(tmp_path, "floor_margin_s: 0.05", "floor_margin_s: 0.0"))
+    e = Engine("behind_b_at_the_floor", params_dir=params_with(tmp_path, "lc_acc.yaml", "floor_margin_s: 0.05", "floor_margin_s: 0.0"))
     e.run()
     assert 0.47 < outcome(e)["min_time_gap_s"] < 0.5

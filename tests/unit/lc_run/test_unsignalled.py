@@ -32,6 +32,25 @@ def test_an_unsignalled_change_into_an_unsafe_gap_is_warned_within_half_a_second
     assert eng.world.collision is None
 
 
+def test_an_unsignalled_change_into_an_unsafe_gap_ends_no_closer_than_the_signalled_one(tmp_path):
+    """D49: moving toward the next lane, before the motion counts as a change, the car ahead there is the floor's
+    too.  The signalled unsafe_signal brakes for b from its indicator, 0.45 s before the steering; without it
+    the ego went in at 0.10 s.  Now its least time gap, its least time gap during the change and RSS's verdict
+    are no worse than the signalled run's; with drift_vy_mps 0 (off) it is 0.10 s again."""
+    from harness import params_with
+    from lc_sweep.row import outcome
+    fig = {}
+    for name, pd in (("unsafe_signal", None), ("unsignalled_unsafe", None),
+                     ("off", params_with(tmp_path, "lc_acc.yaml", "drift_vy_mps: 0.3", "drift_vy_mps: 0.0"))):
+        eng = Engine("unsignalled_unsafe" if name == "off" else name, params_dir=pd)
+        eng.run()
+        fig[name] = outcome(eng)
+    sig, uns, off = fig["unsafe_signal"], fig["unsignalled_unsafe"], fig["off"]
+    assert uns["min_time_gap_s"] >= sig["min_time_gap_s"] and uns["lc_min_time_gap_s"] >= sig["lc_min_time_gap_s"]
+    assert uns["rss_ego_improper"] <= sig["rss_ego_improper"] and uns["rss_ego_created"] <= sig["rss_ego_created"]
+    assert off["min_time_gap_s"] < 0.15 < sig["min_time_gap_s"]
+
+
 def test_an_advised_change_without_the_indicator_is_committed_planned_and_tracked():
     eng, s, st = run("unsignalled_safe")
     acc = [(tr["event"], tr["state"]) for tr in st["lc_acc"]["transitions"]]
@@ -66,5 +85,6 @@ def test_five_minutes_of_wandering_lane_keeping_start_no_change(lanes, scenario_
     st = eng.node_stats()
     assert [tr["event"] for tr in st["lc_acc"]["transitions"]] == []
     assert st["lc_mpc"]["changes"] == []
+    assert eng.series()["ego"]["ax"].min() > -0.5        # nor any braking: the wander is no drift (D49)
     wander = abs(eng.series()["ego"]["y"] - (doc["ego"]["lane"] + 0.5) * 3.7).max()
     assert 0.2 < wander < 0.35                                   # it did wander, below the 0.35 m threshold
