@@ -59,7 +59,7 @@ class VehicleSpec:
     lane_change_at_s: float = 0.0       # ... starting at this time ...
     lane_change_s: float = 4.0          # ... over this duration (minimum-jerk lateral profile)
     acc_time_gap_s: float | None = None  # driven by its own ACC (lc_acc's core) with this time gap ...
-    acc_set_speed_mps: float = 0.0       # ... and set speed, instead of a profile ...
+    acc_set_speed_mps: float = 0.0       # ... and set speed (with a speed_profile: the set speed over time) ...
     acc_following: bool = False          # ... starting in FOLLOW (a formed platoon), not CRUISE
     sumo: bool = False                   # driven by SUMO from where it starts (traffic.engine sumo)
     lateral_vy_mps: float | None = None  # the lane change at this constant lateral speed (R157's cut-ins)
@@ -174,8 +174,9 @@ def parse(doc: Any, path: str) -> Scenario:
         prof = tuple(v.get("speed_profile", ()))
         if prof and prof[0][0] == 0.0 and abs(prof[0][1] - v["v_mps"]) > 1e-9:
             raise ScenarioError(path, f"{key}.speed_profile[0]", "speed at t = 0 must equal v_mps")
-        if "acc" in v and ({"accel_mps2", "speed_profile", "to_lane"} & set(v)):
-            raise ScenarioError(path, f"{key}.acc", "an ACC-driven vehicle has no accel_mps2, speed_profile or to_lane")
+        if "acc" in v and ({"accel_mps2", "to_lane"} & set(v)):
+            raise ScenarioError(path, f"{key}.acc", "an ACC-driven vehicle has no accel_mps2 or to_lane (a "
+                                "speed_profile is its set speed over time)")
         if ("lane_change_at_s" in v or "lane_change_s" in v) and "to_lane" not in v:
             raise ScenarioError(path, f"{key}.to_lane", "a lane change needs the lane it goes to")
         if "lateral" in v and "to_lane" not in v:

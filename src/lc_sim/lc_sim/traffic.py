@@ -141,6 +141,15 @@ class Traffic:
             self.cores[j], self.force[j] = core, 0.0
             self.x[:, j], self.v[:, j], self.a[:, j] = s.x_m, s.v_mps, 0.0   # until advance() fills them
 
+    def _set_speed(self, j: int, t: float) -> float:
+        """An ACC car's set speed: its ``acc.set_speed_mps``, or with a ``speed_profile`` the profile's speed at t
+        (a driver who speeds up, and whose ACC still brakes for whoever is ahead: accelerating_b_reactive)."""
+        spec = self.specs[j]
+        if not spec.speed_profile:
+            return spec.acc_set_speed_mps
+        tk, vk = speed_knots(spec)
+        return float(np.interp(t, tk, vk))
+
     def advance(self, k: int, ego: np.ndarray) -> None:
         """Step k -> k + 1 of the ACC-driven vehicles, from everyone's state at step k.
 
@@ -157,7 +166,7 @@ class Traffic:
             if k % self.every == 0:
                 others = np.delete(objs, j + 1)
                 out = self.cores[j].update(self._input(k * self.dt, self.x[k, j], self.y[k, j], self.v[k, j],
-                                                    self.specs[j].acc_set_speed_mps, others))
+                                                    self._set_speed(j, k * self.dt), others))
                 self.force[j] = out.force_n
             st = np.array([self.x[k, j], self.y[k, j], 0.0, self.v[k, j], 0.0, 0.0])
             st = rk4_step(self.vehicle, "point_mass", st, self.force[j], 0.0, self.dt)

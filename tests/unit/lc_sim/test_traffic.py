@@ -83,7 +83,7 @@ def test_an_acc_driven_vehicle_starts_in_follow_only_when_told():
     assert _acc_world(False).traffic.cores[1].fsm.state is AccState.CRUISE
 
 
-def test_an_acc_vehicle_cannot_also_have_a_profile():
+def test_an_acc_vehicle_cannot_also_have_a_constant_acceleration():
     from lc_sim import scenario as scn
     doc = {"name": "t", "duration_s": 3.0, "road": {"lanes": 2, "lane_width_m": 3.7},
            "ego": {"lane": 1, "x_m": 0.0, "v_mps": 25.0, "set_speed_mps": 25.0},
@@ -92,3 +92,30 @@ def test_an_acc_vehicle_cannot_also_have_a_profile():
     with pytest.raises(scn.ScenarioError) as e:
         scn.parse(doc, "t.yaml")
     assert e.value.key == "vehicles[0].acc"
+
+
+def test_an_acc_vehicle_with_a_speed_profile_speeds_up_as_its_driver_sets_and_brakes_for_the_car_ahead():
+    """accelerating_b_reactive's b (issue 30): the profile 25 -> 31 m/s over 1-4 s is its ACC's set speed.  Alone
+    in its lane it reaches 31 m/s (at the ACC's own rate, at most 2 m/s^2); with a 20 m/s car 120 m ahead it
+    ends following that car at its time gap (eq. 2.2.4: h v = 1.2 * 20 = 24 m) instead of running into it."""
+    from lc_common.vehicle import VehicleParams
+    from lc_sim import scenario as scn
+    from lc_sim.world import World
+
+    def world(ahead):
+        b = {"lane": 0, "x_m": 40.0, "v_mps": 25.0, "speed_profile": [[1.0, 25.0], [4.0, 31.0]],
+             "acc": {"time_gap_s": 1.2, "set_speed_mps": 25.0}}
+        doc = {"name": "t", "duration_s": 40.0, "road": {"lanes": 2, "lane_width_m": 3.7},
+               "ego": {"lane": 1, "x_m": 0.0, "v_mps": 25.0, "set_speed_mps": 25.0},
+               "vehicles": ([{"lane": 0, "x_m": 160.0, "v_mps": 20.0}] if ahead else []) + [b]}
+        w = World(scn.parse(doc, "t.yaml"), VehicleParams(), "point_mass", 0)
+        while not w.done:
+            w.step(0.0)
+        return w
+    tr = world(False).traffic
+    assert abs(tr.v[-1, 0] - 31.0) < 0.1 and tr.v[100, 0] < 25.1        # still 25 m/s at 1 s: the profile's knot
+    assert tr.a[:, 0].max() <= 2.0 + 1e-6
+    w = world(True)
+    tr = w.traffic
+    gap = tr.x[-1, 0] - tr.x[-1, 1] - 4.8
+    assert abs(tr.v[-1, 1] - 20.0) < 0.05 and abs(gap - 1.2 * 20.0) < 0.3 and w.collision is None
