@@ -444,3 +444,25 @@ def test_the_floor_aims_above_the_floor_so_its_braking_build_up_never_takes_the_
     cases = [(h0, a) for h0 in (0.51, 0.53, 0.56, 0.6) for a in (-3.0, -6.0, -8.0)]
     assert min(_floor_loop(0.05, h0, a) for h0, a in cases) >= 0.5
     assert _floor_loop(0.0, 0.51, -3.0) < 0.495                  # without the margin: under the floor
+
+
+def test_d49_moving_toward_the_next_lane_its_car_ahead_is_the_floors_before_a_change_is_seen():
+    """D49: the ego 0.2 m left of its lane centre, no indicator, b 10 m ahead in the left lane at 25 m/s (0.4 s at
+    the ego's 25 m/s).  Moving left at 0.4 m/s (two ticks 0.02 m apart) the floor brakes for b: eq. 2.2.7 at 0.55 s
+    wants -(0 + 1.0 * (0.55 * 25 - 10)) / 0.55 = -6.8 m/s^2, beyond the comfort bound, so the limiter builds it up
+    at the floor's 25 m/s^3 (not kept to the comfort bound: the ego is making that gap).  At 0.2 m/s, moving right,
+    or with drift_vy_mps 0, b is nobody's lead and the ego cruises on."""
+    road = RoadParams()
+    y0 = 0.5 * road.lane_width_m + 0.2
+    b = objects((2, 10.0 + 4.8, 1.5 * road.lane_width_m, 25.0))
+
+    def second_tick(vy, p=AccParams()):
+        core = AccCore(p, VEH, DT, road)
+        core.update(AccInput(0.0, 0.0, y0, 25.0, 25.0, b))
+        return core.update(AccInput(DT, 25.0 * DT, y0 + vy * DT, 25.0, 25.0, b))
+    out = second_tick(0.4)
+    assert out.source == "floor" and out.state is AccState.CRUISE       # no change seen: still CRUISE
+    assert out.a_des_mps2 == pytest.approx(-25.0 * DT, abs=1e-9)        # the floor's build-up, from 0
+    for vy, p in ((0.2, AccParams()), (-0.4, AccParams()), (0.4, AccParams(drift_vy_mps=0.0))):
+        out = second_tick(vy, p)
+        assert out.source == "cruise" and out.a_des_mps2 >= 0.0, (vy, p.drift_vy_mps)
