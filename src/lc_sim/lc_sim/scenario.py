@@ -63,6 +63,9 @@ class VehicleSpec:
     acc_following: bool = False          # ... starting in FOLLOW (a formed platoon), not CRUISE
     sumo: bool = False                   # driven by SUMO from where it starts (traffic.engine sumo)
     lateral_vy_mps: float | None = None  # the lane change at this constant lateral speed (R157's cut-ins)
+    gap_rule: tuple[float, float] | None = None   # (time gap s, decel m/s^2): the change starts at lane_change_at_s
+    #   or later, once the vehicle behind in the target lane is that time gap behind and would not have to brake
+    #   harder than that to keep it (issue 30: a cutter a real driver would recognise); None: at lane_change_at_s
 
 
 @dataclass(frozen=True)
@@ -179,6 +182,8 @@ def parse(doc: Any, path: str) -> Scenario:
                                 "speed_profile is its set speed over time)")
         if ("lane_change_at_s" in v or "lane_change_s" in v) and "to_lane" not in v:
             raise ScenarioError(path, f"{key}.to_lane", "a lane change needs the lane it goes to")
+        if "gap_rule" in v and "to_lane" not in v:
+            raise ScenarioError(path, f"{key}.gap_rule", "a gap rule needs a lane change (to_lane)")
         if "lateral" in v and "to_lane" not in v:
             raise ScenarioError(path, f"{key}.lateral", "a lateral speed needs a lane change (to_lane)")
         if "lateral" in v and "lane_change_s" in v:
@@ -191,7 +196,9 @@ def parse(doc: Any, path: str) -> Scenario:
                                     v["acc"]["time_gap_s"] if "acc" in v else None,
                                     v["acc"]["set_speed_mps"] if "acc" in v else 0.0,
                                     v.get("acc", {}).get("following", False), v.get("driven_by") == "sumo",
-                                    v.get("lateral", {}).get("vy_mps")))
+                                    v.get("lateral", {}).get("vy_mps"),
+                                    (v["gap_rule"]["time_gap_s"], v["gap_rule"]["decel_mps2"]) if "gap_rule" in v
+                                    else None))
     targets = [(f"vehicles[{i}].to_lane", v.to_lane) for i, v in enumerate(vehicles) if v.to_lane is not None]
     for key, lane in targets:
         if lane >= lanes:

@@ -127,6 +127,7 @@ SCHEMA: dict[str, Any] = {
         "to_lane": (int, False, 0, 5), "lane_change_at_s": (float, False, 0.0, 3600.0),
         "lane_change_s": (float, False, 1.0, 12.0), "driven_by": ("choice:script|sumo", False),
         "lateral": ({"vy_mps": (float, True, 0.1, 5.0)}, False),
+        "gap_rule": ({"time_gap_s": (float, True, 0.0, 5.0), "decel_mps2": (float, True, 0.5, 10.0)}, False),
         "acc": ({"time_gap_s": _TIME_GAP[:1] + (True,) + _TIME_GAP[2:], "set_speed_mps": (float, True, 0.0, 60.0),
                  "following": (bool, False)}, False),
     }], False),

@@ -88,13 +88,13 @@ class Traffic:
 
     @property
     def reactive(self) -> bool:
-        return bool(self.acc)
+        return bool(self.acc) or bool(self.pending)
 
     def close(self) -> None:
         pass
 
     def stats(self) -> dict:
-        return {"engine": "scripted"}
+        return {"engine": "scripted"} | ({"gap_rule_started_s": self.started} if self.started else {})
 
     def __init__(self, specs: tuple, dt: float, n_steps: int, lane_width_m: float,
                  vehicle: VehicleParams | None = None, lanes: int = 2, tick_s: float = 0.05):
@@ -107,9 +107,14 @@ class Traffic:
         self.a = np.zeros_like(self.x)
         self.y = np.zeros_like(self.x)
         self.vy = np.zeros_like(self.x)
+        self.t, self.lane_width_m = t, lane_width_m
         for j, s in enumerate(specs):
             self.x[:, j], self.v[:, j], self.a[:, j] = motion(s, t)
-            self.y[:, j], self.vy[:, j] = lateral(s, t, lane_width_m)
+            # a cutter with a gap rule keeps its lane until the rule lets it go (advance)
+            keep = dataclasses.replace(s, to_lane=None) if s.gap_rule is not None else s
+            self.y[:, j], self.vy[:, j] = lateral(keep, t, lane_width_m)
+        self.pending = [j for j, s in enumerate(specs) if s.gap_rule is not None]
+        self.started: dict[int, float] = {}      # id -> when a gap-ruled cutter began its change
         self.ids = np.array([s.id for s in specs], dtype=np.uint32)
         # the lane a vehicle is in at each step: the one its centre is over
         self.lane = np.floor(self.y / lane_width_m).astype(np.int32)
@@ -141,6 +146,39 @@ class Traffic:
             self.cores[j], self.force[j] = core, 0.0
             self.x[:, j], self.v[:, j], self.a[:, j] = s.x_m, s.v_mps, 0.0   # until advance() fills them
 
+    def _gap_ok(self, j: int, k: int, ego: np.ndarray) -> bool:
+        """The gap rule of cutter j at step k: nobody in the target lane alongside it, and the nearest vehicle
+        behind it there (the ego too) at least ``time_gap_s`` behind (bumper to bumper over its speed) and, if
+        faster, able to match its speed within the gap braking at ``decel_mps2`` or less: dv^2 / (2 gap)."""
+        spec = self.specs[j]
+        h, decel = spec.gap_rule
+        xs = np.append(self.x[k], float(ego["x"]))
+        ys = np.append(self.y[k], float(ego["y"]))
+        vs = np.append(self.v[k], float(ego["vx"]))
+        ls = np.append(self.length, float(ego["length"]))
+        rear_c = xs[j] - 0.5 * ls[j]
+        worst = None
+        for m in range(len(xs)):
+            if m == j or int(np.floor(ys[m] / self.lane_width_m)) != spec.to_lane:
+                continue
+            if abs(xs[m] - xs[j]) < 0.5 * (ls[m] + ls[j]):
+                return False                                        # alongside
+            gap = rear_c - (xs[m] + 0.5 * ls[m])
+            if gap > 0 and (worst is None or gap < worst[0]):
+                worst = (gap, vs[m])
+        if worst is None:
+            return True
+        gap, v_f = worst
+        dv = v_f - vs[j]
+        return gap >= h * v_f and (dv <= 0 or dv * dv / (2.0 * gap) <= decel)
+
+    def _start_change(self, j: int, k: int) -> None:
+        spec = dataclasses.replace(self.specs[j], lane_change_at_s=k * self.dt)
+        self.y[k:, j], self.vy[k:, j] = lateral(spec, self.t[k:], self.lane_width_m)
+        self.lane[k:, j] = np.floor(self.y[k:, j] / self.lane_width_m).astype(np.int32)
+        self.pending.remove(j)
+        self.started[int(spec.id)] = round(k * self.dt, 9)
+
     def _set_speed(self, j: int, t: float) -> float:
         """An ACC car's set speed: its ``acc.set_speed_mps``, or with a ``speed_profile`` the profile's speed at t
         (a driver who speeds up, and whose ACC still brakes for whoever is ahead: accelerating_b_reactive)."""
@@ -154,7 +192,11 @@ class Traffic:
         """Step k -> k + 1 of the ACC-driven vehicles, from everyone's state at step k.
 
         ``ego`` is one SENSING_FIELDS row (id 0) of the ego at step k.  Each ACC car sees
-        the true positions of all others; its force is held over its control period."""
+        the true positions of all others; its force is held over its control period.  A cutter with a gap rule
+        whose time has come starts its change at step k if the rule holds (its rows from k on are rewritten)."""
+        for j in list(self.pending):
+            if k * self.dt >= self.specs[j].lane_change_at_s - 1e-9 and self._gap_ok(j, k, ego):
+                self._start_change(j, k)
         if not self.acc:
             return
         objs = self._objs

@@ -119,3 +119,38 @@ def test_an_acc_vehicle_with_a_speed_profile_speeds_up_as_its_driver_sets_and_br
     tr = w.traffic
     gap = tr.x[-1, 0] - tr.x[-1, 1] - 4.8
     assert abs(tr.v[-1, 1] - 20.0) < 0.05 and abs(gap - 1.2 * 20.0) < 0.3 and w.collision is None
+
+
+def test_a_cutter_with_a_gap_rule_waits_until_the_vehicle_behind_in_the_target_lane_is_far_enough():
+    """Issue 30: a cutter that moves over only when its own gap rule allows (time gap 1 s behind it, the follower
+    not braking harder than 3 m/s^2).  The ego at 30 m/s in lane 0 and the cutter at 20 m/s in lane 1, its centre
+    20 m ahead, due to move at 0.5 s: the ego is 15 m behind (less than 1 s), then alongside, so the cutter moves
+    only once the ego is past it: |x_ego - x_cut| >= 4.8 m, at 2.48 s without drag (later with eq. 2.1.1's
+    drag, the ego unpowered).  With the ego 200 m behind it goes at 0.5 s (dv^2 / 2 gap = 0.26 m/s^2); without the rule at 0.5 s."""
+    from lc_common.vehicle import VehicleParams
+    from lc_sim import scenario as scn
+    from lc_sim.world import World
+
+    def world(x_ego, rule=True):
+        cut = {"lane": 1, "x_m": 20.0, "v_mps": 20.0, "to_lane": 0, "lane_change_at_s": 0.5}
+        if rule:
+            cut["gap_rule"] = {"time_gap_s": 1.0, "decel_mps2": 3.0}
+        doc = {"name": "t", "duration_s": 6.0, "road": {"lanes": 2, "lane_width_m": 3.7},
+               "ego": {"lane": 0, "x_m": x_ego, "v_mps": 30.0, "set_speed_mps": 30.0}, "vehicles": [cut]}
+        w = World(scn.parse(doc, "t.yaml"), VehicleParams(), "point_mass", 0)
+        while not w.done:
+            w.step(0.0)
+        return w
+    import math
+    from scipy.optimize import brentq
+    veh = VehicleParams()
+    tau = veh.mass_kg / veh.damping_n_s_per_m                  # no force: v = 30 exp(-t / tau) (eq. 2.1.1)
+    t_past = brentq(lambda t: 30.0 * tau * (1 - math.exp(-t / tau)) - (20.0 + 20.0 * t) - 4.8, 0.5, 6.0)
+    w = world(0.0)
+    start = w.traffic.started[1]
+    assert 2.48 < t_past and abs(start - t_past) <= 0.011       # the first 10 ms step once the ego is past
+    k = int(round(start / 0.01))
+    assert (w.traffic.y[:k, 0] == 1.5 * 3.7).all() and w.traffic.y[-1, 0] < 1.5 * 3.7   # kept its lane, then moved
+    assert w.collision is None
+    assert world(-200.0).traffic.started[1] == 0.5
+    assert world(0.0, rule=False).traffic.started == {} and world(0.0, rule=False).traffic.y[60, 0] < 1.5 * 3.7

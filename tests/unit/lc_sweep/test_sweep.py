@@ -17,7 +17,7 @@ from lc_sim import scenario as scn
 from harness import REPO
 
 SWEEP = REPO / "bringup" / "sweep.py"
-FAMILIES = ("random_2lane", "random_3lane", "cut_ins", "accelerating_b", "accelerating_b_reactive", "r157_cut_in",
+FAMILIES = ("random_2lane", "random_3lane", "cut_ins", "accelerating_b", "accelerating_b_reactive", "r157_cut_in", "cut_ins_careful",
             "random_2lane_signal")
 
 
