@@ -148,15 +148,16 @@ def main(argv: list[str] | None = None) -> int:
         write_table(search_rows, out / "search")
         summary["search"]["failure_files"] = write_failures(search_rows, search_docs, fam, out / "search", args.seed)
     (out / "sweep.json").write_text(json.dumps(summary, indent=1))
+    classes = ", ".join(f"{n} {c}" for c, n in agg["collisions_by_class"].items())
+    of = f"of {agg['collisions']} collisions" + (f" ({classes})" if classes else "")
     title = (f"{fam.name} ({summary['profile']}): {args.n} runs (seed {args.seed}), "
              f"{agg['ego_responsible_collisions']} ego-responsible collisions (rate <= "
-             f"{agg['ego_responsible_collision_rate_upper_95']:.2g} at 95 %) of {agg['collisions']} "
-             f"{agg['collisions_by_class']}, {agg['failures']} failures")
+             f"{agg['ego_responsible_collision_rate_upper_95']:.2g} at 95 %) {of}, {agg['failures']} failures")
     write_plot(rows, out, title, search_rows)
     print(f"sweep: {fam.name}: {args.n} runs in {wall:.1f} s ({summary['runs_per_s']:.2f} runs/s, "
           f"{args.workers} workers); ego-responsible collisions {agg['ego_responsible_collisions']} (95 % upper "
-          f"bound {agg['ego_responsible_collision_rate_upper_95']:.3g}) of {agg['collisions']} "
-          f"{agg['collisions_by_class']}, failures {agg['failures']} {agg['failures_by_kind']}; {out}")
+          f"bound {agg['ego_responsible_collision_rate_upper_95']:.3g}) {of}, failures {agg['failures']} "
+          f"{agg['failures_by_kind']}; {out}")
     if args.search:
         s = summary["search"]
         print(f"sweep: search: first failure at run {s['first_failure_run']} of {s['runs']} "
