@@ -107,6 +107,7 @@ class Situation:
     # per side (+1 left, -1 right): (nearest ahead, nearest behind) in that lane
     left: tuple = (None, None)
     right: tuple = (None, None)
+    a_mps2: float = 0.0       # the ego's acceleration, from its odometry over the last 0.25 s (the regulation's R171)
 
 
 @dataclass(frozen=True)

@@ -43,10 +43,16 @@ def check(core, s, dec, side: int, cands: list, a6: float | None) -> str:
     """Why the regulation profile refuses ``core``'s (a ManeuverCore) decision ``dec`` ("" if it does not), on
     the plan the driver is advised (lc_planner's quintic, eq. 4.1.24 and 4.2.16; ``a6`` the plan check's) and
     the neighbours' prediction (``core.predict``, the pessimistic side as in ``_window``): R171 6.2.3's lateral
-    acceleration and jerk on the plan; at the predicted marking crossing (the ego's side reaching the line,
+    acceleration and jerk on the plan; not while the ego already brakes beyond R171 6.2.4.3's 2 m/s^2 (its
+    odometry's, ``s.a_mps2``); at the predicted marking crossing (the ego's side reaching the line,
     and its centre; at the plan's pace and 1.25x and 0.8x it), R79's S_rear and R171 6.2.4's 3 m/s^2 for every
     candidate behind the ego then; and RSS's safe distances where the move makes the lateral distance
     unsafe (``rss_check``).  The formulas are lc_common.rules."""
+    if s.a_mps2 < -rules.R171_DECEL_MPS2 - BRAKING_TOL_MPS2:
+        # R171 6.2.4.3 bounds the ego's deceleration during a change: a change advised while the ACC brakes harder
+        # for vehicle a would begin braking beyond it (issue 30's class 1: the change can no longer be made)
+        return (f"R171 6.2.4.3: the ego brakes at {-s.a_mps2:.1f} m/s^2 (a change may brake at most "
+                f"{rules.R171_DECEL_MPS2:g})")
     req = core._request(s, dec, side)
     if a6 is None:
         try:
@@ -83,6 +89,8 @@ def check(core, s, dec, side: int, cands: list, a6: float | None) -> str:
 
 #: the driver's pace against the plan that the checks cover (the driver model's steer gain is 0.8-1.2)
 PACES = (1.0, 1.25, 0.8)
+#: the measured braking above R171's 2 m/s^2 that still lets a change be advised (the odometry's noise)
+BRAKING_TOL_MPS2 = 0.1
 
 
 def _rear_gap(core, s, b, t: float, x_e: float) -> tuple[float | None, float]:

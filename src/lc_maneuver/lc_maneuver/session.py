@@ -78,10 +78,28 @@ def _car(objs: np.ndarray, role: Role) -> Car | None:
                float(r["ax"]), float(r["var_x"]), float(r["var_vx"]))
 
 
-def situation(objs: np.ndarray, odom: Odom, v_des: float) -> Situation:
+def situation(objs: np.ndarray, odom: Odom, v_des: float, a_mps2: float = 0.0) -> Situation:
     return Situation(odom.x_m, odom.y_m, odom.v_mps, v_des, _car(objs, Role.A),
                      left=(_car(objs, Role.LEFT_AHEAD), _car(objs, Role.LEFT_BEHIND)),
-                     right=(_car(objs, Role.RIGHT_AHEAD), _car(objs, Role.RIGHT_BEHIND)))
+                     right=(_car(objs, Role.RIGHT_AHEAD), _car(objs, Role.RIGHT_BEHIND)), a_mps2=a_mps2)
+
+
+class SpeedRate:
+    """The ego's acceleration from its odometry: the speed's change over the last ``window_s`` (the ticks within
+    it; 0 until two are), so one noisy tick does not make it."""
+
+    def __init__(self, window_s: float = 0.25):
+        self.window_s = window_s
+        self.hist: list[tuple[float, float]] = []
+
+    def update(self, t_s: float, v_mps: float) -> float:
+        if self.hist and t_s <= self.hist[-1][0]:
+            self.hist.clear()                     # time went back (a replay restarted): start again
+        self.hist.append((t_s, v_mps))
+        while len(self.hist) > 2 and t_s - self.hist[1][0] >= self.window_s - 1e-9:
+            self.hist.pop(0)
+        (t0, v0), (t1, v1) = self.hist[0], self.hist[-1]
+        return (v1 - v0) / (t1 - t0) if t1 > t0 else 0.0
 
 
 def _inf(x: float | None) -> float:
@@ -110,6 +128,8 @@ class ManeuverSession:
         self.aborting: Decision | None = None       # the abort advised during the committed change (sticky)
         self.last_state: ManeuverState | None = None
         self.transitions: list[dict] = []
+        self.rate = SpeedRate()
+        self.a_mps2 = 0.0
 
     def step(self, t_ns: int, objects: ObjectList | None, odom: Odom | None,
              driver: DriverInput | None) -> ManeuverTick:
@@ -122,6 +142,8 @@ class ManeuverSession:
 
     def _step(self, t_ns, objects, odom, driver) -> ManeuverTick:
         t = t_ns * 1e-9
+        if odom is not None:
+            self.a_mps2 = self.rate.update(t, odom.v_mps)
         lc = self.watch.update(driver.left, driver.right, odom.y_m, t) if odom is not None and driver is not None else None
         signalling = driver is not None and (driver.left or driver.right)
         if lc is not None and lc.kind in ("end", "abort"):
@@ -142,7 +164,7 @@ class ManeuverSession:
             self.filter.withdraw()        # no change is advised on data the decision cannot rest on
             signalled_side, signalled, unsafe_start = 0, None, False
         else:
-            sit = situation(objects.objects, odom, driver.set_speed_mps)
+            sit = situation(objects.objects, odom, driver.set_speed_mps, self.a_mps2)
             dec = self.committed if self.watch.active and self.committed is not None else self.core.decide(sit)
             held_over = self.commit.peek(event) is Commitment.HELD_OVER
             signalled_side = 0 if held_over else (1 if driver.left else (-1 if driver.right else 0))

@@ -102,3 +102,28 @@ def test_merging_behind_a_slower_car_inside_rsss_distance_is_refused_under_regul
     assert not reg.advised and "RSS" in reg.reason
     need = rules.rss_lon_safe_m(23.0, 21.0, rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER)
     assert need == pytest.approx(23 * 0.5 + 0.25 + 24.0 ** 2 / 12 - 21.0 ** 2 / 16)     # RSS's formula by hand
+
+
+def test_no_change_is_advised_under_regulation_while_the_ego_brakes_beyond_r171s_two_metres_per_second_squared():
+    """Issue 30's class 1 under regulation: b far behind (the change is advised at -150 m), but with the ego
+    braking at 2.2 m/s^2 for a (its odometry's rate) the change would begin beyond R171 6.2.4.3's 2 m/s^2: it
+    waits, saying so.  At 2.05 m/s^2 (within the 0.1 tolerance for the odometry's noise) it is advised, and the
+    thesis profile does not look."""
+    from dataclasses import replace
+    base = event3(-150.0)
+    assert REG.decide(base).advised
+    dec = REG.decide(replace(base, a_mps2=-2.2))
+    assert dec.state is State.S2_WAIT and "R171 6.2.4.3" in dec.reason and "2.2 m/s^2" in dec.reason
+    assert REG.decide(replace(base, a_mps2=-2.05)).advised
+    assert THESIS.decide(replace(base, a_mps2=-6.0)).advised
+
+
+def test_the_speed_rate_is_the_odometrys_change_over_the_last_quarter_second():
+    from lc_maneuver.session import SpeedRate
+    r = SpeedRate(0.25)
+    assert r.update(0.0, 25.0) == 0.0                          # one sample: no rate
+    rates = [r.update(0.05 * k, 25.0 - 2.0 * 0.05 * k) for k in range(1, 21)]
+    assert rates == pytest.approx([-2.0] * 20)                  # a constant deceleration, from the second tick
+    assert len(r.hist) == 6                                     # 0.25 s of 20 Hz ticks, both ends kept
+    assert r.update(1.0 + 0.05, 30.0) == pytest.approx((30.0 - (25.0 - 2.0 * 0.8)) / 0.25)   # one jump: / 0.25 s
+    assert r.update(0.5, 25.0) == 0.0                           # time went back: starts again
