@@ -41,6 +41,15 @@ def _say(ax, text: str) -> None:
     ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=10, color="0.35")
 
 
+def hist_bins(v: np.ndarray, n: int = 40) -> dict:
+    """``ax.hist``'s bins for ``v``: ``n`` over its range, or one bin a unit wide around a range too small for
+    ``n`` finite bins (1,000 runs of one lane-change duration up to rounding: numpy refuses 40 bins there)."""
+    lo, hi = float(v.min()), float(v.max())
+    if hi - lo > 1e-9 * max(1.0, abs(lo), abs(hi)):
+        return {"bins": n}
+    return {"bins": 1, "range": (lo - 0.5, hi + 0.5)}
+
+
 def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] | None = None) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -54,7 +63,7 @@ def write_plot(rows: list[dict], out: Path, title: str, search_rows: list[dict] 
     for ax, (key, label, cap, limit) in zip(axes.flat, panels):
         v = np.array([min(r[key], cap) for r in rows if r[key] is not None and math.isfinite(r[key])])
         if v.size:
-            ax.hist(v, bins=40, color="tab:blue", alpha=0.8)
+            ax.hist(v, **hist_bins(v), color="tab:blue", alpha=0.8)
         else:
             _say(ax, "no run has a value here" if key != "lc_time_s" else "no lane change completed in this family")
         if limit is not None:

@@ -177,3 +177,18 @@ def test_a_collision_is_classified_by_rss_and_the_careful_driver():
     assert row["careful_driver_avoids"] is False and row["collision_class"] == "unavoidable"
     agg = sw.aggregates([dict(row, invalid=False, failure=True, handed_time_gap=False)])
     assert agg["collisions_by_class"] == {"unavoidable": 1} and agg["ego_responsible_collisions"] == 0
+
+
+def test_a_histogram_of_one_value_up_to_rounding_gets_one_bin_not_a_crash():
+    """accelerating_b's 1,000 regulation runs: every completed change lasted the same 5.15 s up to 1e-15, and
+    numpy refused 40 bins over that range, so the sweep ended on a traceback after its runs."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from lc_sweep.plot import hist_bins
+    v = np.array([5.15, 5.15 + 8.9e-16, 5.15])
+    with pytest.raises(ValueError):
+        np.histogram(v, bins=40)
+    counts, edges, _ = plt.subplots()[1].hist(v, **hist_bins(v))
+    assert counts.tolist() == [3.0] and edges[0] < 5.15 < edges[-1]
+    assert hist_bins(np.array([1.0, 2.0])) == {"bins": 40}
