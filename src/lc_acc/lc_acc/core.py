@@ -3,13 +3,15 @@
 ``AccCore.update`` is a pipeline of named stages, each in its own module with its own tests:
 
 1. **leads** (:mod:`.leads`): vehicle a, the vehicle ahead in the other lane while straddling (D34), cut-ins (D43),
-   the target lane's lead during a change;
+   none beside the ego that it clears sooner by driving on (D48), the target lane's lead during a change, and the
+   next lane's while the ego moves toward it before a change is seen (D49, the floor's only);
 2. **FSM** (:mod:`.fsm`): Table 2.3's events, E4 / E14, Fig. 2.6's machine;
 3. **the state's law** (:mod:`.controllers`, section 2.2): cruise PI, transitional, constant time gap, never above
    the cruise command (so the ego never exceeds the set speed); in LANE_CHANGE lc_mpc's force while its gate
    (:class:`.arbiter.MpcGate`: fresh, no emergency, inside the envelope) lets it through, else the fallback law
    against the nearer lead of the current and the target lane;
-4. **the arbiter's bounds** (:mod:`.arbiter`): the governor (D39), the time-gap floor (D40), degraded input;
+4. **the arbiter's bounds** (:mod:`.arbiter`): the governor (D39), the time-gap floor (D40, aimed 0.05 s above
+   its 0.5 s), degraded input;
 5. **the limiter** (:mod:`.limiter`): comfort and emergency bounds, jerk;
 6. **the force**: eq. 2.1.1 solved for the input, plus the observed resistance.
 """

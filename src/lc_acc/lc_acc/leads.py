@@ -1,5 +1,6 @@
 """Stage 1 of lc_acc's pipeline: the leads in the ego's path (thesis section 2.2's vehicle a, with D34's
-straddling, D43's cut-ins and the target lane during a change), and the followers the governor looks at.
+straddling, D43's cut-ins, D48's passing and the target lane during a change), and the followers the governor
+looks at.
 
 All functions take the object rows (a structured array of a contract layout) and the ego's position; none
 keeps state.
