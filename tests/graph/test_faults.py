@@ -214,3 +214,24 @@ def test_a_teardown_that_hangs_after_the_work_is_done_ends_with_the_nodes_code_a
     # faulthandler's dump at 5 s names where the main thread hung (the sleep, line 3 of the script)
     assert "Timeout (0:00:05)!" in proc.stderr and 'File "<string>", line 3 in <module>' in proc.stderr
     assert "DDS teardown did not finish within 6 s; exiting with 3" in proc.stderr
+
+
+def test_a_node_killed_in_its_teardown_after_writing_its_stats_counts_as_stopped_cleanly(tmp_path, capsys):
+    """The launcher's side of the watchdog above: a teardown that hangs holding the GIL stops rosnode's watchdog
+    thread too (seen once: rclpy's _logging_fini; run_stack then failed with "node died: lc_maneuver (exit -9)").
+    A process that wrote its stats after the SIGINT and then hangs is killed after the timeout and counts as
+    stopped cleanly, with a line saying so; one that never wrote them is a death by SIGKILL, as before."""
+    from lc_run.process import Graph
+    g = Graph(tmp_path, dict(os.environ))
+    hang = ("import signal, sys, time, pathlib\nsignal.signal(signal.SIGINT, lambda *a: None)\n"
+            "print('up', flush=True)\ntime.sleep(0.5)\n"
+            "if sys.argv[1] == 'done':\n    pathlib.Path(sys.argv[2]).mkdir(exist_ok=True)\n"
+            "    pathlib.Path(sys.argv[2], sys.argv[3] + '.json').write_text('{}')\ntime.sleep(60)\n")
+    for name, how in (("worker", "done"), ("stuck", "never")):
+        g.procs[name] = subprocess.Popen([sys.executable, "-c", hang, how, str(tmp_path / "stats"), name],
+                                         stdout=subprocess.PIPE, text=True)
+        assert g.procs[name].stdout.readline() == "up\n"
+    g.stop("worker", "stuck", timeout=2.0)
+    assert g.exited() == {"worker": 0, "stuck": -signal.SIGKILL}
+    err = capsys.readouterr().err
+    assert "worker: killed 2 s after SIGINT in its DDS teardown; its work was done" in err and "stuck:" not in err

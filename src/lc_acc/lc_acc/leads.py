@@ -53,7 +53,7 @@ def passes(objects: np.ndarray, x_ego: float, ego_length_m: float, how: Passing 
     disc = dv * dv - 2.0 * b * g                        # > 0: braking cannot keep the ego behind it
     side = np.abs(objects["y"] - how.y_m) - 0.5 * (objects["width"] + how.width_m)   # between the bodies
     closing = -objects["vy"] * np.sign(objects["y"] - how.y_m) if "vy" in objects.dtype.names else 0.0 * side
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):   # hostile inputs: 1e308 speeds
         t_pass = np.where(dv > 0.0, d_pass / dv, np.inf)
         t_back = (dv + np.sqrt(np.maximum(disc, 0.0))) / b
         t_side = np.where(closing > 0.0, side / closing, np.inf)

@@ -80,6 +80,7 @@ class Graph:
     def __init__(self, out: Path, env: dict[str, str]):
         self.out, self.env = out, env
         self.procs: dict[str, subprocess.Popen] = {}
+        self.killed_in_teardown: set[str] = set()   # killed after SIGINT, but their work was done (stats written)
         (out / "logs").mkdir(parents=True, exist_ok=True)
 
     def start(self, spec: topology.NodeSpec, overrides: dict[str, object], shared: dict[str, Path] | None = None,
@@ -102,18 +103,34 @@ class Graph:
 
     def stop(self, *names: str, timeout: float = STOP_TIMEOUT_S) -> int | None:
         """SIGINT to all ``names`` at once, then wait for each (SIGKILL after ``timeout``)."""
-        procs = [self.procs[n] for n in names if n in self.procs]
-        for p in procs:
+        named = [(n, self.procs[n]) for n in names if n in self.procs]
+        t_sigint = time.time()
+        for _, p in named:
             if p.poll() is None:
                 p.send_signal(signal.SIGINT)
         end = time.monotonic() + timeout
-        for p in procs:
+        for n, p in named:
             try:
                 p.wait(max(0.0, end - time.monotonic()))
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
-        return procs[-1].returncode if procs else None
+                if self._work_done(n, t_sigint):
+                    # its stats were written after the SIGINT, so only DDS's teardown was left: a hang there
+                    # that holds the GIL stops rosnode's own watchdog thread too (seen once: rclpy's
+                    # _logging_fini); nothing is lost, the log has the stacks
+                    self.killed_in_teardown.add(n)
+                    print(f"{n}: killed {timeout:g} s after SIGINT in its DDS teardown; its work was done (stats "
+                          f"written), so it counts as stopped cleanly; its log has the stacks", file=sys.stderr)
+        return self.exited().get(named[-1][0]) if named else None
+
+    def _work_done(self, name: str, t_sigint: float) -> bool:
+        """``name`` wrote its stats (LcNode.finish, after every sample was acknowledged) since ``t_sigint``."""
+        f = self.out / "stats" / f"{name}.json"
+        try:
+            return f.stat().st_mtime >= t_sigint - 1.0
+        except OSError:
+            return False
 
     def shutdown(self, controllers) -> None:
         """The end of a run: the controllers (SIGINT, all at once), then the recorder (it drains what is in
@@ -123,7 +140,8 @@ class Graph:
         self.kill_all()
 
     def exited(self) -> dict[str, int]:
-        return {n: p.returncode for n, p in self.procs.items() if p.poll() is not None}
+        return {n: 0 if n in self.killed_in_teardown else p.returncode for n, p in self.procs.items()
+                if p.poll() is not None}
 
     def kill_all(self) -> None:
         for p in self.procs.values():
