@@ -65,7 +65,7 @@ def passes(objects: np.ndarray, x_ego: float, ego_length_m: float, how: Passing 
 def select_lead(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: int, lane_width_m: float,
                 passing: Passing | None = None) -> Lead | None:
     """The nearest vehicle ahead (rear bumper ahead of the ego's front bumper) in ``lane``; with ``passing``, not
-    one alongside that the ego clears sooner by driving on (D48)."""
+    one beside the ego's path that it clears sooner by driving on (``passes``, D48)."""
     if objects.size == 0:
         return None
     lanes = np.floor(objects["y"] / lane_width_m).astype(int)
@@ -97,7 +97,7 @@ def select_cut_in(objects: np.ndarray, x_ego: float, ego_length_m: float, lane: 
                   horizon_s: float, overlap_m: float, passing: Passing | None = None) -> Lead | None:
     """D43: the nearest vehicle ahead whose body overlaps ``lane`` by at least ``overlap_m`` now, or will at its
     lateral speed within ``horizon_s`` (a cut-in seen coming, not only once its centre is over the line); with
-    ``passing``, not one alongside that the ego clears sooner by driving on (D48)."""
+    ``passing``, not one beside the ego's path that it clears sooner by driving on (``passes``, D48)."""
     if objects.size == 0 or horizon_s <= 0.0:
         return None
     lo, hi = lane * lane_width_m, (lane + 1) * lane_width_m
@@ -131,7 +131,7 @@ def nearest(*leads: Lead | None) -> Lead | None:
 def lead_from_roles(objects: np.ndarray, x_ego: float, ego_length_m: float,
                     passing: Passing | None = None) -> Lead | None:
     """Vehicle a as lc_perception marked it (so the ACC does not redo the selection); with ``passing``, not when
-    it is alongside and the ego clears it sooner by driving on (D48)."""
+    it is beside the ego's path and the ego clears it sooner by driving on (``passes``, D48)."""
     a = objects[objects["role"] == Role.A]
     if a.size == 0 or passes(a[:1], x_ego, ego_length_m, passing)[0]:
         return None
@@ -144,14 +144,14 @@ def path_lead(objs: np.ndarray, x_m: float, y_m: float, lane: int, ego_length_m:
               passing: Passing | None = None) -> Lead | None:
     """The lead the ACC's laws follow: vehicle a (lc_perception's role, else the nearest ahead in the ego's lane),
     the nearer of it and the vehicle ahead in the other lane while the ego straddles a line (D34), and a cut-in
-    seen coming (D43); with ``passing``, none of them alongside the ego that it clears sooner by driving on
-    (D48)."""
+    seen coming (D43); with ``passing``, none of them beside the ego's path that it clears sooner by driving on
+    (``passes``, D48)."""
     if "role" not in objs.dtype.names:
         lead = select_lead(objs, x_m, ego_length_m, lane, road.lane_width_m, passing)
     else:
         lead = lead_from_roles(objs, x_m, ego_length_m, passing)
         if lead is None and (objs["role"] == Role.A).any():
-            # vehicle a is alongside and being passed: the next vehicle ahead in the lane is the lead
+            # vehicle a is being passed: the next vehicle ahead in the lane is the lead
             lead = select_lead(objs, x_m, ego_length_m, lane, road.lane_width_m, passing)
     # D34: straddling a line (an abort, a drift) the vehicle ahead in the other lane is in
     # the path too; by the centre's lane alone the ACC would "lose" it and cruise at it
