@@ -51,13 +51,16 @@ def write_report(s: dict, png: Path, sc, summary: dict, time_gap_s: float = 1.5,
     t, ego = s["t"], s["ego"]
     rows = 6 if s.get("plans") else 3
     fig = plt.figure(figsize=(15, 3.7 * rows))
-    grid = fig.add_gridspec(rows, 2)
+    h_in = 3.7 * rows
+    # fixed margins in inches (tight_layout measured every label's box: a second of the run's end for the same page)
+    grid = fig.add_gridspec(rows, 2, left=0.75 / 15, right=1 - 0.3 / 15, bottom=0.55 / h_in,
+                            top=1 - 1.25 / h_in, hspace=0.36, wspace=0.3)
     axes = np.empty((3, 2), dtype=object)
     for r in range(3):
         for c in range(2):
             axes[r, c] = fig.add_subplot(grid[r, c], sharex=axes[0, 0] if (r or c) else None)
     fig.suptitle(f"{sc.name} ({summary.get('profile', sc.profile)} profile): {summary['headline']}\n"
-                 f"{judged_line(summary.get('metrics', {}))}", fontsize=13)
+                 f"{judged_line(summary.get('metrics', {}))}", fontsize=13, y=1 - 0.2 / h_in, va="top")
 
     ax = axes[0, 0]
     ax.plot(t, ego["vx"], label="ego", lw=2)
@@ -146,6 +149,5 @@ def write_report(s: dict, png: Path, sc, summary: dict, time_gap_s: float = 1.5,
         report_lc.draw(lc_axes, s, summary, sc)
     for a in fig.axes:
         a.grid(True, alpha=0.3)
-    fig.tight_layout(rect=(0, 0, 1, 1 - 0.12 / rows))   # room for the title
     fig.savefig(png, dpi=90)
     plt.close(fig)

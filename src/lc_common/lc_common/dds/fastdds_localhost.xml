@@ -29,6 +29,19 @@
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
+          <!-- A participant announces itself to the initial peers 5 times in its first 0.5 s by default,
+               then every 3 s: one started before the others finished starting was found only at its
+               3 s announcement (a run's start took 5 s, 3 of them waiting).  40 announcements 0.1 s apart
+               cover the graph's start-up; discovered participants are then announced to as before. -->
+          <discovery_config>
+            <initialAnnouncements>
+              <count>40</count>
+              <period>
+                <sec>0</sec>
+                <nanosec>100000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
           <initialPeersList>
             <locator>
               <udpv4>
