@@ -9,8 +9,11 @@ expectation, 2 bad input (scenario or parameters), 3 the graph did not start.
 from __future__ import annotations
 
 import argparse
+import importlib
+import os
 import signal
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -58,6 +61,33 @@ def main(argv: list[str] | None = None) -> int:
         print(f"run_highway: {bad}", file=sys.stderr)
         return 2
     return run_graph(sc, sim, acc, shared, out, args)
+
+
+#: what the end of a run imports (the summary, the judges' filter, the report): 1.4 s of CPU here
+END_OF_RUN_MODULES = ("lc_record.summary", "scipy.signal", "matplotlib", "lc_record.report")
+
+
+def warm_up(modules=END_OF_RUN_MODULES) -> threading.Thread:
+    """Import ``modules`` in a thread at the lowest CPU priority while the graph runs, so the run's end does not
+    wait for them: the nodes run first (the thread's nice is 19 on Linux; elsewhere it just runs), and a
+    module the main thread needs before the thread got to it is imported there as usual (Python's import
+    lock).  Lock-step runs do not depend on the machine's load, so the bag is the same."""
+    def body():
+        try:
+            os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), 19)
+        except (AttributeError, OSError):
+            pass
+        for m in modules:
+            try:
+                if m == "matplotlib":
+                    importlib.import_module(m).use("Agg")
+                    m = "matplotlib.pyplot"
+                importlib.import_module(m)
+            except Exception:  # noqa: BLE001 - the run's end imports it again and says what is wrong
+                return
+    t = threading.Thread(target=body, name="warm_up", daemon=True)
+    t.start()
+    return t
 
 
 def run_graph(sc, sim, acc, shared, out: Path, args, prog: str = "run_highway", extra=(),
@@ -115,6 +145,7 @@ def run_graph(sc, sim, acc, shared, out: Path, args, prog: str = "run_highway", 
                             **sumo, **(sim_overrides or {})}, shared_files)
         if not args.quiet:
             print(f"{prog}: {sc.name} ({sc.duration_s:g} s) on ROS domain {domain} -> {out}")
+        warm_up(END_OF_RUN_MODULES if not args.no_record else END_OF_RUN_MODULES[:1])
         optional = {c.name for c in controllers if c.optional}
         while True:
             codes = g.exited()
