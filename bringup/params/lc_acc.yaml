@@ -32,6 +32,7 @@ lc_acc:
       governor_jerk_mps3: 5.0      # the governor's bound falls at most this fast (lc_mpc's jerk bound) [m/s^3]
       floor_time_gap_s: 0.5        # time-gap floor below every source, eq. 2.2.7 at this h, down to the emergency bound (D40) [s]
       drift_vy_mps: 0.3            # issue 31: moving toward the next lane this fast, its lead is in the floor's path (0 = off) [m/s]
+      drift_comfort_only: false    # D49: true = that lead is braked for only down to the comfort bound (class 5's rule); false = the emergency bound
       floor_jerk_mps3: 25.0        # build-up of braking beyond the comfort bound when the floor needs it [m/s^3]
       floor_lambda_per_s: 1.0      # lambda of the floor's law [1/s]
       floor_margin_s: 0.05         # the floor's law aims this far above the floor (its braking builds up above it) [s]

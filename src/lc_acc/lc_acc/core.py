@@ -104,6 +104,11 @@ class AccParams:
     drift_vy_mps: float = param(0.3, "m/s", 0.0, 3.0, "issue 31: while the ego moves toward the next lane this "
                                 "fast (off its lane centre toward it) and no change is seen yet, the vehicle ahead "
                                 "there is in the time-gap floor's path; 0 = off")
+    drift_comfort_only: bool = param(False, "", doc="D49: true = the floor brakes for that vehicle only down to "
+                                     "the comfort bound (a_min_mps2), as for a target-lane vehicle before the ego "
+                                     "has left its lane (issue 30's class 5); false = down to the emergency bound: "
+                                     "on unsignalled_unsafe the comfort bound lets the ego in at 0.17 s instead "
+                                     "of 0.97 s (docs/thesis-deviations.md, D49)")
     floor_jerk_mps3: float = param(25.0, "m/s^3", 1.0, 100.0, "how fast braking beyond the comfort bound builds up "
                                    "when the floor needs it (an emergency brake's build-up, about 0.3 s to -8 m/s^2)")
     floor_lambda_per_s: float = param(1.0, "1/s", 0.05, 10.0, "lambda of the floor's law: the spacing error to "
@@ -248,7 +253,8 @@ class AccCore:
                 a, source = bound, "governor"
         floor, below = time_gap_floor(path, v, p)
         # a gap the ego is making by steering in is restored (down to the emergency bound), not "handed over"
-        floor = min(floor, time_gap_floor([drift_lead], v, p)[0])
+        drift_floor = time_gap_floor([drift_lead], v, p)[0]
+        floor = min(floor, max(drift_floor, p.a_min_mps2) if p.drift_comfort_only else drift_floor)
         if floor < a:
             a, source = floor, "floor"
             warnings.append(f"time-gap floor: braking at {a:.3g} m/s^2 to keep {p.floor_time_gap_s:g} s")

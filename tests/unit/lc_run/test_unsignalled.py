@@ -36,19 +36,30 @@ def test_an_unsignalled_change_into_an_unsafe_gap_ends_no_closer_than_the_signal
     """D49: moving toward the next lane, before the motion counts as a change, the car ahead there is the floor's
     too.  The signalled unsafe_signal brakes for b from its indicator, 0.45 s before the steering; without it
     the ego went in at 0.10 s.  Now its least time gap, its least time gap during the change and RSS's verdict
-    are no worse than the signalled run's; with drift_vy_mps 0 (off) it is 0.10 s again."""
+    are no worse than the signalled run's; with drift_vy_mps 0 (off) it is 0.10 s again.  It brakes to the
+    emergency bound to get there (the signalled run needs only the comfort bound): kept to the comfort bound, as
+    issue 30's class 5 rule keeps braking for a target-lane car before the ego has left its lane
+    (drift_comfort_only), the ego goes in at 0.17 s, nearly as close as with D49 off, so D49 keeps the emergency
+    bound (docs/thesis-deviations.md)."""
+    import numpy as np
     from harness import params_with
     from lc_sweep.row import outcome
-    fig = {}
+    fig, a_min = {}, {}
     for name, pd in (("unsafe_signal", None), ("unsignalled_unsafe", None),
-                     ("off", params_with(tmp_path, "lc_acc.yaml", "drift_vy_mps: 0.3", "drift_vy_mps: 0.0"))):
-        eng = Engine("unsignalled_unsafe" if name == "off" else name, params_dir=pd)
+                     ("off", params_with(tmp_path / "off", "lc_acc.yaml", "drift_vy_mps: 0.3", "drift_vy_mps: 0.0")),
+                     ("comfort", params_with(tmp_path / "comfort", "lc_acc.yaml", "drift_comfort_only: false",
+                                             "drift_comfort_only: true"))):
+        eng = Engine(name if name in ("unsafe_signal", "unsignalled_unsafe") else "unsignalled_unsafe", params_dir=pd)
         eng.run()
         fig[name] = outcome(eng)
-    sig, uns, off = fig["unsafe_signal"], fig["unsignalled_unsafe"], fig["off"]
+        s = eng.series()
+        a_min[name] = float((np.diff(s["ego"]["vx"]) / np.diff(s["t"])).min())
+    sig, uns, off, comfort = fig["unsafe_signal"], fig["unsignalled_unsafe"], fig["off"], fig["comfort"]
     assert uns["min_time_gap_s"] >= sig["min_time_gap_s"] and uns["lc_min_time_gap_s"] >= sig["lc_min_time_gap_s"]
     assert uns["rss_ego_improper"] <= sig["rss_ego_improper"] and uns["rss_ego_created"] <= sig["rss_ego_created"]
     assert off["min_time_gap_s"] < 0.15 < sig["min_time_gap_s"]
+    assert a_min["unsignalled_unsafe"] < -7.5 and -3.6 < a_min["unsafe_signal"] and -3.6 < a_min["comfort"]
+    assert comfort["min_time_gap_s"] < 0.2 < 0.5 < uns["min_time_gap_s"]
 
 
 def test_an_advised_change_without_the_indicator_is_committed_planned_and_tracked():
