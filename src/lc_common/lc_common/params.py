@@ -10,8 +10,11 @@ method on the dataclass and raise the same error.
 """
 from __future__ import annotations
 
+import copy
 import dataclasses
+import functools
 import math
+import os
 from typing import Any, Mapping
 
 import yaml
@@ -111,12 +114,20 @@ def build(cls: type, values: Mapping[str, Any], owner: str | None = None) -> Any
     return obj
 
 
-def load_yaml(path: str, node_name: str) -> dict[str, Any]:
-    """The ``ros__parameters`` mapping of ``node_name`` in a ROS 2 params file."""
+@functools.lru_cache(maxsize=64)
+def _parsed(path: str, mtime_ns: int, size: int) -> Any:
+    """A params file parsed once per version of it (a sweep's runs read the same ten files: PyYAML took
+    about 20 ms of each run)."""
     with open(path, encoding="utf-8") as fh:
-        doc = yaml.safe_load(fh) or {}
+        return yaml.safe_load(fh) or {}
+
+
+def load_yaml(path: str, node_name: str) -> dict[str, Any]:
+    """The ``ros__parameters`` mapping of ``node_name`` in a ROS 2 params file (a copy: callers may change it)."""
+    st = os.stat(path)
+    doc = _parsed(os.path.abspath(path), st.st_mtime_ns, st.st_size)
     section = doc.get(node_name) or doc.get("/**") or {}
-    return dict(section.get("ros__parameters") or {})
+    return copy.deepcopy(dict(section.get("ros__parameters") or {}))
 
 
 def describe(cls: type) -> list[dict[str, Any]]:

@@ -157,11 +157,12 @@ class RssJudge:
         o.state.steering_angle = P.Angle(0.0)
         return o
 
-    def tick(self, ego: dict, others: list[dict]) -> None:
-        """One tick: ``ego`` and ``others`` as dicts with id, x, y, vx, vy, length, width."""
-        ad, W, P = self.ad, self.ad.rss.world, self.ad.physics
+    def scene(self, ego: dict, others: list[dict]) -> tuple:
+        """One tick's road segment, ego object and other objects in ad-rss's types: they do not depend on the
+        parameter set (the dynamics go on the constellations), so ``judge_run`` builds them once per tick for
+        both sets (Boost.Python copies them into each world model)."""
+        W, P = self.ad.rss.world, self.ad.physics
         near = [o for o in others if abs(o["x"] - ego["x"]) <= RANGE_M]
-        self.k += 1
         xs = [ego["x"]] + [o["x"] for o in near]
         x0 = min(xs) - 50.0
         road_len = max(xs) - min(xs) + 100.0
@@ -174,17 +175,25 @@ class RssJudge:
             ls.width.minimum = ls.width.maximum = P.Distance(self.w)
             ls.driving_direction = W.LaneDrivingDirection.Positive
             road.lane_segments.append(ls)
-        e = self._object(0, True, **{k: ego[k] for k in ("x", "y", "vx", "vy", "length", "width")},
-                         x0=x0, road_len=road_len)
+        keys = ("x", "y", "vx", "vy", "length", "width")
+        e = self._object(0, True, **{k: ego[k] for k in keys}, x0=x0, road_len=road_len)
+        objs = [self._object(int(o["id"]), False, **{k: o[k] for k in keys}, x0=x0, road_len=road_len) for o in near]
+        return road, e, objs
+
+    def tick(self, ego: dict, others: list[dict], scene: tuple | None = None) -> None:
+        """One tick: ``ego`` and ``others`` as dicts with id, x, y, vx, vy, length, width (``scene``: theirs from
+        ``scene()``, of a judge with the same road)."""
+        ad, W = self.ad, self.ad.rss.world
+        road, e, objs = self.scene(ego, others) if scene is None else scene
+        self.k += 1
         world = W.WorldModel()
         world.time_index = self.k
         world.default_ego_vehicle_rss_dynamics = self.ego_dyn
-        for o in near:
+        for obj in objs:
             c = W.Constellation()
             c.constellation_type = W.ConstellationType.SameDirection
             c.ego_vehicle = e
-            c.object = self._object(int(o["id"]), False, **{k: o[k] for k in ("x", "y", "vx", "vy", "length", "width")},
-                                    x0=x0, road_len=road_len)
+            c.object = obj
             c.ego_vehicle_rss_dynamics = self.ego_dyn
             c.object_rss_dynamics = self.other_dyn
             c.ego_vehicle_road.append(road)
@@ -251,13 +260,17 @@ def judge_run(series: dict, lanes: int, lane_width_m: float) -> dict | None:
         return None
     t, ego, others = series["t"], series["ego"], series["others"]
     out = {}
+    judges = {name: RssJudge(lanes, lane_width_m, params) for name, params in PARAMETER_SETS.items()}
+    first = next(iter(judges.values()))
+    for k in range(len(t)):
+        e = {f: float(ego[f][k]) for f in ("x", "y", "vx", "vy", "length", "width")}
+        near = [{"id": vid, **{f: float(o[f][k]) for f in ("x", "y", "vx", "vy", "length", "width")}}
+                for vid, o in others.items() if np.isfinite(o["x"][k])]
+        scene = first.scene(e, near)              # the same road and objects for every parameter set
+        for judge in judges.values():
+            judge.tick(e, near, scene)
     for name, params in PARAMETER_SETS.items():
-        judge = RssJudge(lanes, lane_width_m, params)
-        for k in range(len(t)):
-            e = {f: float(ego[f][k]) for f in ("x", "y", "vx", "vy", "length", "width")}
-            near = [{"id": vid, **{f: float(o[f][k]) for f in ("x", "y", "vx", "vy", "length", "width")}}
-                    for vid, o in others.items() if np.isfinite(o["x"][k])]
-            judge.tick(e, near)
+        judge = judges[name]
         eps = judge.episodes(t, ego, others, params["ego"].response_s)
         out[name] = {"dangerous_ticks": sum(1 for r in judge.rows for s in r["by"].values() if s[2]),
                      "episodes": eps,
