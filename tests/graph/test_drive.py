@@ -128,8 +128,18 @@ def test_the_viewer_shows_the_recording_tick_by_tick(driven):
 
 
 def test_a_page_that_goes_away_leaves_the_wheel_neutral_within_0_2_s_and_ctrl_c_ends_the_run(browser_here, tmp_path):
+    """thesis_event3's road and traffic without its expectations: the key is held for as long as the browser
+    takes to show the wheel turned, and on a slow machine (this one, when its speed halves) that is long enough
+    for the lateral motion to count as an unsignalled change (D47), which thesis_event3's expected ACC states do
+    not list.  Asserted here is what the page's going away and Ctrl-C do; exit 0 still says no collision."""
+    import yaml
+    from lc_sim import scenario as scn
+    doc = yaml.safe_load(scn.resolve("thesis_event3").read_text())
+    doc.pop("expect"), doc.pop("expect_under")
+    path = tmp_path / "thesis_event3_unjudged.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
     out = tmp_path / "run"
-    with page("drive.py", "--scenario", "thesis_event3", "--duration", "8", "--port", "0", "--out", str(out)) \
+    with page("drive.py", "--scenario", str(path), "--duration", "8", "--port", "0", "--out", str(out)) \
             as (p, d):
         wait_for(d, "window.lc.frame && window.lc.frame.t > 0.5")
         Person(d).hold(LEFT)
