@@ -95,17 +95,18 @@ def main() -> int:
                         lat[name].append(hit - t0)
                         break
                     time.sleep(0.001)
-        f0, n0, t0 = d.execute_script("return [window.lc.drawn, window.lc.frames, performance.now()]")
+        f0, n0, t0 = d.execute_script("return [window.lc.drawn, window.lc.frames, performance.now()]")   # drawn: one per frame
         time.sleep(5.0)
         f1, n1, t1 = d.execute_script("return [window.lc.drawn, window.lc.frames, performance.now()]")
         vehicles = d.execute_script("return window.lc.frame.vehicles.length")
+        beat_gap_ms = d.execute_script("return window.lc.beatGapMs")   # the page's longest heartbeat gap
         d.find_element("id", "quit").click()
         p.communicate(timeout=120)
     tick_ms = 50.0
     res = {"bench": "drive", "vehicles": vehicles, "tick_ms": tick_ms,
            "key_to_driver_input": pct(lat["/driver/input"]), "key_to_driver_person": pct(lat["/driver/person"]),
            "page_fps": round((f1 - f0) * 1000 / (t1 - t0), 1), "frames_per_s": round((n1 - n0) * 1000 / (t1 - t0), 1),
-           "goal_p99_ms": 50.0}
+           "heartbeat_gap_max_ms": round(beat_gap_ms, 1), "stall_ms": 200.0, "goal_p99_ms": 50.0}
     res["p99_ratio_to_goal"] = round(res["key_to_driver_input"]["p99_ms"] / 50.0, 2)
     res["input_over_person_p50"] = round(res["key_to_driver_input"]["p50_ms"] / res["key_to_driver_person"]["p50_ms"], 2)
     print(json.dumps(res))

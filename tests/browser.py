@@ -16,6 +16,9 @@ REPO = Path(__file__).resolve().parents[1]
 ARTIFACTS = Path(os.environ.get("LC_ARTIFACTS", REPO / "runs" / "artifacts"))
 CHROMIUM = os.environ.get("LC_CHROMIUM", "/usr/bin/chromium")
 CHROMEDRIVER = os.environ.get("LC_CHROMEDRIVER", "/usr/bin/chromedriver")
+#: LC_BROWSER_SLOWDOWN=4: the page's CPU 4x slower (DevTools' throttling), as on this machine at a third of its
+#: speed, to see what the tests do there
+SLOWDOWN = float(os.environ.get("LC_BROWSER_SLOWDOWN", "1"))
 FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--disable-background-timer-throttling", "--disable-renderer-backgrounding", "--window-size=1500,800")
@@ -40,7 +43,10 @@ def chrome():
     opts.binary_location = CHROMIUM
     for a in FLAGS:
         opts.add_argument(a)
-    return webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
+    d = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
+    if SLOWDOWN != 1.0:
+        d.execute_cdp_cmd("Emulation.setCPUThrottlingRate", {"rate": SLOWDOWN})
+    return d
 
 
 def start(script: str, *args: str, timeout_s: float = 60.0) -> tuple[subprocess.Popen, str]:

@@ -31,6 +31,7 @@ from lc_common.road import lane_index
 
 PRESSES = ("speed_up", "speed_down", "ind_left", "ind_right", "gap", "quit")
 PAGE_MESSAGE_MAX_CHARS = 4096
+LIVE_MESSAGES = 3               # the one a page sends as its socket opens, then two heartbeats
 
 
 @dataclass(frozen=True)
@@ -103,6 +104,7 @@ class Controls:
         self.gap_pending = 0
         self.gap_out = False
         self.last_page_s = -math.inf
+        self.heard = 0                  # page messages so far
         self.quit = False
         self.lane: int | None = None
 
@@ -110,6 +112,7 @@ class Controls:
     def page(self, msg: PageState | str, wall_s: float) -> None:
         """A message from the page (parsed by ``parse_page``) at wall time ``wall_s``."""
         self.last_page_s = wall_s
+        self.heard += 1
         if isinstance(msg, PageState):
             self.held = msg
             if msg.axis is not None:
@@ -135,6 +138,11 @@ class Controls:
 
     def stalled(self, wall_s: float) -> bool:
         return wall_s - self.last_page_s > self.p.stall_s
+
+    def live(self, wall_s: float) -> bool:
+        """The page's heartbeat is running: ``LIVE_MESSAGES`` messages heard, the last within ``stall_s``.  The run
+        waits for it (lc_web reports ready only then), so t = 0 never starts on a page still loading."""
+        return self.heard >= LIVE_MESSAGES and not self.stalled(wall_s)
 
     # -- the tick ---------------------------------------------------------------------
     def step(self, dt_s: float, wall_s: float, y_m: float) -> list[c.Diag]:

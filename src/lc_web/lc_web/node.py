@@ -99,7 +99,9 @@ class WebNode(LcNode):
             self.pages = n
 
     def _check_ready(self) -> None:
-        if self.params.wait_for_page and self.pages == 0:
+        with self.lock:
+            waiting = self.pages == 0 or not self.controls.live(time.perf_counter())
+        if self.params.wait_for_page and waiting:
             return
         super()._check_ready()
 

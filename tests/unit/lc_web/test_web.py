@@ -101,6 +101,22 @@ def test_a_silent_page_gives_neutral_input_within_the_stall_time_and_says_so():
     assert k.wheel == 0.0
 
 
+def test_the_page_is_live_once_its_heartbeat_runs_and_not_once_it_goes_quiet():
+    """lc_web reports ready (lc_sim starts t = 0) only on a live page: the message of the socket's opening alone
+    is not one (a slow page then left the bridge 0.35 s without a heartbeat and the run began neutral)."""
+    k = controls(stall_s=0.2)
+    assert not k.live(0.0)
+    k.page(PageState(0, None), 0.0)                  # the socket opened
+    assert not k.live(0.01)
+    k.page(PageState(0, None), 0.05)
+    assert not k.live(0.06)
+    k.page(PageState(0, None), 0.10)                 # the third: the heartbeat runs
+    assert k.live(0.11) and k.live(0.30)
+    assert not k.live(0.3001)                        # quiet for more than stall_s: no longer live
+    k.page("speed_up", 0.4)                          # a press counts as a message
+    assert k.live(0.41)
+
+
 def test_no_page_yet_is_neutral_without_a_report():
     k = controls()
     assert k.step(DT, 10.0, 1.85) == [] and k.wheel == 0.0

@@ -3,9 +3,10 @@
 // from elsewhere. window.lc holds what a test reads: the frame shown, frames drawn, frame rate.
 "use strict";
 // lc.pressed: the wall time [ms since the epoch] of the last press (bench/bench_drive.py); lc.frameAt: when the
-// frame shown arrived [performance.now() ms] (the tests' person: how old what it sees is)
+// frame shown arrived [performance.now() ms] (the tests' person: how old what it sees is); lc.beatGapMs: the
+// longest time between two heartbeats the page sent (over the bridge's 0.2 s it goes neutral: a page too slow)
 const lc = window.lc = { frame: null, frames: 0, drawn: 0, fps: 0, mode: null, ended: false, sent: 0, pressed: 0,
-                         frameAt: 0 };
+                         frameAt: 0, beatGapMs: 0, beatGapAt: 0 };
 const $ = (id) => document.getElementById(id);
 const canvas = $("road"), g = canvas.getContext("2d");
 const BEHIND_M = 30, AHEAD_M = 100, LATERAL = 1.6;
@@ -14,11 +15,17 @@ let ws = null, road = { lanes: 2, lane_width_m: 3.7 };
 // ---- drawing ----------------------------------------------------------------------------------------------
 function fmt(v, unit, nd = 1) { return v === null || v === undefined ? "-" : `${v.toFixed(nd)} ${unit}`; }
 
+// A frame is drawn once, when it arrives (one per tick, 20 Hz): redrawing the same frame at the display's rate
+// took the main thread from the heartbeat on a slow machine (headless Chromium draws in software).
+let drawPending = false;
+function drawSoon() { if (!drawPending) { drawPending = true; requestAnimationFrame(draw); } }
+
 function draw() {
+  drawPending = false;
   const f = lc.frame;
   const W = canvas.width, H = canvas.height;
   g.fillStyle = "#3a3d40"; g.fillRect(0, 0, W, H);
-  if (!f) { requestAnimationFrame(draw); return; }
+  if (!f) return;
   const sx = W / (BEHIND_M + AHEAD_M), sy = sx * LATERAL;
   const roadW = f.road.lanes * f.road.lane_width_m;
   const y0 = H / 2 + (roadW / 2) * sy;                      // screen y of the road's right edge (y = 0)
@@ -54,11 +61,11 @@ function draw() {
   }
   car(f.ego.x, f.ego.y, f.ego.psi, f.ego.length, f.ego.width, "#3d8bfd", `you ${(f.ego.v * 3.6).toFixed(0)}`);
   lc.drawn++;
-  requestAnimationFrame(draw);
 }
 
 function show(f) {
   lc.frame = f; lc.frames++; lc.frameAt = performance.now();
+  drawSoon();
   $("clock").textContent = `t = ${f.t.toFixed(2)} s`;
   const k = f.cluster;
   $("speed").innerHTML = `${k.v_kmh.toFixed(0)} <small>km/h</small>`;
@@ -93,6 +100,12 @@ const held = { left: false, right: false };
 let axis = null, lastPads = {};
 function send(m) { if (ws && ws.readyState === 1) { ws.send(JSON.stringify(m)); lc.sent++; } }
 function sendState() { send({ type: "state", steer: (held.left ? 1 : 0) - (held.right ? 1 : 0), axis }); }
+let lastBeat = null;
+function heartbeat() {
+  const now = performance.now();
+  if (lastBeat !== null && now - lastBeat > lc.beatGapMs) { lc.beatGapMs = now - lastBeat; lc.beatGapAt = now; }
+  lastBeat = now; sendState();
+}
 function press(what) { lc.pressed = performance.timeOrigin + performance.now(); send({ type: "press", what }); }
 const PRESS_KEYS = { ArrowUp: "speed_up", ArrowDown: "speed_down", KeyW: "speed_up", KeyS: "speed_down",
                      KeyQ: "ind_left", KeyE: "ind_right", KeyG: "gap" };
@@ -150,19 +163,22 @@ $("slider").oninput = () => { playing = false; $("play").textContent = "Play"; s
 // ---- the connection ---------------------------------------------------------------------------------------
 function connect() {
   ws = new WebSocket(`ws://${location.host}/ws`);
-  ws.onopen = () => { $("status").textContent = "connected"; sendState(); };
+  // the heartbeat from the moment the socket is open (not from the hello: its round trip left the bridge
+  // without a message for over 0.2 s on a slow machine just as the run started); a recording's page stops it
+  let beats = null;
+  ws.onopen = () => { $("status").textContent = "connected"; heartbeat(); beats = setInterval(heartbeat, 50); };
   ws.onmessage = async (ev) => {
     const m = JSON.parse(ev.data);
     if (m.type === "hello") {
       lc.mode = m.mode; road = m.road || road;
       $("mode").textContent = m.mode === "drive" ? "you drive: the system controls the speed" : `recording: ${m.title || ""}`;
       if (m.mode === "view") {
+        clearInterval(beats);
         $("player").style.display = "flex"; $("help").style.display = "none"; $("quitpanel").style.display = "none";
         recording = await (await fetch("/frames.json")).json();
         $("slider").max = String(recording.length - 1); seek(0);
         $("status").textContent = `${recording.length} frames`;
       } else {
-        setInterval(sendState, 50);           // the heartbeat: without it the bridge goes neutral in 0.2 s
         setInterval(pollPad, 20);
       }
     } else if (m.type === "frame") { show(m); }
@@ -175,4 +191,4 @@ let fpsN = 0, fpsT = performance.now();
 setInterval(() => { const now = performance.now(); lc.fps = (lc.drawn - fpsN) * 1000 / (now - fpsT);
                     fpsN = lc.drawn; fpsT = now; $("fps").textContent = `${lc.fps.toFixed(0)} fps`; }, 1000);
 connect();
-requestAnimationFrame(draw);
+drawSoon();
