@@ -178,9 +178,10 @@ def test_a_garbled_readiness_message_does_not_kill_the_simulator(tmp_path):
     try:
         node = rclpy.create_node("garbled_publisher")
         pub = node.create_publisher(READY.msg, READY.name, READY.pub_qos)
-        # follow_short's 25 s, not event_03's 8: on a quiet machine the 8 s run once ended before DDS had matched
-        # this publisher with lc_sim's reader (no garbled message arrived, the test failed for nothing)
-        p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "follow_short", "--out", str(out)],
+        # event_03 (8 s): the shipped DDS profile's 40 start-up announcements 0.1 s apart match this publisher
+        # with lc_sim's reader within a second (before them, an 8 s run once ended before the match: follow_short's
+        # 25 s were used instead); the assertion on ``matched`` below still says when nothing was tested
+        p = subprocess.Popen([sys.executable, str(RUN_HIGHWAY), "--scenario", "event_03", "--out", str(out)],
                              cwd=REPO, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
         end = time.time() + 90
         while p.poll() is None and time.time() < end:

@@ -36,6 +36,7 @@ import numpy as np
 from lc_common import rules
 
 RANGE_M = 150.0          # vehicles further along the road than this are not in the world model
+STATE_FIELDS = ("x", "y", "vx", "vy", "length", "width")   # what scene() reads of each vehicle [m, m/s]
 ACCEL_TOL_MPS2 = 0.1     # the ego's acceleration may exceed the restriction by this (one tick's lag)
 
 
@@ -175,16 +176,15 @@ class RssJudge:
             ls.width.minimum = ls.width.maximum = P.Distance(self.w)
             ls.driving_direction = W.LaneDrivingDirection.Positive
             road.lane_segments.append(ls)
-        keys = ("x", "y", "vx", "vy", "length", "width")
-        e = self._object(0, True, **{k: ego[k] for k in keys}, x0=x0, road_len=road_len)
-        objs = [self._object(int(o["id"]), False, **{k: o[k] for k in keys}, x0=x0, road_len=road_len) for o in near]
+        e = self._object(0, True, **{k: ego[k] for k in STATE_FIELDS}, x0=x0, road_len=road_len)
+        objs = [self._object(int(o["id"]), False, **{k: o[k] for k in STATE_FIELDS}, x0=x0, road_len=road_len)
+                for o in near]
         return road, e, objs
 
-    def tick(self, ego: dict, others: list[dict], scene: tuple | None = None) -> None:
-        """One tick: ``ego`` and ``others`` as dicts with id, x, y, vx, vy, length, width (``scene``: theirs from
-        ``scene()``, of a judge with the same road)."""
+    def tick(self, scene: tuple) -> None:
+        """One tick of ``scene()``'s road and objects (of this judge or one with the same road)."""
         ad, W = self.ad, self.ad.rss.world
-        road, e, objs = self.scene(ego, others) if scene is None else scene
+        road, e, objs = scene
         self.k += 1
         world = W.WorldModel()
         world.time_index = self.k
@@ -263,12 +263,12 @@ def judge_run(series: dict, lanes: int, lane_width_m: float) -> dict | None:
     judges = {name: RssJudge(lanes, lane_width_m, params) for name, params in PARAMETER_SETS.items()}
     first = next(iter(judges.values()))
     for k in range(len(t)):
-        e = {f: float(ego[f][k]) for f in ("x", "y", "vx", "vy", "length", "width")}
-        near = [{"id": vid, **{f: float(o[f][k]) for f in ("x", "y", "vx", "vy", "length", "width")}}
+        e = {f: float(ego[f][k]) for f in STATE_FIELDS}
+        near = [{"id": vid, **{f: float(o[f][k]) for f in STATE_FIELDS}}
                 for vid, o in others.items() if np.isfinite(o["x"][k])]
         scene = first.scene(e, near)              # the same road and objects for every parameter set
         for judge in judges.values():
-            judge.tick(e, near, scene)
+            judge.tick(scene)
     for name, params in PARAMETER_SETS.items():
         judge = judges[name]
         eps = judge.episodes(t, ego, others, params["ego"].response_s)

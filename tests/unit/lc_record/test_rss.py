@@ -24,12 +24,12 @@ def car(x, y, vx, vy=0.0, i=1):
 @pytest.mark.parametrize("v_r,v_f", [(25.0, 25.0), (30.0, 20.0), (20.0, 28.0)])
 def test_the_safe_distance_is_rss_formula_both_ways(params, v_r, v_f):
     j = RssJudge(2, W, params)
-    j.tick(car(0.0, 1.85, v_r, i=0), [car(60.0, 1.85, v_f)])              # the ego behind
+    j.tick(j.scene(car(0.0, 1.85, v_r, i=0), [car(60.0, 1.85, v_f)]))              # the ego behind
     lon_safe, lat_safe, dangerous, safe, current = j.rows[-1]["by"][1]
     assert safe == pytest.approx(d_min(v_r, v_f, params["ego"], params["other"]), rel=1e-3, abs=0.01)
     assert current == pytest.approx(60.0 - 4.8)
     assert lon_safe == (current > safe) and not lat_safe and dangerous == (not lon_safe)
-    j.tick(car(60.0, 1.85, v_f, i=0), [car(0.0, 1.85, v_r)])              # the other behind: its dynamics
+    j.tick(j.scene(car(60.0, 1.85, v_f, i=0), [car(0.0, 1.85, v_r)]))              # the other behind: its dynamics
     safe = j.rows[-1]["by"][1][3]
     assert safe == pytest.approx(d_min(v_r, v_f, params["other"], params["ego"]), rel=1e-3, abs=0.01)
 
@@ -38,7 +38,7 @@ def test_the_documented_defaults_call_ordinary_following_unsafe_and_the_highway_
     for gap_s, default_ok, highway_ok in ((1.5, False, True), (2.0, False, True), (1.0, False, False)):
         for params, ok in ((DEFAULT, default_ok), (HIGHWAY, highway_ok)):
             j = RssJudge(2, W, params)
-            j.tick(car(0.0, 1.85, 25.0, i=0), [car(4.8 + 25.0 * gap_s, 1.85, 25.0)])
+            j.tick(j.scene(car(0.0, 1.85, 25.0, i=0), [car(4.8 + 25.0 * gap_s, 1.85, 25.0)]))
             assert (not j.rows[-1]["by"][1][2]) == ok, (gap_s, params is DEFAULT)
 
 
@@ -101,9 +101,9 @@ def test_the_profiles_closed_form_is_ad_rss_s_highway_distance(v_r, v_f):
     """lc_common.rules' RSS distance (the regulation profile's) against ad-rss's, the highway set, both roles."""
     from lc_common import rules
     j = RssJudge(2, W, HIGHWAY)
-    j.tick(car(0.0, 1.85, v_r, i=0), [car(80.0, 1.85, v_f)])
+    j.tick(j.scene(car(0.0, 1.85, v_r, i=0), [car(80.0, 1.85, v_f)]))
     assert j.rows[-1]["by"][1][3] == pytest.approx(
         rules.rss_lon_safe_m(v_r, v_f, rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER), rel=1e-3, abs=0.01)
-    j.tick(car(80.0, 1.85, v_f, i=0), [car(0.0, 1.85, v_r)])
+    j.tick(j.scene(car(80.0, 1.85, v_f, i=0), [car(0.0, 1.85, v_r)]))
     assert j.rows[-1]["by"][1][3] == pytest.approx(
         rules.rss_lon_safe_m(v_r, v_f, rules.RSS_HIGHWAY_OTHER, rules.RSS_HIGHWAY_EGO), rel=1e-3, abs=0.01)
