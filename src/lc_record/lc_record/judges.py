@@ -77,10 +77,18 @@ def judge_change(series: dict, rec: dict, lane_width_m: float, a_lat_f: np.ndarr
                 brake = max(brake, rules.rear_decel_needed_mps2(gap, o["vx"][k], ego["vx"][k]))
     a_peak = float(np.max(np.abs(a_lat_f[ks]))) if ks.size else 0.0
     j_peak = float(np.max(np.abs(j_lat[ks]))) if ks.size else 0.0
-    decel = float(max(0.0, -np.min(ego["ax"][ks]))) if ks.size else 0.0
+    def decel_of(k):
+        return float(max(0.0, -np.min(ego["ax"][k]))) if k.size else 0.0
+    decel = decel_of(ks)
+    # the same over R79's manoeuvre (from the side reaching the line: the ego moving into the target lane) and
+    # before it (the indicator on, the ego still in its lane: its ACC's braking for its own lead, a change
+    # waiting or suppressed); R171 6.2.4.3 says "during a lane change", the headline keeps the whole procedure
+    decel_manoeuvre = None if rear_from is None else decel_of(ks[ks >= rear_from])
+    decel_before = decel_of(ks if rear_from is None else ks[ks < rear_from])
     r171 = {"lat_accel_mps2": a_peak, "lat_jerk_mps3": j_peak,
             "rear_decel_needed_mps2": brake if math.isfinite(brake) else None,
-            "decel_mps2": decel,
+            "decel_mps2": decel, "decel_before_manoeuvre_mps2": decel_before,
+            "decel_manoeuvre_mps2": decel_manoeuvre,
             "ok_lat_accel": bool(a_peak <= rules.R171_LAT_ACCEL_MPS2),
             "ok_lat_jerk": bool(j_peak <= rules.R171_LAT_JERK_MPS3),
             "ok_rear_decel": bool(brake <= rules.R171_REAR_DECEL_MPS2),

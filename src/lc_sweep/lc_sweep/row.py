@@ -44,6 +44,8 @@ def outcome(eng) -> dict:
     advised = [t for t, level, _ in s["advice"] if level == "OK"]
     judged = totals(lcs)
     r171_system = sorted({v for c in lcs for v in c["judges"]["r171"]["violated"] if v in R171_SYSTEM})
+    in_manoeuvre = [c["judges"]["r171"]["decel_manoeuvre_mps2"] for c in lcs]
+    in_manoeuvre = [d for d in in_manoeuvre if d is not None]
     nb = [c[k] for c in lcs for k in ("min_ttc_s", "min_time_gap_s")]
     rss = judge_run(s, eng.sc.lanes, eng.sc.lane_width_m) or {}
     hw, df = rss.get("highway", {}), rss.get("default", {})
@@ -65,6 +67,7 @@ def outcome(eng) -> dict:
             "maneuver_states": "|".join(m.get("maneuver_states", [])), "final_lane": m.get("final_lane"),
             "r79_violations": judged["r79_violations"], "r79_min_margin_m": judged["r79_min_margin_m"],
             "r171_violated": "|".join(judged["r171_violated"]), "r171_system": "|".join(r171_system),
+            "r171_decel_manoeuvre_mps2": max(in_manoeuvre) if in_manoeuvre else None,
             "lc_min_ttc_s": _least(nb[0::2]), "lc_min_time_gap_s": _least(nb[1::2]),
             "rss_ego_created": hw.get("ego_created"), "rss_ego_lateral": hw.get("ego_lateral"),
             "rss_other_created": hw.get("other_created"),
@@ -128,7 +131,7 @@ def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
            "min_accel_mps2": None, "max_jerk_mps3": None, "advised": False, "first_advice_s": None,
            "lc_started": 0, "lc_completed": 0, "lc_aborted": 0, "lc_time_s": None,
            "first_maneuver_state": None, "maneuver_states": "", "final_lane": None, "r79_violations": 0,
-           "r79_min_margin_m": None, "r171_violated": "", "r171_system": "", "lc_min_ttc_s": None,
+           "r79_min_margin_m": None, "r171_violated": "", "r171_system": "", "r171_decel_manoeuvre_mps2": None, "lc_min_ttc_s": None,
            "lc_min_time_gap_s": None, "rss_ego_created": None, "rss_ego_lateral": None, "rss_other_created": None, "rss_ego_improper": None,
            "rss_default_ego_created": None, "rss_ego_responsible": None, "steer_onset_s": None, "lc_seen_s": None,
            "lc_seen_delay_s": None, "sim_s": None, "error": None}

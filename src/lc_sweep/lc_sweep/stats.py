@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from lc_common import rules
+
 
 # -- outputs -----------------------------------------------------------------------------------------
 def upper_bound(k: int, n: int, conf: float = 0.95) -> float | None:
@@ -73,6 +75,9 @@ def aggregates(rows: list[dict]) -> dict:
             "profiles": dict(sorted(_count(r.get("profile") for r in rows).items())),
             "r79_violation_runs": sum(1 for r in rows if r.get("r79_violations")),
             "r171_violation_runs": sum(1 for r in rows if r.get("r171_system")),
+            # of them, the runs that braked beyond R171's 2 m/s^2 in R79's manoeuvre (moving over, not before)
+            "r171_manoeuvre_decel_runs": sum(1 for r in rows if (r.get("r171_decel_manoeuvre_mps2") or 0.0)
+                                             > rules.R171_DECEL_MPS2),
             "rss_ego_created_runs": sum(1 for r in rows if r.get("rss_ego_created")),
             "rss_ego_lateral_runs": sum(1 for r in rows if r.get("rss_ego_lateral")),
             "rss_other_created_runs": sum(1 for r in rows if r.get("rss_other_created")),

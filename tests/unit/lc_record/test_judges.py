@@ -48,6 +48,22 @@ def test_braking_during_the_change_beyond_2_mps2_breaks_r171():
     (rc,) = lane_change_metrics(s, TRANSITIONS, None, W)
     assert rc["judges"]["r171"]["decel_mps2"] == pytest.approx(2.5)
     assert rc["judges"]["r171"]["violated"] == ["decel"]
+    # the side reaches the line at 3.03 s (the first tick over it 3.05 s): all of it in R79's manoeuvre
+    assert rc["judges"]["r171"]["decel_manoeuvre_mps2"] == pytest.approx(2.5)
+    assert rc["judges"]["r171"]["decel_before_manoeuvre_mps2"] == 0.0
+
+
+def test_braking_with_the_indicator_on_before_the_ego_moves_over_is_told_apart_from_braking_in_the_manoeuvre():
+    """The record starts at 2.0 s (E4), the side reaches the line at 3.03 s: braking at 2.2-2.8 s is the
+    procedure's (the ego still in its lane), not the manoeuvre's; the headline decel (the whole procedure) has it."""
+    s = series()
+    t = s["t"]
+    s["ego"]["ax"] = np.where((t > 2.2) & (t < 2.8), -3.0, np.where((t > 4.0) & (t < 4.2), -1.0, 0.0))
+    (rc,) = lane_change_metrics(s, TRANSITIONS, None, W)
+    r171 = rc["judges"]["r171"]
+    assert r171["decel_mps2"] == pytest.approx(3.0) and r171["violated"] == ["decel"]
+    assert r171["decel_before_manoeuvre_mps2"] == pytest.approx(3.0)
+    assert r171["decel_manoeuvre_mps2"] == pytest.approx(1.0)
 
 
 def test_a_change_that_never_reached_the_line_has_no_r79_check():
@@ -57,3 +73,4 @@ def test_a_change_that_never_reached_the_line_has_no_r79_check():
     (rc,) = lane_change_metrics(s, [{"t_s": 2.0, "event": "E4", "state": "LANE_CHANGE"},
                                     {"t_s": 6.0, "event": "E14", "state": "FOLLOW"}], None, W)
     assert rc["judges"]["r79"] is None and totals([rc])["r79_checked"] == 0
+    assert rc["judges"]["r171"]["decel_manoeuvre_mps2"] is None      # no manoeuvre: it never reached the line

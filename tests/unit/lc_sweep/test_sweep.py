@@ -192,3 +192,22 @@ def test_a_histogram_of_one_value_up_to_rounding_gets_one_bin_not_a_crash():
     counts, edges, _ = plt.subplots()[1].hist(v, **hist_bins(v))
     assert counts.tolist() == [3.0] and edges[0] < 5.15 < edges[-1]
     assert hist_bins(np.array([1.0, 2.0])) == {"bins": 40}
+
+
+def test_r171_braking_is_counted_for_the_procedure_and_apart_for_the_manoeuvre():
+    """sweep.json's r171_violation_runs counts the runs braking beyond 2 m/s^2 from the indicator on
+    (r171_system); r171_manoeuvre_decel_runs those of them that did so while moving over (R79's manoeuvre):
+    random_3lane run 3 braked for its own lead with the change suppressed and never moved; run 17 braked at
+    5.1 m/s^2 while crossing."""
+    rows = [{"r171_system": "decel", "r171_decel_manoeuvre_mps2": None},       # suppressed: never moved over
+            {"r171_system": "decel", "r171_decel_manoeuvre_mps2": 5.14},       # braking while crossing
+            {"r171_system": "decel", "r171_decel_manoeuvre_mps2": 2.0},        # 2.0 is within the bound
+            {"r171_system": "", "r171_decel_manoeuvre_mps2": 0.4}]
+    base = {"run": 0, "collision": False, "collision_class": None, "collision_from": None, "failure": False,
+            "failure_kinds": "", "error": None, "handed_time_gap": False, "invalid": False, "advised": True,
+            "lc_started": 1, "lc_completed": 1, "lc_aborted": 0, "first_maneuver_state": "S1_NORMAL_LC",
+            "profile": "regulation", **{k: 1.0 for k in ("min_gap_m", "min_ttc_s", "min_time_gap_s",
+            "max_accel_mps2", "min_accel_mps2", "max_jerk_mps3", "lc_time_s", "r79_min_margin_m",
+            "lc_min_time_gap_s", "wall_s")}}
+    agg = sw.aggregates([dict(base, **r, run=k) for k, r in enumerate(rows)])
+    assert agg["r171_violation_runs"] == 3 and agg["r171_manoeuvre_decel_runs"] == 1
