@@ -54,6 +54,10 @@ class MpcParams:
                                                           "eq. 4.2.36, 0.3 g; not in the thesis's MPC: D31)")
     a_max_mps2: float = param(2.94, "m/s^2", 0.1, 12.0, "acceleration bound of the moves (eq. 4.2.36, 0.3 g)")
     h_min_s: float = param(0.5, "s", 0.0, 3.0, "time gap kept to the leads (soft); the TIV threshold of section 3.2")
+    brake_margin_mps2: float = param(0.0, "m/s^2", 0.0, 12.0,
+                                     "D50: if > 0, each lead's gap also holds the distance the ego needs to shed its "
+                                     "closing speed at this deceleration, (v - v_lead)^2 / (2 b), with v the last "
+                                     "plan's predicted speed; 0 = the time gap alone (the thesis)")
     slack_weight: float = param(1e4, "1/m^2", 1.0, 1e9, "rho, penalty of the gap slack")
     solver: str = param("daqp", "", doc="QP solver: daqp (dual active set, exact; shipped) or osqp (ADMM to eps)",
                         choices=("daqp", "osqp"))
@@ -334,6 +338,7 @@ class LongitudinalMpc:
         self.qp = self.new_solver()
         self._u_prev = 0.0
         self._last_plan: np.ndarray | None = None
+        self._last_v: np.ndarray | None = None     # the last plan's predicted speeds, one step on (D50)
 
     def new_solver(self):
         """A QP back-end for this problem, not set up yet (it sets up on its first solve)."""
@@ -357,6 +362,7 @@ class LongitudinalMpc:
         hi = [np.full(Nc, p.f_max_n), np.full(Nc, p.df_max_n) + e0, p.v_max_mps - vfree, self.m * p.a_max_mps2 + va]
         k = np.arange(1, N + 1) * p.tick_s
         free = self.Fp @ x0 + p.h_min_s * vfree
+        v_bar = vfree if self._last_v is None else self._last_v
         for i in range(self.n_leads):
             ld = leads[i] if i < len(leads) else None
             lo.append(np.full(N, -np.inf))
@@ -364,7 +370,7 @@ class LongitudinalMpc:
                 hi.append(np.full(N, np.inf))
             else:
                 x_l, v_l, half = ld
-                hi.append(x_l + v_l * k - half - free)
+                hi.append(x_l + v_l * k - half - free - self.brake_margin(v_bar, v_l))
         if follower is None:
             lo.append(np.full(N, -np.inf))
         else:
@@ -374,6 +380,18 @@ class LongitudinalMpc:
         lo.append(np.zeros(1))
         hi.append(np.full(1, np.inf))
         return q, np.concatenate(lo), np.concatenate(hi)
+
+    def brake_margin(self, v: np.ndarray, v_lead: float) -> np.ndarray:
+        """D50: the distance to shed the closing speed ``v - v_lead`` at ``brake_margin_mps2`` [m], per step (0 when
+        not closing, or with the margin off).  ``v`` is the last plan's prediction, so the bound stays linear in
+        the moves (one linearisation per tick, as a real-time iteration does).  With it the short horizon (Np dT
+        = 2.5 s) sees a fast-closing lead early enough to be left at the comfort deceleration; without it the
+        time gap alone becomes active only within 2.5 s of it, too late for 2 m/s^2 (random_3lane run 17)."""
+        b = self.p.brake_margin_mps2
+        if b <= 0.0:
+            return np.zeros(self.N)
+        dv = np.maximum(np.asarray(v, dtype=float) - v_lead, 0.0)
+        return dv * dv / (2.0 * b)
 
     def step(self, x0: np.ndarray, r: np.ndarray, leads: list, follower=None) -> MpcResult:
         """One MPC step from state x0 = [p, v] with reference r (Np positions)."""
@@ -412,6 +430,7 @@ class LongitudinalMpc:
         pu = self.Pp @ Ufull
         pp = self.Fp @ x0 + pu
         pv = self.Fv @ x0 + self.Pv @ Ufull
+        self._last_v = np.append(pv[1:], pv[-1])
         n0 = 3 * self.nc + self.N                # rows before the gap constraints
         gap_hi = u[n0:n0 + self.n_leads * self.N].reshape(self.n_leads, self.N)
         lhs = self.G @ Ufull
@@ -421,7 +440,7 @@ class LongitudinalMpc:
 
     def reset(self, u_prev: float) -> None:
         """Start a new lane change from the force currently applied (bumpless)."""
-        self._u_prev, self._last_plan = float(u_prev), None
+        self._u_prev, self._last_plan, self._last_v = float(u_prev), None, None
 
     @property
     def u_prev(self) -> float:

@@ -230,3 +230,29 @@ def test_tracking_releases_when_settled_or_at_the_timeout():
     assert tr.update(t, x_plan - 3.0, y_end, 28.0, lateral_end=True, gap_limited=True)[0] == "settled"
     tr = Tracking(PlanClock(REF), 0.0, sp)                       # on the plan mid-change: no release
     _drive_as_planned(tr, t - 1.0)
+
+
+def test_the_brake_margin_leaves_a_fast_closing_lead_at_the_comfort_deceleration():
+    """D50 (random_3lane run 17 under regulation): a lead 55 m ahead at 13 m/s, the ego at 25 m/s on the plan's
+    25 -> 28 m/s reference, moves bounded to -2 m/s^2 (R171 6.2.4.3).  Shedding 12 m/s at 2 m/s^2 takes 6 s and
+    closes 12^2 / (2 * 2) = 36 m of the 50.2 m gap; the time gap alone is active only within the 2.5 s horizon,
+    by when that is too late.  Without the margin the MPC first follows the reference up (0.3 g) and then, at its
+    2 m/s^2, runs into the lead; with it the first move brakes and the ego ends behind it at about h_min."""
+    def run(margin):
+        prm = build(MpcParams, {"a_min_mps2": -2.0, "h_min_s": 0.6, "brake_margin_mps2": margin})
+        r = closed_loop(1.0, seconds=8.0, leads=[(55.0, 13.0)], params=prm)
+        x = np.cumsum(np.concatenate([[0.0], r["v"][:-1]])) * P.tick_s
+        return r, 55.0 + 13.0 * r["t"] - x - 4.8
+    r, gap = run(0.0)
+    assert r["a"][0] > 1.0 and gap.min() < 0.0                        # the time gap alone: into the lead
+    r, gap = run(2.0)
+    assert r["ok"].all() and r["a"][0] < -1.5 and r["a"].min() >= -2.0 - 1e-6
+    assert gap.min() > 0.9 * 0.6 * 13.0                               # behind it at about h_min, never closer
+
+
+def test_the_brake_margin_is_the_distance_to_shed_the_closing_speed_and_nothing_when_not_closing():
+    mpc = LongitudinalMpc(build(MpcParams, {"brake_margin_mps2": 2.0}), VEH.mass_kg, VEH.damping_n_s_per_m)
+    m = mpc.brake_margin(np.array([25.0, 20.0, 13.0, 10.0]), 13.0)
+    assert m.tolist() == [144.0 / 4.0, 49.0 / 4.0, 0.0, 0.0]
+    off = LongitudinalMpc(P, VEH.mass_kg, VEH.damping_n_s_per_m)
+    assert not off.brake_margin(np.full(P.np_steps, 30.0), 13.0).any()    # the thesis: the time gap alone

@@ -29,8 +29,11 @@ def test_the_shipped_files_are_the_regulation_profile_and_the_thesis_profile_res
     d = ManeuverParams()
     assert (d.profile, d.a_lat_max_mps2, d.a_dec_mps2) == (th.profile, th.a_lat_max_mps2, th.a_dec_mps2)
     mpc = load_yaml(str(topology.MPC.params_file), topology.MPC.name)["mpc"]
-    assert mpc["a_min_mps2"] == -2.0 and profile_overrides("thesis")[topology.MPC] == {"mpc.a_min_mps2": -2.94}
-    assert MpcParams().a_min_mps2 == -2.94
+    assert (mpc["a_min_mps2"], mpc["h_min_s"], mpc["brake_margin_mps2"]) == (-2.0, 0.6, 2.0)    # R171, D50
+    assert profile_overrides("thesis")[topology.MPC] == {"mpc.a_min_mps2": -2.94, "mpc.brake_margin_mps2": 0.0,
+                                                         "mpc.h_min_s": 0.5}
+    d = MpcParams()
+    assert (d.a_min_mps2, d.h_min_s, d.brake_margin_mps2) == (-2.94, 0.5, 0.0)
 
 
 def test_the_profile_comes_from_the_file_then_the_command_line_with_its_expectations(scenario_file):
