@@ -44,8 +44,7 @@ def outcome(eng) -> dict:
     advised = [t for t, level, _ in s["advice"] if level == "OK"]
     judged = totals(lcs)
     r171_system = sorted({v for c in lcs for v in c["judges"]["r171"]["violated"] if v in R171_SYSTEM})
-    in_manoeuvre = [c["judges"]["r171"]["decel_manoeuvre_mps2"] for c in lcs]
-    in_manoeuvre = [d for d in in_manoeuvre if d is not None]
+    in_manoeuvre = [d for c in lcs if (d := c["judges"]["r171"]["decel_manoeuvre_mps2"]) is not None]
     nb = [c[k] for c in lcs for k in ("min_ttc_s", "min_time_gap_s")]
     rss = judge_run(s, eng.sc.lanes, eng.sc.lane_width_m) or {}
     hw, df = rss.get("highway", {}), rss.get("default", {})

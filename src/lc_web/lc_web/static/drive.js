@@ -6,7 +6,7 @@
 // frame shown arrived [performance.now() ms] (the tests' person: how old what it sees is); lc.beatGapMs: the
 // longest time between two heartbeats the page sent (over the bridge's 0.2 s it goes neutral: a page too slow)
 const lc = window.lc = { frame: null, frames: 0, drawn: 0, fps: 0, mode: null, ended: false, sent: 0, pressed: 0,
-                         frameAt: 0, beatGapMs: 0, beatGapAt: 0 };
+                         frameAt: 0, beatGapMs: 0 };
 const $ = (id) => document.getElementById(id);
 const canvas = $("road"), g = canvas.getContext("2d");
 const BEHIND_M = 30, AHEAD_M = 100, LATERAL = 1.6;
@@ -103,7 +103,7 @@ function sendState() { send({ type: "state", steer: (held.left ? 1 : 0) - (held.
 let lastBeat = null;
 function heartbeat() {
   const now = performance.now();
-  if (lastBeat !== null && now - lastBeat > lc.beatGapMs) { lc.beatGapMs = now - lastBeat; lc.beatGapAt = now; }
+  if (lastBeat !== null) lc.beatGapMs = Math.max(lc.beatGapMs, now - lastBeat);
   lastBeat = now; sendState();
 }
 function press(what) { lc.pressed = performance.timeOrigin + performance.now(); send({ type: "press", what }); }
