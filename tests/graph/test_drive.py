@@ -134,7 +134,8 @@ def test_the_viewer_shows_the_recording_tick_by_tick(driven):
         d.save_screenshot(str(ARTIFACTS / "view.png"))
 
 
-def test_a_page_that_goes_away_leaves_the_wheel_neutral_within_0_2_s_and_ctrl_c_ends_the_run(browser_here, tmp_path):
+def test_a_page_that_goes_away_leaves_the_wheel_neutral_within_0_2_s_and_ctrl_c_ends_the_run(browser_here, tmp_path,
+                                                                                           scenario_file):
     """thesis_event3's road and traffic without its expectations: the key is held for as long as the browser
     takes to show the wheel turned, and on a slow machine (this one, when its speed halves) that is long enough
     for the lateral motion to count as an unsignalled change (D47), which thesis_event3's expected ACC states do
@@ -143,8 +144,7 @@ def test_a_page_that_goes_away_leaves_the_wheel_neutral_within_0_2_s_and_ctrl_c_
     from lc_sim import scenario as scn
     doc = yaml.safe_load(scn.resolve("thesis_event3").read_text())
     doc.pop("expect"), doc.pop("expect_under")
-    path = tmp_path / "thesis_event3_unjudged.yaml"
-    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    path = scenario_file(doc, "thesis_event3_unjudged.yaml")
     out = tmp_path / "run"
     with page("drive.py", "--scenario", str(path), "--duration", "8", "--port", "0", "--out", str(out)) \
             as (p, d):
