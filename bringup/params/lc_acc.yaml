@@ -33,6 +33,7 @@ lc_acc:
       floor_time_gap_s: 0.5        # time-gap floor below every source, eq. 2.2.7 at this h, down to the emergency bound (D40) [s]
       drift_vy_mps: 0.3            # issue 31: moving toward the next lane this fast, its lead is in the floor's path (0 = off) [m/s]
       drift_comfort_only: false    # D49: true = that lead is braked for only down to the comfort bound (class 5's rule); false = the emergency bound
+      advised_brake_bound: true    # D51: while a change is advised, approach/follow brake at most 1.8 m/s^2 where that keeps 0.6 s to the lead (thesis: false)
       floor_jerk_mps3: 25.0        # build-up of braking beyond the comfort bound when the floor needs it [m/s^3]
       floor_lambda_per_s: 1.0      # lambda of the floor's law [1/s]
       floor_margin_s: 0.05         # the floor's law aims this far above the floor (its braking builds up above it) [s]

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lc_common import rules
 from lc_common.indicators import ttc_s
 from lc_common.lanechange import LaneChangeWatch
 from lc_common.params import param
@@ -109,6 +110,10 @@ class AccParams:
                                      "has left its lane (issue 30's class 5); false = down to the emergency bound: "
                                      "on unsignalled_unsafe the comfort bound lets the ego in at 0.17 s instead "
                                      "of 0.97 s (docs/thesis-deviations.md, D49)")
+    advised_brake_bound: bool = param(False, "", doc="D51 (regulation): while a change is advised and braking at "
+                                      "lc_common.rules.ADVISED_BRAKE_MPS2 keeps the ego ADVISED_TIME_GAP_S behind "
+                                      "its lead, the approach and following laws brake no harder than that, so the "
+                                      "change starts within R171 6.2.4.3's 2 m/s^2; false = the thesis's laws")
     floor_jerk_mps3: float = param(25.0, "m/s^3", 1.0, 100.0, "how fast braking beyond the comfort bound builds up "
                                    "when the floor needs it (an emergency brake's build-up, about 0.3 s to -8 m/s^2)")
     floor_lambda_per_s: float = param(1.0, "1/s", 0.05, 10.0, "lambda of the floor's law: the spacing error to "
@@ -323,10 +328,11 @@ class AccCore:
             self.gate.reset()
             self.governor.reset()
             if state is AccState.APPROACH and lead:
-                return min(a_cruise, approach_accel(lead.gap_m, v, lead.v_mps, self.h, p.approach_omega)), \
-                    "approach", emergency
+                a = approach_accel(lead.gap_m, v, lead.v_mps, self.h, p.approach_omega)
+                return min(a_cruise, self._advised_bound(a, inp, lead, emergency)), "approach", emergency
             if state is AccState.FOLLOW and lead:
-                return min(a_cruise, ctg_accel(lead.gap_m, v, lead.v_mps, self.h, p.ctg_lambda)), "follow", emergency
+                a = ctg_accel(lead.gap_m, v, lead.v_mps, self.h, p.ctg_lambda)
+                return min(a_cruise, self._advised_bound(a, inp, lead, emergency)), "follow", emergency
             return a_cruise, "cruise", emergency
         a_mpc = self.gate.accept(inp.mpc_force_n, inp.mpc_age_s, v, emergency, self.a_prev, warnings)
         if a_mpc is not None:
@@ -335,6 +341,15 @@ class AccCore:
         if not any(w.startswith("/mpc/cmd refused") for w in warnings):
             warnings.append("no fresh /mpc/cmd in LANE_CHANGE: own following/cruise law in charge")
         return a, "fallback", emergency
+
+    def _advised_bound(self, a: float, inp: AccInput, lead: Lead, emergency: bool) -> float:
+        """D51: while a change is advised (``inp.lc_speed_mps``), the law brakes at most ADVISED_BRAKE_MPS2 when that
+        keeps the ego ADVISED_TIME_GAP_S behind the lead (rules.brake_need_mps2), so the change the driver starts
+        begins within R171 6.2.4.3's 2 m/s^2; never in an emergency, and the floor below stays as it is."""
+        if not self.p.advised_brake_bound or inp.lc_speed_mps is None or emergency:
+            return a
+        need = rules.brake_need_mps2(lead.gap_m, inp.v_mps, lead.v_mps, rules.ADVISED_TIME_GAP_S)
+        return max(a, -rules.ADVISED_BRAKE_MPS2) if need <= rules.ADVISED_BRAKE_MPS2 else a
 
     def _force(self, a: float, source: str, v: float, mpc_force_n: float | None, emergency: bool,
                floored: bool) -> tuple[float, float]:

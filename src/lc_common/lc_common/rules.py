@@ -30,6 +30,11 @@ R171_LAT_JERK_MPS3 = 5.0    # 6.2.3 (moving average)
 R171_DECEL_MPS2 = 2.0       # 6.2.4.3: the ego's deceleration during the change
 JERK_WINDOW_S = 0.5         # R79 Annex 8: the jerk's moving average
 ACCEL_CUTOFF_HZ = 0.5       # R79 Annex 8: the lateral acceleration's low-pass
+# D51 (regulation profile): a change is advised, and while it is lc_acc's approach braking bounded, only if the
+# ego can stay ADVISED_TIME_GAP_S behind vehicle a braking at most ADVISED_BRAKE_MPS2 (R171 6.2.4.3's 2 m/s^2
+# less the plant's overshoot at the handover to lc_mpc)
+ADVISED_BRAKE_MPS2 = 1.8
+ADVISED_TIME_GAP_S = 0.6    # lc_mpc's least time gap to its leads under regulation (h_min_s, D50)
 
 
 def s_rear_m(v_rear_mps: float, v_ego_mps: float) -> float:
@@ -47,6 +52,22 @@ def rear_decel_needed_mps2(gap_m: float, v_rear_mps: float, v_ego_mps: float) ->
         return 0.0
     room = gap_m - dv * R79_T_B_S
     return math.inf if room <= 0.0 else dv * dv / (2.0 * room)
+
+
+def brake_need_mps2(gap_m: float, v_mps: float, v_lead_mps: float, h_s: float) -> float:
+    """The least constant deceleration b that keeps the time gap to a lead of constant speed at least ``h_s``
+    (D51): with m = gap - h v (the margin now) and dv = v - v_lead, the gap margin
+    f(t) = m - dv t + b t^2 / 2 + h b t is least at t = dv / b - h, where it is m - (dv - h b)^2 / (2 b);
+    f >= 0 there gives h^2 b^2 - 2 (h dv + m) b + dv^2 <= 0, whose smaller root is the need:
+    b = ((h dv + m) - sqrt(m^2 + 2 h dv m)) / h^2, computed as dv^2 / ((h dv + m) + sqrt(m^2 + 2 h dv m))
+    (the same root, without the cancellation; dv^2 / (2 m) at h = 0).
+    0 when the ego is not faster; infinite when it is and already within ``h_s`` (m < 0)."""
+    dv = v_mps - v_lead_mps
+    if dv <= 0.0:
+        return 0.0
+    m = gap_m - h_s * v_mps
+    den = (h_s * dv + m) + math.sqrt(max(m * m + 2.0 * h_s * dv * m, 0.0)) if m >= 0.0 else 0.0
+    return dv * dv / den if den > 0.0 else math.inf
 
 
 def moving_average(x: np.ndarray, t: np.ndarray, window_s: float = JERK_WINDOW_S) -> np.ndarray:

@@ -44,7 +44,7 @@ def check(core, s, dec, side: int, cands: list, a6: float | None) -> str:
     the plan the driver is advised (lc_planner's quintic, eq. 4.1.24 and 4.2.16; ``a6`` the plan check's) and
     the neighbours' prediction (``core.predict``, the pessimistic side as in ``_window``): R171 6.2.3's lateral
     acceleration and jerk on the plan; not while the ego already brakes beyond R171 6.2.4.3's 2 m/s^2 (its
-    odometry's, ``s.a_mps2``); at the predicted marking crossing (the ego's side reaching the line,
+    odometry's, ``s.a_mps2``) or would have to for vehicle a (``lead_brake_check``, D51); at the predicted marking crossing (the ego's side reaching the line,
     and its centre; at the plan's pace and 1.25x and 0.8x it), R79's S_rear and R171 6.2.4's 3 m/s^2 for every
     candidate behind the ego then; and RSS's safe distances where the move makes the lateral distance
     unsafe (``rss_check``).  The formulas are lc_common.rules."""
@@ -53,6 +53,9 @@ def check(core, s, dec, side: int, cands: list, a6: float | None) -> str:
         # for vehicle a would begin braking beyond it (issue 30's class 1: the change can no longer be made)
         return (f"R171 6.2.4.3: the ego brakes at {-s.a_mps2:.1f} m/s^2 (a change may brake at most "
                 f"{rules.R171_DECEL_MPS2:g})")
+    why = lead_brake_check(core, s)
+    if why:
+        return why
     req = core._request(s, dec, side)
     if a6 is None:
         try:
@@ -85,6 +88,22 @@ def check(core, s, dec, side: int, cands: list, a6: float | None) -> str:
                     return (f"R171 6.2.4: vehicle {b.id} would brake {brake:.1f} m/s^2 when {what} crosses the "
                             "line")
     return rss_check(core, s, req, a6, cands)
+
+
+def lead_brake_check(core, s) -> str:
+    """D51: a change begins with the ego still behind vehicle a, after the driver's reaction; if staying
+    ADVISED_TIME_GAP_S behind a needs braking beyond ADVISED_BRAKE_MPS2 (``rules.brake_need_mps2``, a at its
+    tracked speed, its position sigma_k deviations closer), the change would begin braking beyond R171 6.2.4.3's
+    2 m/s^2: it is not advised ("" when it may be)."""
+    a = s.a
+    if a is None:
+        return ""
+    gap = a.x_m - s.x_m - 0.5 * (core.vehicle.length_m + a.length_m) - core.p.sigma_k * math.sqrt(max(a.var_x, 0.0))
+    need = rules.brake_need_mps2(gap, s.v_mps, a.v_mps, rules.ADVISED_TIME_GAP_S)
+    if need <= rules.ADVISED_BRAKE_MPS2:
+        return ""
+    return (f"R171 6.2.4.3: staying {rules.ADVISED_TIME_GAP_S:g} s behind vehicle a needs braking at "
+            f"{need:.1f} m/s^2 (a change may brake at most {rules.R171_DECEL_MPS2:g})")
 
 
 #: the driver's pace against the plan that the checks cover (the driver model's steer gain is 0.8-1.2)

@@ -189,3 +189,43 @@ def test_the_limiter_bounds_the_command_and_its_jerk():
     assert limit_accel(-9.0, -3.5, 25.0, P, DT, True, False, False) == pytest.approx(-3.5 - 4 * j_high)
     assert limit_accel(-9.0, -3.5, 25.0, P, DT, False, True, False) == pytest.approx(-3.5 - P.floor_jerk_mps3 * DT)
     assert limit_accel(0.1, 0.2, 25.0, P, DT, False, False, True) == 0.0   # blind: never above 0
+
+
+def _approach(gap_m: float, v: float, v_lead: float, advised: bool, bound: bool = True, seconds: float = 4.0):
+    """AccCore closing on a lead of constant speed (the ego's speed follows the command exactly): the commands and
+    the least time gap.  ``advised``: a change is advised all along (the advice's v_Ef reaches lc_acc)."""
+    from dataclasses import replace
+    from lc_acc.core import AccCore, AccInput
+    core = AccCore(replace(P, advised_brake_bound=bound), VEH, DT, ROAD)
+    x_lead = gap_m + VEH.length_m        # centres: the bumper gap plus half of each car
+    x, out, least = 0.0, [], math.inf
+    for k in range(int(seconds / DT)):
+        o = core.update(AccInput(k * DT, x, 0.5 * W, v, 30.0, rows((1, x_lead, 0.5 * W, v_lead)),
+                                 lc_speed_mps=v if advised else None))
+        out.append(o)
+        least = min(least, (x_lead - x - VEH.length_m) / v)
+        x, v, x_lead = x + v * DT, v + o.a_des_mps2 * DT, x_lead + v_lead * DT
+    return np.array([o.a_des_mps2 for o in out]), least, out
+
+
+def test_d51_while_a_change_is_advised_the_approach_brakes_within_the_bound_where_that_keeps_the_time_gap():
+    from lc_common import rules
+    # random_2lane run 913 at its advice: 71.7 m, 25.6 -> 14.3 m/s; the need for 0.6 s is 1.0 m/s^2
+    assert rules.brake_need_mps2(71.7, 25.6, 14.3, rules.ADVISED_TIME_GAP_S) < rules.ADVISED_BRAKE_MPS2
+    a_law, _, law = _approach(71.7, 25.6, 14.3, advised=False)
+    a_adv, least, adv = _approach(71.7, 25.6, 14.3, advised=True)
+    assert {o.source for o in law} >= {"approach"} and min(a_law) < -2.0         # eq. 2.2.9 brakes beyond R171's 2
+    assert min(a_adv) >= -rules.ADVISED_BRAKE_MPS2 - 1e-9                          # D51: 1.8 at most
+    assert min(a_adv) < -rules.ADVISED_BRAKE_MPS2 + 0.05                           # ... and it is reached
+    assert least >= rules.ADVISED_TIME_GAP_S                                       # the gap the bound promises
+    # off (the thesis profile): the law as without the advice
+    assert np.array_equal(_approach(71.7, 25.6, 14.3, advised=True, bound=False)[0], a_law)
+
+
+def test_d51_the_bound_lets_the_law_brake_harder_where_the_need_is_beyond_it():
+    from lc_common import rules
+    # random_2lane run 648: 28.7 m at 29.6 -> 21.3 m/s needs 2.2 m/s^2 for 0.6 s: the law brakes as it would
+    assert rules.brake_need_mps2(28.7, 29.6, 21.3, rules.ADVISED_TIME_GAP_S) > rules.ADVISED_BRAKE_MPS2
+    a_adv = _approach(28.7, 29.6, 21.3, advised=True, seconds=1.5)[0]
+    assert np.array_equal(a_adv, _approach(28.7, 29.6, 21.3, advised=False, seconds=1.5)[0])
+    assert min(a_adv) < -rules.ADVISED_BRAKE_MPS2 - 0.5

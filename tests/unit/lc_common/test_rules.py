@@ -52,3 +52,39 @@ def test_the_annex_8_filter_passes_the_manoeuvre_and_stops_the_noise():
     # the jerk of a ramp of the acceleration (2 m/s^3) is 2 everywhere inside
     j = rules.lateral_jerk(2.0 * t, t)
     assert np.allclose(j[100:-100], 2.0)
+
+
+def _least_time_gap(gap_m: float, v: float, v_lead: float, b: float, dt: float = 1e-4) -> float:
+    """The least time gap of an ego braking at b (down to the lead's speed) behind a lead of constant speed,
+    by stepping the kinematics (not the closed form)."""
+    least = gap_m / v
+    while v > v_lead:
+        v_next = max(v - b * dt, v_lead)
+        gap_m -= 0.5 * (v + v_next) * dt - v_lead * dt
+        v = v_next
+        least = min(least, gap_m / v)
+    return least
+
+
+@pytest.mark.parametrize("gap, v, v_lead", [(71.7, 25.6, 14.3), (45.0, 30.0, 22.0), (120.0, 32.0, 14.0)])
+def test_the_braking_need_keeps_exactly_the_time_gap_against_a_constant_speed_lead(gap, v, v_lead):
+    h = rules.ADVISED_TIME_GAP_S
+    b = rules.brake_need_mps2(gap, v, v_lead, h)
+    assert 0.0 < b < 10.0
+    # braking at the need the least time gap touches h; a little less braking undershoots it
+    assert _least_time_gap(gap, v, v_lead, b) == pytest.approx(h, abs=2e-3)
+    assert _least_time_gap(gap, v, v_lead, 0.95 * b) < h - 5e-3
+    assert _least_time_gap(gap, v, v_lead, 1.05 * b) > h
+
+
+def test_the_braking_need_at_its_edges():
+    # D51's example (random_2lane run 913 at its advice): 71.7 m, 25.6 -> 14.3 m/s: 1.0 m/s^2 keeps 0.6 s
+    assert rules.brake_need_mps2(71.7, 25.6, 14.3, 0.6) == pytest.approx(1.014, abs=1e-3)
+    # ... and run 648: 28.7 m at 29.6 -> 21.3 m/s needs 2.2, beyond R171's 2 m/s^2
+    assert rules.brake_need_mps2(28.7, 29.6, 21.3, 0.6) == pytest.approx(2.219, abs=1e-3)
+    assert rules.brake_need_mps2(10.0, 20.0, 20.0, 0.6) == 0.0              # not closing
+    assert rules.brake_need_mps2(10.0, 20.0, 21.0, 0.6) == 0.0
+    assert rules.brake_need_mps2(10.0, 20.0, 19.0, 0.6) == math.inf         # already within 0.6 s, closing
+    # h = 0: the plain stopping-distance form dv^2 / (2 gap); small h tends to it
+    assert rules.brake_need_mps2(50.0, 30.0, 20.0, 0.0) == pytest.approx(1.0)
+    assert rules.brake_need_mps2(50.0, 30.0, 20.0, 1e-6) == pytest.approx(1.0, rel=1e-4)

@@ -118,6 +118,28 @@ def test_no_change_is_advised_under_regulation_while_the_ego_brakes_beyond_r171s
     assert THESIS.decide(replace(base, a_mps2=-6.0)).advised
 
 
+def test_d51_no_change_is_advised_under_regulation_where_staying_behind_a_would_need_more_than_r171s_braking():
+    """D51: thesis_event3's geometry with b far behind (advised), but a slower and nearer: the change begins
+    behind a after the driver's reaction, so if keeping 0.6 s behind a needs more than 1.8 m/s^2 (the closed form
+    rules.brake_need_mps2) the regulation profile waits and says why; the thesis profile advises as before."""
+    from dataclasses import replace
+    from lc_common import rules
+    base = event3(-150.0)
+    for x_a, v_a in ((40.0, 14.0), (35.0, 15.0), (70.0, 12.0), (42.3, 25.0)):
+        sit = replace(base, a=Car(x_a, v_a, y_m=1.85, id=1))
+        need = rules.brake_need_mps2(x_a - L, 25.0, v_a, rules.ADVISED_TIME_GAP_S)
+        dec = REG.decide(sit)
+        if need > rules.ADVISED_BRAKE_MPS2:
+            assert dec.state is State.S2_WAIT and "behind vehicle a needs braking" in dec.reason
+            assert f"{need:.1f} m/s^2" in dec.reason
+            assert THESIS.decide(sit).advised
+        else:
+            assert dec.advised, dec.reason
+    # the cases above span both sides of the bound
+    needs = [rules.brake_need_mps2(x - L, 25.0, v, 0.6) for x, v in ((40.0, 14.0), (70.0, 12.0))]
+    assert needs[0] > rules.ADVISED_BRAKE_MPS2 >= needs[1]
+
+
 def test_the_speed_rate_is_the_odometrys_change_over_the_last_quarter_second():
     from lc_maneuver.session import SpeedRate
     r = SpeedRate(0.25)

@@ -6,6 +6,7 @@ import pytest
 import yaml
 
 from lc_common.params import build, load_yaml
+from lc_acc.core import AccParams
 from lc_maneuver.fsm import ManeuverParams
 from lc_mpc.core import MpcParams
 from lc_run import topology
@@ -34,6 +35,10 @@ def test_the_shipped_files_are_the_regulation_profile_and_the_thesis_profile_res
                                                          "mpc.h_min_s": 0.5}
     d = MpcParams()
     assert (d.a_min_mps2, d.h_min_s, d.brake_margin_mps2) == (-2.94, 0.5, 0.0)
+    # D51: lc_acc bounds its approach braking while a change is advised, except in the thesis profile
+    assert load_yaml(str(topology.ACC.params_file), topology.ACC.name)["acc"]["advised_brake_bound"] is True
+    assert profile_overrides("thesis")[topology.ACC] == {"acc.advised_brake_bound": False}
+    assert AccParams().advised_brake_bound is False
 
 
 def test_the_profile_comes_from_the_file_then_the_command_line_with_its_expectations(scenario_file):
