@@ -30,9 +30,9 @@ R171_LAT_JERK_MPS3 = 5.0    # 6.2.3 (moving average)
 R171_DECEL_MPS2 = 2.0       # 6.2.4.3: the ego's deceleration during the change
 JERK_WINDOW_S = 0.5         # R79 Annex 8: the jerk's moving average
 ACCEL_CUTOFF_HZ = 0.5       # R79 Annex 8: the lateral acceleration's low-pass
-# D51 (regulation profile): a change is advised, and while it is lc_acc's approach braking bounded, only if the
-# ego can stay ADVISED_TIME_GAP_S behind vehicle a braking at most ADVISED_BRAKE_MPS2 (R171 6.2.4.3's 2 m/s^2
-# less the plant's overshoot at the handover to lc_mpc)
+# D51 (regulation profile): a change is advised only if the ego can stay ADVISED_TIME_GAP_S behind vehicle a
+# braking at most ADVISED_BRAKE_MPS2 (R171 6.2.4.3's 2 m/s^2 less the plant's overshoot at the handover to
+# lc_mpc); while it is advised, lc_acc's approach and following laws brake no harder where that suffices
 ADVISED_BRAKE_MPS2 = 1.8
 ADVISED_TIME_GAP_S = 0.6    # lc_mpc's least time gap to its leads under regulation (h_min_s, D50)
 
