@@ -213,7 +213,7 @@ def test_d51_while_a_change_is_advised_the_approach_brakes_within_the_bound_wher
     # random_2lane run 913 at its advice: 71.7 m, 25.6 -> 14.3 m/s; the need for 0.6 s is 1.0 m/s^2
     assert rules.brake_need_mps2(71.7, 25.6, 14.3, rules.ADVISED_TIME_GAP_S) < rules.ADVISED_BRAKE_MPS2
     a_law, _, law = _approach(71.7, 25.6, 14.3, advised=False)
-    a_adv, least, adv = _approach(71.7, 25.6, 14.3, advised=True)
+    a_adv, least, _ = _approach(71.7, 25.6, 14.3, advised=True)
     assert {o.source for o in law} >= {"approach"} and min(a_law) < -2.0         # eq. 2.2.9 brakes beyond R171's 2
     assert min(a_adv) >= -rules.ADVISED_BRAKE_MPS2 - 1e-9                          # D51: 1.8 at most
     assert min(a_adv) < -rules.ADVISED_BRAKE_MPS2 + 0.05                           # ... and it is reached
