@@ -45,9 +45,10 @@ def check(core, s, dec, side: int, cands: list, a6: float | None) -> str:
     the neighbours' prediction (``core.predict``, the pessimistic side as in ``_window``): R171 6.2.3's lateral
     acceleration and jerk on the plan; not while the ego already brakes beyond R171 6.2.4.3's 2 m/s^2 (its
     odometry's, ``s.a_mps2``) or would have to for vehicle a (``lead_brake_check``, D51); at the predicted
-    marking crossing (the ego's side reaching the line, and its centre; at the plan's pace and 1.25x and 0.8x it), R79's S_rear and R171 6.2.4's 3 m/s^2 for every
-    candidate behind the ego then; and RSS's safe distances where the move makes the lateral distance
-    unsafe (``rss_check``).  The formulas are lc_common.rules."""
+    marking crossing (the ego's side reaching the line, and its centre; at the plan's pace and 1.25x and 0.8x
+    it), R79's S_rear and R171 6.2.4's 3 m/s^2 for every candidate behind the ego then; and RSS's safe
+    distances where the move makes the lateral distance unsafe (``rss_check``).  The formulas are
+    lc_common.rules."""
     if s.a_mps2 < -rules.R171_DECEL_MPS2 - BRAKING_TOL_MPS2:
         # R171 6.2.4.3 bounds the ego's deceleration during a change: a change advised while the ACC brakes harder
         # for vehicle a would begin braking beyond it (issue 30's class 1: the change can no longer be made)
