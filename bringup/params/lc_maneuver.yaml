@@ -21,4 +21,7 @@ lc_maneuver:
       prediction: tracked        # neighbours over the change: tracked (constant acceleration + covariance) | constant_speed (section 3.3)
       sigma_k: 1.0               # tracked: end gaps keep this many predicted position standard deviations
       a_pred_max_mps2: 4.0       # tracked: |acceleration| predicted at most this [m/s^2]
+      entry_margin_m: 2.0        # regulation: first advised only with 2 m more than R79 / R171 / RSS need; held without it (D53) [m]
+      driver_lc_min_s: 2.5       # regulation: the driver's lateral move, whatever T is advised: 2.5 s ... (D52)
+      driver_lc_max_s: 7.5       # ... to 7.5 s [s]
       profile: regulation        # thesis: section 3.2 alone | regulation: + UN R79 / R171 (profiles.yaml, docs/regulation.md)

@@ -25,9 +25,9 @@ expect:
   max_jerk_mps3: 5.1          # lc_mpc's 5 m/s^3 (|dF| <= m j dT, D31) + the drag term alpha a / m
 expect_under:
   regulation:                 # --profile regulation (issue 29): b 13 m behind at the crossing, S_rear 26 m: wait
-    no_collision: true        # until b has passed, then E1 (S1, b ahead) is advised (the run ends first)
-    first_maneuver_state: S2_WAIT
-    maneuver_states_include: [S2_WAIT, S1_NORMAL_LC]
+    no_collision: true        # until b has passed; E1 (S1, b ahead) then waits for RSS's distance to b for a
+    first_maneuver_state: S2_WAIT   # driver who may steer in 2.5 s, and D53's 2 m (D52; the run ends first)
+    maneuver_states_include: [S8_CRUISE, S2_WAIT]
     acc_states: [CRUISE, APPROACH]
     lane_changes: 0
     r79_violations: 0

@@ -30,6 +30,12 @@ R171_LAT_JERK_MPS3 = 5.0    # 6.2.3 (moving average)
 R171_DECEL_MPS2 = 2.0       # 6.2.4.3: the ego's deceleration during the change
 JERK_WINDOW_S = 0.5         # R79 Annex 8: the jerk's moving average
 ACCEL_CUTOFF_HZ = 0.5       # R79 Annex 8: the lateral acceleration's low-pass
+R79_LATERAL_AFTER_S = 1.0   # R79 category C: the lateral movement starts no earlier than 1 s after the indicator
+# lc_mpc's plan clock (D29, D30, D35): plan time follows the driver's lateral progress between these fractions of
+# the move; before S_LO it runs with the clock up to the plan's time there and then waits, the plan translated
+# at its speed there.  lc_maneuver's regulation checks predict the ego's motion with the same timing (D52).
+PLAN_CLOCK_S_LO = 0.05
+PLAN_CLOCK_S_HI = 0.95
 # D51 (regulation profile): a change is advised only if the ego can stay ADVISED_TIME_GAP_S behind vehicle a
 # braking at most ADVISED_BRAKE_MPS2 (R171 6.2.4.3's 2 m/s^2 less the plant's overshoot at the handover to
 # lc_mpc); while it is advised, lc_acc's approach and following laws brake no harder where that suffices

@@ -69,12 +69,22 @@ class ManeuverParams:
     a_pred_max_mps2: float = param(4.0, "m/s^2", 0.0, 10.0, "tracked: |acceleration| predicted at most this")
     abort_tiv_s: float = param(1.0, "s", 0.1, 5.0, "during a change, a vehicle that entered the target lane "
                                "within this time gap (or TTC <= ttc_min) is a reason to go back (D41)")
+    entry_margin_m: float = param(2.0, "m", 0.0, 20.0, "regulation: a change is first advised only with this much "
+                                  "more than R79's S_rear, R171's and RSS's distances need; while it is advised it "
+                                  "holds without it (D53: the advice does not flicker at the limit)")
+    driver_lc_min_s: float = param(2.5, "s", 1.0, 20.0, "regulation: the shortest lateral move the driver may steer, "
+                                   "whatever T is advised (the checks cover it, D52; the sweeps' drivers take "
+                                   "2.5-7.5 s)")
+    driver_lc_max_s: float = param(7.5, "s", 1.0, 30.0, "regulation: the longest")
     profile: str = param("thesis", choices=PROFILES,
                          doc="thesis: section 3.2's TTC and TIV alone; regulation: also UN R79's S_rear and R171's "
                              "3 m/s^2 for the target lane's rear vehicle at the predicted marking crossing, and "
                              "R171's lateral bounds on the plan (docs/regulation.md)")
 
     def check(self) -> None:
+        if self.driver_lc_min_s > self.driver_lc_max_s:
+            raise ValueError(f"driver_lc_min_s: {self.driver_lc_min_s} s is above driver_lc_max_s "
+                             f"{self.driver_lc_max_s} s")
         if self.profile == "regulation":
             if self.a_lat_max_mps2 > rules.R171_LAT_ACCEL_MPS2 + 1e-12:
                 raise ValueError(f"a_lat_max_mps2: the regulation profile plans at most R171's "
@@ -226,7 +236,8 @@ class ManeuverCore:
             return max(0.0, (rel + half + p.tiv_min_s * b.v_mps) / (s.v_mps - b.v_mps))
         return None
 
-    def decide_side(self, s: Situation, side: int) -> Decision | None:
+    def decide_side(self, s: Situation, side: int, held: bool = False) -> Decision | None:
+        """The decision for one side; ``held``: a change to it is advised now (D53: no entry margin)."""
         p = self.p
         lane = lane_index(s.y_m, self.road.lane_width_m, self.road.lanes)
         if not 0 <= lane + side < self.road.lanes or (side < 0 and not p.allow_right):
@@ -282,7 +293,7 @@ class ManeuverCore:
             dec = Decision(state, event, side, v_ef, min(max(nominal, lo), hi), T, primary, **ind)
             why, a6 = self._plan_check(s, dec, side) if p.check_plan else ("", None)
             if not why and p.profile == "regulation":
-                why = regulation.check(self, s, dec, side, cands, a6)
+                why = regulation.check(self, s, dec, side, cands, a6, 0.0 if held else p.entry_margin_m)
             if not why:
                 return replace(dec, end=self.end_indicators(s, dec, cands))
         return Decision(State.S2_WAIT, event, side, b=primary, reason=f"{event}: {why}", **ind)
@@ -365,8 +376,9 @@ class ManeuverCore:
         return out
 
     # -- the whole machine ------------------------------------------------------------------
-    def decide(self, s: Situation) -> Decision:
-        """Exactly one state for any situation (global exit first: E15 / no need -> S8)."""
+    def decide(self, s: Situation, held_side: int = 0) -> Decision:
+        """Exactly one state for any situation (global exit first: E15 / no need -> S8); ``held_side``: the side
+        a change is advised to now (D53)."""
         p = self.p
         bad = [v for v in (s.x_m, s.y_m, s.v_mps, s.v_des_mps) if not math.isfinite(v)]
         if bad or s.v_mps < 0 or s.v_des_mps < 0:
@@ -385,7 +397,8 @@ class ManeuverCore:
             for c in side:
                 if c is not None and (not (math.isfinite(c.x_m) and math.isfinite(c.v_mps)) or c.v_mps < 0):
                     return Decision(State.S2_WAIT, "bad_input", reason="vehicle b not finite or negative")
-        options = [d for d in (self.decide_side(s, 1), self.decide_side(s, -1)) if d is not None]
+        options = [d for d in (self.decide_side(s, 1, held_side == 1), self.decide_side(s, -1, held_side == -1))
+                   if d is not None]
         if not options:
             return Decision(State.S2_WAIT, "no_lane", reason="no adjacent lane")
         # pass on the left when it is open; the right only when the left is not (D25)

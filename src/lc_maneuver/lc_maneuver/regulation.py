@@ -39,22 +39,23 @@ def lateral_bounds(dy: float, T: float) -> str:
     return ""
 
 
-def check(core, s, dec, side: int, cands: list, a6: float | None) -> str:
+def check(core, s, dec, side: int, cands: list, a6: float | None, margin_m: float = 0.0) -> str:
     """Why the regulation profile refuses ``core``'s (a ManeuverCore) decision ``dec`` ("" if it does not), on
     the plan the driver is advised (lc_planner's quintic, eq. 4.1.24 and 4.2.16; ``a6`` the plan check's) and
     the neighbours' prediction (``core.predict``, the pessimistic side as in ``_window``): R171 6.2.3's lateral
     acceleration and jerk on the plan; not while the ego already brakes beyond R171 6.2.4.3's 2 m/s^2 (its
     odometry's, ``s.a_mps2``) or would have to for vehicle a (``lead_brake_check``, D51); at the predicted
-    marking crossing (the ego's side reaching the line, and its centre; at the plan's pace and 1.25x and 0.8x
-    it), R79's S_rear and R171 6.2.4's 3 m/s^2 for every candidate behind the ego then; and RSS's safe
+    marking crossing (the ego's side reaching the line, and its centre; at the driver's paces ``paces``, the
+    steering begun at once or 1 s later, D52), R79's S_rear and R171 6.2.4's 3 m/s^2 for every candidate behind the ego then; and RSS's safe
     distances where the move makes the lateral distance unsafe (``rss_check``).  The formulas are
-    lc_common.rules."""
+    lc_common.rules.  ``margin_m``: the distances must exceed what they need by this much (D53, a change not
+    advised yet)."""
     if s.a_mps2 < -rules.R171_DECEL_MPS2 - BRAKING_TOL_MPS2:
         # R171 6.2.4.3 bounds the ego's deceleration during a change: a change advised while the ACC brakes harder
         # for vehicle a would begin braking beyond it (issue 30's class 1: the change can no longer be made)
         return (f"R171 6.2.4.3: the ego brakes at {-s.a_mps2:.1f} m/s^2 (a change may brake at most "
                 f"{rules.R171_DECEL_MPS2:g})")
-    why = lead_brake_check(core, s)
+    why = lead_brake_check(core, s, margin_m)
     if why:
         return why
     req = core._request(s, dec, side)
@@ -71,27 +72,90 @@ def check(core, s, dec, side: int, cands: list, a6: float | None) -> str:
     w, half_w = core.road.lane_width_m, 0.5 * core.vehicle.width_m
     levels = np.array([0.5 * w - half_w, 0.5 * w]) / abs(req.dy_m)
     tc = np.interp(levels, _QUINTIC, _TAU) * req.T_s          # when the side and the centre cross, at the plan's pace
-    for pace in PACES:           # the driver steers faster or slower than planned: the crossing comes earlier or later
-        t = tc / pace
-        k1, k2 = k_terms(req.v0_mps, req.vf_mps, req.T_s, req.d_m, t, order=1)
-        x_e, v_e = k1[0] + a6 * k2[0], k1[1] + a6 * k2[1]
-        for k, what in enumerate(("its side", "its centre")):
-            for b in cands:
-                gap, v_b = _rear_gap(core, s, b, float(t[k]), float(x_e[k]))
-                if gap is None:
-                    continue
-                need = rules.s_rear_m(v_b, float(v_e[k]))
-                if gap < need:
-                    return (f"R79: vehicle {b.id} {gap:.1f} m behind when {what} crosses the line "
-                            f"(in {t[k]:.1f} s at {pace:g}x the plan's pace); S_rear {need:.1f} m")
-                brake = rules.rear_decel_needed_mps2(gap, v_b, float(v_e[k]))
-                if brake > rules.R171_REAR_DECEL_MPS2:
-                    return (f"R171 6.2.4: vehicle {b.id} would brake {brake:.1f} m/s^2 when {what} crosses the "
-                            "line")
-    return rss_check(core, s, req, a6, cands)
+    for delay in STEER_DELAYS_S:     # the steering begins now or R79's second after the indicator (D52)
+        for pace in paces(core, req.T_s):   # a driver faster or slower than planned: the crossing earlier or later
+            t = delay + tc / pace
+            grid = np.arange(0.0, float(t[-1]) + 2 * GRID_S, GRID_S)
+            x_g, v_g = ego_bounds(core, s, dec, req, a6, grid, delay, pace)[0]     # the slow side: b is behind
+            x_e, v_e = np.interp(t, grid, x_g), np.interp(t, grid, v_g)
+            for k, what in enumerate(("its side", "its centre")):
+                for b in cands:
+                    gap, v_b = _rear_gap(core, s, b, float(t[k]), float(x_e[k]))
+                    if gap is None:
+                        continue
+                    need = rules.s_rear_m(v_b, float(v_e[k]))
+                    if gap < need + margin_m:
+                        return (f"R79: vehicle {b.id} {gap:.1f} m behind when {what} crosses the line "
+                                f"(in {t[k]:.1f} s at {pace:.2f}x the plan's pace); S_rear {need:.1f} m{_plus(margin_m)}")
+                    brake = rules.rear_decel_needed_mps2(gap - margin_m, v_b, float(v_e[k]))
+                    if brake > rules.R171_REAR_DECEL_MPS2:
+                        return (f"R171 6.2.4: vehicle {b.id} would brake {brake:.1f} m/s^2 when {what} crosses "
+                                "the line")
+    return rss_check(core, s, dec, req, a6, cands, margin_m)
 
 
-def lead_brake_check(core, s) -> str:
+def ego_lon(req, a6: float, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The ego's position and speed on the plan at plan time ``t`` (eq. 4.2.16), held at v_f after T (where the
+    sextic no longer describes the ego: lc_mpc keeps the final speed)."""
+    T = req.T_s
+    tt = np.minimum(t, T)
+    k1, k2 = k_terms(req.v0_mps, req.vf_mps, T, req.d_m, tt, order=1)
+    x_e, v_e = k1[0] + a6 * k2[0], k1[1] + a6 * k2[1]
+    late = t > T
+    if np.any(late):
+        x_e = np.where(late, x_e + req.vf_mps * (t - T), x_e)
+        v_e = np.where(late, req.vf_mps, v_e)
+    return x_e, v_e
+
+
+def ego_driven(req, a6: float, t: np.ndarray, delay: float, pace: float, speed_up: bool = True) -> np.ndarray:
+    """D52: the speed of lc_mpc's reference at ``t`` after the check when the driver begins the lateral quintic
+    ``delay`` later at ``pace`` times the plan's rate, with lc_mpc's plan clock (D29, D30, D35 with the shipped
+    pace_min 1): plan time tau runs with the clock up to tau_lo (the plan's time at PLAN_CLOCK_S_LO of the move)
+    and waits there, the plan translated at v(tau_lo), until the driver reaches that progress; it then follows
+    the driver's progress, tau = pace (t - delay), and the reference moves at pace v(tau) for a faster driver,
+    at v(tau) for a slower one (D35); past PLAN_CLOCK_S_HI plan time runs with the clock again.  (A fast driver
+    who reaches that progress before the clock reaches tau_lo steps the reference forward in one tick; the
+    speeds leave the step out: lc_mpc does not follow a step.)  ``speed_up`` False: v(tau) for every driver."""
+    T = req.T_s
+    tau_lo, tau_hi = np.interp([rules.PLAN_CLOCK_S_LO, rules.PLAN_CLOCK_S_HI], _QUINTIC, _TAU) * T
+    t_lo, t_hi = delay + tau_lo / pace, delay + tau_hi / pace
+    tau = np.where(t < t_lo, np.minimum(t, tau_lo),
+                   np.where(t < t_hi, pace * (t - delay), tau_hi + (t - t_hi)))
+    v = ego_lon(req, a6, tau)[1]
+    return np.where((t >= t_lo) & (t < t_hi), max(pace, 1.0) * v, v) if speed_up else v
+
+
+def ego_bounds(core, s, dec, req, a6: float, t: np.ndarray, delay: float, pace: float):
+    """D52: the ego's (position, speed) on the grid ``t`` (from 0, evenly spaced) on its slow and its fast side.
+    The fast side is lc_mpc's reference (``ego_driven``: a driver faster than the plan speeds it up), the slow
+    side the plan's timing without that.  The governor under lc_mpc (D9, D39) keeps both below v_ref =
+    max(v_des, v_Ef), and an ego above v_ref comes down to it no faster than the plan's deceleration bound
+    (a_dec_mps2, R171's 2 m/s^2 under this profile) on the slow side, not at all on the fast side; the fast
+    side gains speed no faster than the plan's acceleration bound (a_acc_mps2).  Positions are the speeds'
+    integral."""
+    v_ref = max(s.v_des_mps, dec.v_ef)
+    floor = v_ref
+    if s.a is not None and s.a.v_mps < s.v_mps:
+        # closing on vehicle a while still in its lane: lc_acc (then lc_mpc) may brake toward a's speed until the
+        # ego's centre crosses the line; then it holds what it has
+        floor = min(v_ref, s.a.v_mps)
+    slow = np.minimum(ego_driven(req, a6, t, delay, pace, speed_up=False),
+                      np.maximum(floor, s.v_mps + core.p.a_dec_mps2 * t))
+    if floor < v_ref:
+        t_c = delay + 0.5 * req.T_s / pace                       # the quintic's centre crossing, at this pace
+        slow = np.where(t > t_c, np.interp(t_c, t, slow), slow)
+    fast = np.minimum(np.minimum(ego_driven(req, a6, t, delay, pace), max(v_ref, s.v_mps)),
+                      s.v_mps + core.p.a_acc_mps2 * t)
+    dt = np.diff(t)
+    return tuple((np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * dt)]), w) for w in (slow, fast))
+
+
+#: the time step of the ego's predicted motion in the checks [s]
+GRID_S = 0.05
+
+
+def lead_brake_check(core, s, margin_m: float = 0.0) -> str:
     """D51: a change begins with the ego still behind vehicle a, after the driver's reaction; if staying
     ADVISED_TIME_GAP_S behind a needs braking beyond ADVISED_BRAKE_MPS2 (``rules.brake_need_mps2``, a at its
     tracked speed, its position sigma_k deviations closer), the change would begin braking beyond R171 6.2.4.3's
@@ -99,7 +163,8 @@ def lead_brake_check(core, s) -> str:
     a = s.a
     if a is None:
         return ""
-    gap = a.x_m - s.x_m - 0.5 * (core.vehicle.length_m + a.length_m) - core.p.sigma_k * math.sqrt(max(a.var_x, 0.0))
+    gap = (a.x_m - s.x_m - 0.5 * (core.vehicle.length_m + a.length_m) - core.p.sigma_k * math.sqrt(max(a.var_x, 0.0))
+           - margin_m)
     need = rules.brake_need_mps2(gap, s.v_mps, a.v_mps, rules.ADVISED_TIME_GAP_S)
     if need <= rules.ADVISED_BRAKE_MPS2:
         return ""
@@ -107,8 +172,22 @@ def lead_brake_check(core, s) -> str:
             f"{need:.1f} m/s^2 (a change may brake at most {rules.R171_DECEL_MPS2:g})")
 
 
-#: the driver's pace against the plan that the checks cover (the driver model's steer gain is 0.8-1.2)
-PACES = (1.0, 1.25, 0.8)
+def _plus(margin_m: float) -> str:
+    return f" + {margin_m:g} m to advise (D53)" if margin_m else ""
+
+
+def paces(core, T: float) -> tuple[float, ...]:
+    """The driver's paces against the plan's T that the checks cover (D52): the plan's own; 1.25x and 0.8x it
+    (a driver who steers the advised T, a little faster or slower); and the driver's own lateral durations
+    ``driver_lc_min_s`` and ``driver_lc_max_s``, whatever T was advised, where they lie beyond those."""
+    p = core.p
+    return (1.0, max(1.25, T / p.driver_lc_min_s), min(0.8, T / p.driver_lc_max_s))
+
+
+#: D52: when the lateral move begins after a check: at once (a change steered before it is seen, or the commit
+#: of a late indicator) or R79's 1 s after the indicator (the commit is the indicator; the driver then steers).
+#: For the ego and its neighbours at constant speeds each check is monotone in the delay: the ends bound the rest.
+STEER_DELAYS_S = (0.0, rules.R79_LATERAL_AFTER_S)
 #: the measured braking above R171's 2 m/s^2 that still lets a change be advised (the odometry's noise)
 BRAKING_TOL_MPS2 = 0.1
 
@@ -124,17 +203,20 @@ def _rear_gap(core, s, b, t: float, x_e: float) -> tuple[float | None, float]:
     return x_e - x_b - 0.5 * (core.vehicle.length_m + b.length_m), v_b
 
 
-def rss_check(core, s, req, a6: float, cands: list) -> str:
+def rss_check(core, s, dec, req, a6: float, cands: list, margin_m: float = 0.0) -> str:
     """RSS (highway set, lc_common.rules) on the plan: wherever the ego's lateral move makes the lateral
     distance to a target-lane neighbour unsafe, the longitudinal distance must be safe (else the change would
     create a dangerous situation, the ego's doing by RSS's blame rule).  The neighbour keeps its lane and its
-    predicted motion (the pessimistic side); the driver's pace 0.8-1.25x the plan's."""
+    predicted motion (the pessimistic side); the driver's paces (``paces``), the lateral move begun at
+    once or R79's second after the indicator (D52)."""
     T = req.T_s
-    t = np.linspace(0.0, T, 41)
-    k1, k2 = k_terms(req.v0_mps, req.vf_mps, T, req.d_m, t, order=1)
-    x_e, v_e = k1[0] + a6 * k2[0], k1[1] + a6 * k2[1]
-    for pace in PACES:
-        y_e, vy = lateral(req.y0_m, req.dy_m, T, pace * t, order=1)     # the planner's quintic, at this pace
+    cover = paces(core, T)
+    t = np.arange(0.0, T / min(cover) + max(STEER_DELAYS_S) + GRID_S, GRID_S)
+    for delay, pace in ((d, p) for d in STEER_DELAYS_S for p in cover):
+        # the planner's quintic at this pace, begun ``delay`` after the check, and the ego as lc_mpc drives it, on
+        # the side that is worse for the neighbour's place (D52)
+        slow, fast = ego_bounds(core, s, dec, req, a6, t, delay, pace)
+        y_e, vy = lateral(req.y0_m, req.dy_m, T, pace * (t - delay), order=1)
         u_e = np.sign(req.dy_m) * pace * vy                                # toward the target lane
         for b in cands:
             y_b = req.y0_m + req.dy_m
@@ -143,6 +225,7 @@ def rss_check(core, s, req, a6: float, cands: list) -> str:
                 if lat_gap >= rules.rss_lat_safe_m(float(u_e[k]), 0.0, rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER):
                     continue
                 moved, v_b, sigma = core.predict(b, float(t[k]))
+                x_e, v_e = fast if b.x_m > s.x_m else slow
                 rel = b.x_m - s.x_m + moved - float(x_e[k])
                 # the pessimistic side, as _window takes it: an accelerating leader or a braking follower may
                 # stop doing so
@@ -155,9 +238,10 @@ def rss_check(core, s, req, a6: float, cands: list) -> str:
                 else:
                     need = rules.rss_lon_safe_m(v_b, float(v_e[k]), rules.RSS_HIGHWAY_OTHER, rules.RSS_HIGHWAY_EGO)
                 gap -= core.p.sigma_k * sigma
-                if gap < need:
+                if gap < need + margin_m:
                     where = "ahead" if rel > 0 else "behind"
                     return (f"RSS: vehicle {b.id} {gap:.1f} m {where} when the ego moves into its lane "
-                            f"(in {t[k]:.1f} s at {pace:g}x the plan's pace); RSS needs {need:.1f} m")
+                            f"(in {t[k]:.1f} s at {pace:.2f}x the plan's pace, steering {delay:g} s after now); "
+                            f"RSS needs {need:.1f} m{_plus(margin_m)}")
                 break        # the first laterally unsafe sample of this pace decides for b
     return ""

@@ -165,12 +165,13 @@ class ManeuverSession:
             signalled_side, signalled, unsafe_start = 0, None, False
         else:
             sit = situation(objects.objects, odom, driver.set_speed_mps, self.a_mps2)
-            dec = self.committed if self.watch.active and self.committed is not None else self.core.decide(sit)
+            held = self.filter.advised_side
+            dec = self.committed if self.watch.active and self.committed is not None else self.core.decide(sit, held)
             held_over = self.commit.peek(event) is Commitment.HELD_OVER
             signalled_side = 0 if held_over else (1 if driver.left else (-1 if driver.right else 0))
             if not signalled_side and self.watch.active and not self.watch.signalled:
                 signalled_side = self.watch.side      # a change steered without the indicator (issue 31)
-            signalled = (dec if dec.side == signalled_side else self.core.decide_side(sit, signalled_side)) \
+            signalled = (dec if dec.side == signalled_side else self.core.decide_side(sit, signalled_side, held == signalled_side)) \
                 if signalled_side else None
             if lc is not None and lc.kind == "start" and signalled is not None and signalled.advised:
                 event, self.committed = CommitEvent.STARTED, signalled   # the change the driver began

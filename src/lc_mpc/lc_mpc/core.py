@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import sparse
 
+from lc_common import rules
 from lc_common.params import param
 from lc_mpc.qp import make_backend
 
@@ -146,8 +147,8 @@ class PlanClock:
     """
 
     ref: Reference
-    s_lo: float = 0.05
-    s_hi: float = 0.95
+    s_lo: float = rules.PLAN_CLOCK_S_LO
+    s_hi: float = rules.PLAN_CLOCK_S_HI
     pace_min: float = 0.0     # lowest plan pace (dtau/dt) the look-up may impose; the rest is translated
     shift_m: float = 0.0
     _t_hi: float | None = None
