@@ -461,3 +461,30 @@ def test_the_mpc_keeps_off_a_car_merging_into_the_target_lane_from_beyond():
     assert sorted(leads) == [(12.0, 20.0, half), (30.0, 22.0, half)] and follower is None
     leads, _ = s.neighbours(objs(9.25, 0.0), odom)
     assert sorted(leads) == [(30.0, 22.0, half), (40.0, 24.0, half)]
+
+
+def test_d53_an_advice_at_the_limit_holds_while_a_new_one_needs_the_margin():
+    """D53 through lc_maneuver's session (regulation): b keeps the ego's speed behind it in the left lane, a slower
+    car ahead.  ``first_ok`` finds the nearest distance of b at which a fresh session advises.  A session advised
+    there stays OK when b comes 1 m nearer (inside the 2 m entry margin); a fresh session with b at that nearer
+    distance never advises."""
+    reg = build(ManeuverParams, {"profile": "regulation", "a_lat_max_mps2": 1.5, "a_dec_mps2": -2.0})
+
+    def run(gaps):
+        s = ManeuverSession(reg, ROAD, VEH, 0.3, 0.3)
+        out = []
+        for k, d in enumerate(gaps):
+            t_ns, x_e = k * TICK_NS, 20.0 * k * 0.05
+            rows = [(x_e + 60.0 - 2.0 * k * 0.05, 1.85, 18.0, c.Role.A), (x_e - d, 5.55, 20.0, c.Role.LEFT_BEHIND)]
+            out.append(s.step(t_ns, objects(t_ns, rows), c.Odom(t_ns, x_e, 1.85, 0.0, 20.0),
+                              c.DriverInput(t_ns, 0.0, 25.0, False, False)).advice.level)
+        return out
+
+    def advises(d):
+        return c.AdviceLevel.OK in run([d] * 12)
+    coarse = next(float(d) for d in np.arange(10.0, 80.0, 4.0) if advises(float(d)))
+    first_ok = next(float(d) for d in np.arange(coarse - 3.5, coarse + 0.1, 0.5) if advises(float(d)))
+    assert not advises(first_ok - 0.5)
+    held = run([first_ok] * 12 + [first_ok - 1.0] * 20)
+    assert held[11] is c.AdviceLevel.OK and all(lv is c.AdviceLevel.OK for lv in held[12:])
+    assert c.AdviceLevel.OK not in run([first_ok - 1.0] * 32)
