@@ -46,9 +46,9 @@ def check(core, s, dec, side: int, cands: list, a6: float | None, margin_m: floa
     acceleration and jerk on the plan; not while the ego already brakes beyond R171 6.2.4.3's 2 m/s^2 (its
     odometry's, ``s.a_mps2``) or would have to for vehicle a (``lead_brake_check``, D51); at the predicted
     marking crossing (the ego's side reaching the line, and its centre; at the driver's paces ``paces``, the
-    steering begun at once or 1 s later, D52), R79's S_rear and R171 6.2.4's 3 m/s^2 for every candidate behind the ego then; and RSS's safe
-    distances where the move makes the lateral distance unsafe (``rss_check``).  The formulas are
-    lc_common.rules.  ``margin_m``: the distances must exceed what they need by this much (D53, a change not
+    steering begun at once or 1 s later, D52), R79's S_rear and R171 6.2.4's 3 m/s^2 for every candidate behind
+    the ego then; and RSS's safe distances where the move makes the lateral distance unsafe (``rss_check``).
+    The formulas are lc_common.rules.  ``margin_m``: the distances must exceed what they need by this much (D53, a change not
     advised yet)."""
     if s.a_mps2 < -rules.R171_DECEL_MPS2 - BRAKING_TOL_MPS2:
         # R171 6.2.4.3 bounds the ego's deceleration during a change: a change advised while the ACC brakes harder
@@ -86,7 +86,8 @@ def check(core, s, dec, side: int, cands: list, a6: float | None, margin_m: floa
                     need = rules.s_rear_m(v_b, float(v_e[k]))
                     if gap < need + margin_m:
                         return (f"R79: vehicle {b.id} {gap:.1f} m behind when {what} crosses the line "
-                                f"(in {t[k]:.1f} s at {pace:.2f}x the plan's pace); S_rear {need:.1f} m{_plus(margin_m)}")
+                                f"(in {t[k]:.1f} s at {pace:.2f}x the plan's pace); S_rear {need:.1f} m"
+                                f"{_plus(margin_m)}")
                     brake = rules.rear_decel_needed_mps2(gap - margin_m, v_b, float(v_e[k]))
                     if brake > rules.R171_REAR_DECEL_MPS2:
                         return (f"R171 6.2.4: vehicle {b.id} would brake {brake:.1f} m/s^2 when {what} crosses "

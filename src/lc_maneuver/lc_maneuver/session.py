@@ -171,8 +171,10 @@ class ManeuverSession:
             signalled_side = 0 if held_over else (1 if driver.left else (-1 if driver.right else 0))
             if not signalled_side and self.watch.active and not self.watch.signalled:
                 signalled_side = self.watch.side      # a change steered without the indicator (issue 31)
-            signalled = (dec if dec.side == signalled_side else self.core.decide_side(sit, signalled_side, held == signalled_side)) \
-                if signalled_side else None
+            signalled = None
+            if signalled_side:
+                signalled = dec if dec.side == signalled_side else \
+                    self.core.decide_side(sit, signalled_side, held == signalled_side)
             if lc is not None and lc.kind == "start" and signalled is not None and signalled.advised:
                 event, self.committed = CommitEvent.STARTED, signalled   # the change the driver began
                 side_cars = sit.left if signalled.side > 0 else sit.right
