@@ -135,3 +135,12 @@ def rss_lat_safe_m(u_1: float, u_2: float, p_1: dict, p_2: dict) -> float:
     """RSS's safe lateral distance of two cars each moving toward the other at ``u_1`` and ``u_2`` [m/s]:
     mu + [reach_1 + reach_2]+."""
     return RSS_MU_M + max(_lat_reach_m(u_1, p_1) + _lat_reach_m(u_2, p_2), 0.0)
+
+
+def rss_lat_safe_array_m(u_1: np.ndarray, u_2: float, p_1: dict, p_2: dict) -> np.ndarray:
+    """``rss_lat_safe_m`` for an array of ``u_1`` (the same operations in the same order: the same bits)."""
+    u_1 = np.asarray(u_1, dtype=float)
+    rho, a, b = p_1["rho_s"], p_1["a_lat"], p_1["b_lat"]
+    u1 = u_1 + rho * a
+    reach_1 = u_1 * rho + 0.5 * a * rho * rho + np.where(u1 > 0, u1 * u1 / (2.0 * b), 0.0)
+    return RSS_MU_M + np.maximum(reach_1 + _lat_reach_m(u_2, p_2), 0.0)

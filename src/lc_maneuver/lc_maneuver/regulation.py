@@ -72,12 +72,12 @@ def check(core, s, dec, side: int, cands: list, a6: float | None, margin_m: floa
     w, half_w = core.road.lane_width_m, 0.5 * core.vehicle.width_m
     levels = np.array([0.5 * w - half_w, 0.5 * w]) / abs(req.dy_m)
     tc = np.interp(levels, _QUINTIC, _TAU) * req.T_s          # when the side and the centre cross, at the plan's pace
-    for delay in STEER_DELAYS_S:     # the steering begins now or R79's second after the indicator (D52)
-        for pace in paces(core, req.T_s):   # a driver faster or slower than planned: the crossing earlier or later
+    motions = Motions(core, s, dec, req, a6)
+    for delay in STEER_DELAYS_S if cands else ():   # steering now or R79's second after the indicator (D52)
+        for pace in motions.cover:   # a driver faster or slower than planned: the crossing earlier or later
             t = delay + tc / pace
-            grid = np.arange(0.0, float(t[-1]) + 2 * GRID_S, GRID_S)
-            x_g, v_g = ego_bounds(core, s, dec, req, a6, grid, delay, pace)[0]     # the slow side: b is behind
-            x_e, v_e = np.interp(t, grid, x_g), np.interp(t, grid, v_g)
+            x_g, v_g = motions(delay, pace)[0]                                  # the slow side: b is behind
+            x_e, v_e = np.interp(t, motions.t, x_g), np.interp(t, motions.t, v_g)
             for k, what in enumerate(("its side", "its centre")):
                 for b in cands:
                     gap, v_b = _rear_gap(core, s, b, float(t[k]), float(x_e[k]))
@@ -92,7 +92,7 @@ def check(core, s, dec, side: int, cands: list, a6: float | None, margin_m: floa
                     if brake > rules.R171_REAR_DECEL_MPS2:
                         return (f"R171 6.2.4: vehicle {b.id} would brake {brake:.1f} m/s^2 when {what} crosses "
                                 "the line")
-    return rss_check(core, s, dec, req, a6, cands, margin_m)
+    return rss_check(core, s, dec, req, a6, cands, margin_m, motions)
 
 
 def ego_lon(req, a6: float, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -100,8 +100,8 @@ def ego_lon(req, a6: float, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     sextic no longer describes the ego: lc_mpc keeps the final speed)."""
     T = req.T_s
     tt = np.minimum(t, T)
-    k1, k2 = k_terms(req.v0_mps, req.vf_mps, T, req.d_m, tt, order=1)
-    x_e, v_e = k1[0] + a6 * k2[0], k1[1] + a6 * k2[1]
+    k1, k2 = k_terms(req.v0_mps, req.vf_mps, T, req.d_m, tt.ravel(), order=1)   # element by element: any shape
+    x_e, v_e = (k1[0] + a6 * k2[0]).reshape(tt.shape), (k1[1] + a6 * k2[1]).reshape(tt.shape)
     late = t > T
     if np.any(late):
         x_e = np.where(late, x_e + req.vf_mps * (t - T), x_e)
@@ -118,13 +118,19 @@ def ego_driven(req, a6: float, t: np.ndarray, delay: float, pace: float, speed_u
     at v(tau) for a slower one (D35); past PLAN_CLOCK_S_HI plan time runs with the clock again.  (A fast driver
     who reaches that progress before the clock reaches tau_lo steps the reference forward in one tick; the
     speeds leave the step out: lc_mpc does not follow a step.)  ``speed_up`` False: v(tau) for every driver."""
+    v, follow = _driven(req, a6, t, delay, pace)
+    return np.where(follow, np.maximum(pace, 1.0) * v, v) if speed_up else v
+
+
+def _driven(req, a6: float, t: np.ndarray, delay: float, pace: float) -> tuple[np.ndarray, np.ndarray]:
+    """``ego_driven``'s v(tau) and where tau follows the driver (where a faster driver speeds it up); ``delay``
+    and ``pace`` may be columns (one row per pair)."""
     T = req.T_s
     tau_lo, tau_hi = np.interp([rules.PLAN_CLOCK_S_LO, rules.PLAN_CLOCK_S_HI], _QUINTIC, _TAU) * T
     t_lo, t_hi = delay + tau_lo / pace, delay + tau_hi / pace
     tau = np.where(t < t_lo, np.minimum(t, tau_lo),
                    np.where(t < t_hi, pace * (t - delay), tau_hi + (t - t_hi)))
-    v = ego_lon(req, a6, tau)[1]
-    return np.where((t >= t_lo) & (t < t_hi), max(pace, 1.0) * v, v) if speed_up else v
+    return ego_lon(req, a6, tau)[1], (t >= t_lo) & (t < t_hi)
 
 
 def ego_bounds(core, s, dec, req, a6: float, t: np.ndarray, delay: float, pace: float):
@@ -135,25 +141,53 @@ def ego_bounds(core, s, dec, req, a6: float, t: np.ndarray, delay: float, pace: 
     (a_dec_mps2, R171's 2 m/s^2 under this profile) on the slow side, not at all on the fast side; the fast
     side gains speed no faster than the plan's acceleration bound (a_acc_mps2).  Positions are the speeds'
     integral."""
+    return ego_bounds_many(core, s, dec, req, a6, t, [(delay, pace)])[(delay, pace)]
+
+
+def ego_bounds_many(core, s, dec, req, a6: float, t: np.ndarray, pairs: list) -> dict:
+    """``ego_bounds`` for every (delay, pace) of ``pairs`` at once, one row each (element by element the same
+    operations: the same bits as one pair at a time)."""
+    delay = np.array([d for d, _ in pairs], dtype=float)[:, None]
+    pace = np.array([p for _, p in pairs], dtype=float)[:, None]
     v_ref = max(s.v_des_mps, dec.v_ef)
     floor = v_ref
     if s.a is not None and s.a.v_mps < s.v_mps:
         # closing on vehicle a while still in its lane: lc_acc (then lc_mpc) may brake toward a's speed until the
         # ego's centre crosses the line; then it holds what it has
         floor = min(v_ref, s.a.v_mps)
-    slow = np.minimum(ego_driven(req, a6, t, delay, pace, speed_up=False),
-                      np.maximum(floor, s.v_mps + core.p.a_dec_mps2 * t))
+    v, follow = _driven(req, a6, t, delay, pace)
+    slow = np.minimum(v, np.maximum(floor, s.v_mps + core.p.a_dec_mps2 * t))
     if floor < v_ref:
-        t_c = delay + 0.5 * req.T_s / pace                       # the quintic's centre crossing, at this pace
-        slow = np.where(t > t_c, np.interp(t_c, t, slow), slow)
-    fast = np.minimum(np.minimum(ego_driven(req, a6, t, delay, pace), max(v_ref, s.v_mps)),
+        t_c = delay[:, 0] + 0.5 * req.T_s / pace[:, 0]          # the quintic's centre crossing, at each pace
+        slow = np.array([np.where(t > tc, np.interp(tc, t, row), row) for tc, row in zip(t_c, slow)])
+    fast = np.minimum(np.minimum(np.where(follow, np.maximum(pace, 1.0) * v, v), max(v_ref, s.v_mps)),
                       s.v_mps + core.p.a_acc_mps2 * t)
     dt = np.diff(t)
-    return tuple((np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * dt)]), w) for w in (slow, fast))
+    zero = np.zeros((len(pairs), 1))
+    x_slow, x_fast = (np.concatenate([zero, np.cumsum(0.5 * (w[:, 1:] + w[:, :-1]) * dt, axis=1)], axis=1)
+                      for w in (slow, fast))
+    return {key: ((x_slow[i], slow[i]), (x_fast[i], fast[i])) for i, key in enumerate(pairs)}
 
 
 #: the time step of the ego's predicted motion in the checks [s]
 GRID_S = 0.05
+
+
+class Motions:
+    """D52's ego motions of one check on one grid, every (delay, pace) computed at once when first asked for: the
+    R79 and the RSS checks share them (``ego_bounds``' (slow, fast) sides)."""
+
+    def __init__(self, core, s, dec, req, a6: float):
+        self._args = (core, s, dec, req, a6)
+        self.cover = paces(core, req.T_s)
+        self.t = np.arange(0.0, req.T_s / min(self.cover) + max(STEER_DELAYS_S) + GRID_S, GRID_S)
+        self._memo: dict = {}
+
+    def __call__(self, delay: float, pace: float):
+        if not self._memo:
+            pairs = [(d, p) for d in STEER_DELAYS_S for p in self.cover]
+            self._memo = ego_bounds_many(*self._args, self.t, pairs)
+        return self._memo[(delay, pace)]
 
 
 def lead_brake_check(core, s, margin_m: float = 0.0) -> str:
@@ -204,27 +238,29 @@ def _rear_gap(core, s, b, t: float, x_e: float) -> tuple[float | None, float]:
     return x_e - x_b - 0.5 * (core.vehicle.length_m + b.length_m), v_b
 
 
-def rss_check(core, s, dec, req, a6: float, cands: list, margin_m: float = 0.0) -> str:
+def rss_check(core, s, dec, req, a6: float, cands: list, margin_m: float = 0.0, motions=None) -> str:
     """RSS (highway set, lc_common.rules) on the plan: wherever the ego's lateral move makes the lateral
     distance to a target-lane neighbour unsafe, the longitudinal distance must be safe (else the change would
     create a dangerous situation, the ego's doing by RSS's blame rule).  The neighbour keeps its lane and its
     predicted motion (the pessimistic side); the driver's paces (``paces``), the lateral move begun at
     once or R79's second after the indicator (D52)."""
+    if not cands:
+        return ""
     T = req.T_s
-    cover = paces(core, T)
-    t = np.arange(0.0, T / min(cover) + max(STEER_DELAYS_S) + GRID_S, GRID_S)
-    for delay, pace in ((d, p) for d in STEER_DELAYS_S for p in cover):
+    motions = motions or Motions(core, s, dec, req, a6)
+    t = motions.t
+    for delay, pace in ((d, p) for d in STEER_DELAYS_S for p in motions.cover):
         # the planner's quintic at this pace, begun ``delay`` after the check, and the ego as lc_mpc drives it, on
         # the side that is worse for the neighbour's place (D52)
-        slow, fast = ego_bounds(core, s, dec, req, a6, t, delay, pace)
+        slow, fast = motions(delay, pace)
         y_e, vy = lateral(req.y0_m, req.dy_m, T, pace * (t - delay), order=1)
         u_e = np.sign(req.dy_m) * pace * vy                                # toward the target lane
+        lat_need = rules.rss_lat_safe_array_m(u_e, 0.0, rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER)
+        y_b = req.y0_m + req.dy_m
         for b in cands:
-            y_b = req.y0_m + req.dy_m
-            for k in range(len(t)):
-                lat_gap = abs(y_b - y_e[k]) - 0.5 * (core.vehicle.width_m + b.width_m)
-                if lat_gap >= rules.rss_lat_safe_m(float(u_e[k]), 0.0, rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER):
-                    continue
+            unsafe = np.flatnonzero(~(np.abs(y_b - y_e) - 0.5 * (core.vehicle.width_m + b.width_m) >= lat_need))
+            if unsafe.size:      # the first laterally unsafe sample of this pace decides for b
+                k = int(unsafe[0])
                 moved, v_b, sigma = core.predict(b, float(t[k]))
                 x_e, v_e = fast if b.x_m > s.x_m else slow
                 rel = b.x_m - s.x_m + moved - float(x_e[k])
@@ -244,5 +280,4 @@ def rss_check(core, s, dec, req, a6: float, cands: list, margin_m: float = 0.0) 
                     return (f"RSS: vehicle {b.id} {gap:.1f} m {where} when the ego moves into its lane "
                             f"(in {t[k]:.1f} s at {pace:.2f}x the plan's pace, steering {delay:g} s after now); "
                             f"RSS needs {need:.1f} m{_plus(margin_m)}")
-                break        # the first laterally unsafe sample of this pace decides for b
     return ""

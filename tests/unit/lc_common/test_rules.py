@@ -88,3 +88,14 @@ def test_the_braking_need_at_its_edges():
     # h = 0: the plain stopping-distance form dv^2 / (2 gap); small h tends to it
     assert rules.brake_need_mps2(50.0, 30.0, 20.0, 0.0) == pytest.approx(1.0)
     assert rules.brake_need_mps2(50.0, 30.0, 20.0, 1e-6) == pytest.approx(1.0, rel=1e-4)
+
+
+def test_the_array_form_of_rsss_lateral_distance_is_the_scalar_one_bit_for_bit():
+    """lc_maneuver's RSS check evaluates the lateral safe distance over a whole plan at once: every element, on
+    both sides of the u + rho a_lat = 0 branch, is exactly the scalar formula's."""
+    from lc_common import rules
+    u = np.concatenate([np.linspace(-3.0, 3.0, 601), [-0.1, -0.1000000001, 0.0, 1e-12]])
+    for p1, p2, u2 in ((rules.RSS_HIGHWAY_EGO, rules.RSS_HIGHWAY_OTHER, 0.0),
+                       (rules.RSS_HIGHWAY_OTHER, rules.RSS_HIGHWAY_EGO, 0.7)):
+        arr = rules.rss_lat_safe_array_m(u, u2, p1, p2)
+        assert arr.tolist() == [rules.rss_lat_safe_m(float(x), u2, p1, p2) for x in u]
