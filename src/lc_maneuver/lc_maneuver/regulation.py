@@ -48,8 +48,8 @@ def check(core, s, dec, side: int, cands: list, a6: float | None, margin_m: floa
     marking crossing (the ego's side reaching the line, and its centre; at the driver's paces ``paces``, the
     steering begun at once or 1 s later, D52), R79's S_rear and R171 6.2.4's 3 m/s^2 for every candidate behind
     the ego then; and RSS's safe distances where the move makes the lateral distance unsafe (``rss_check``).
-    The formulas are lc_common.rules.  ``margin_m``: the distances must exceed what they need by this much (D53, a change not
-    advised yet)."""
+    The formulas are lc_common.rules.  ``margin_m``: the distances must exceed what they need by this much
+    (D53, a change not advised yet)."""
     if s.a_mps2 < -rules.R171_DECEL_MPS2 - BRAKING_TOL_MPS2:
         # R171 6.2.4.3 bounds the ego's deceleration during a change: a change advised while the ACC brakes harder
         # for vehicle a would begin braking beyond it (issue 30's class 1: the change can no longer be made)
@@ -118,19 +118,20 @@ def ego_driven(req, a6: float, t: np.ndarray, delay: float, pace: float, speed_u
     at v(tau) for a slower one (D35); past PLAN_CLOCK_S_HI plan time runs with the clock again.  (A fast driver
     who reaches that progress before the clock reaches tau_lo steps the reference forward in one tick; the
     speeds leave the step out: lc_mpc does not follow a step.)  ``speed_up`` False: v(tau) for every driver."""
-    v, follow = _driven(req, a6, t, delay, pace)
-    return np.where(follow, np.maximum(pace, 1.0) * v, v) if speed_up else v
+    v, ref = _driven(req, a6, t, delay, pace)
+    return ref if speed_up else v
 
 
 def _driven(req, a6: float, t: np.ndarray, delay: float, pace: float) -> tuple[np.ndarray, np.ndarray]:
-    """``ego_driven``'s v(tau) and where tau follows the driver (where a faster driver speeds it up); ``delay``
-    and ``pace`` may be columns (one row per pair)."""
+    """``ego_driven``'s v(tau), and the reference's speed (a faster driver's pace times it where tau follows the
+    driver); ``delay`` and ``pace`` may be columns (one row per pair)."""
     T = req.T_s
     tau_lo, tau_hi = np.interp([rules.PLAN_CLOCK_S_LO, rules.PLAN_CLOCK_S_HI], _QUINTIC, _TAU) * T
     t_lo, t_hi = delay + tau_lo / pace, delay + tau_hi / pace
     tau = np.where(t < t_lo, np.minimum(t, tau_lo),
                    np.where(t < t_hi, pace * (t - delay), tau_hi + (t - t_hi)))
-    return ego_lon(req, a6, tau)[1], (t >= t_lo) & (t < t_hi)
+    v = ego_lon(req, a6, tau)[1]
+    return v, np.where((t >= t_lo) & (t < t_hi), np.maximum(pace, 1.0) * v, v)
 
 
 def ego_bounds(core, s, dec, req, a6: float, t: np.ndarray, delay: float, pace: float):
@@ -155,13 +156,12 @@ def ego_bounds_many(core, s, dec, req, a6: float, t: np.ndarray, pairs: list) ->
         # closing on vehicle a while still in its lane: lc_acc (then lc_mpc) may brake toward a's speed until the
         # ego's centre crosses the line; then it holds what it has
         floor = min(v_ref, s.a.v_mps)
-    v, follow = _driven(req, a6, t, delay, pace)
+    v, ref = _driven(req, a6, t, delay, pace)
     slow = np.minimum(v, np.maximum(floor, s.v_mps + core.p.a_dec_mps2 * t))
     if floor < v_ref:
         t_c = delay[:, 0] + 0.5 * req.T_s / pace[:, 0]          # the quintic's centre crossing, at each pace
         slow = np.array([np.where(t > tc, np.interp(tc, t, row), row) for tc, row in zip(t_c, slow)])
-    fast = np.minimum(np.minimum(np.where(follow, np.maximum(pace, 1.0) * v, v), max(v_ref, s.v_mps)),
-                      s.v_mps + core.p.a_acc_mps2 * t)
+    fast = np.minimum(np.minimum(ref, max(v_ref, s.v_mps)), s.v_mps + core.p.a_acc_mps2 * t)
     dt = np.diff(t)
     zero = np.zeros((len(pairs), 1))
     x_slow, x_fast = (np.concatenate([zero, np.cumsum(0.5 * (w[:, 1:] + w[:, :-1]) * dt, axis=1)], axis=1)
