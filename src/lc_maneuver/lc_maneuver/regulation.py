@@ -69,11 +69,13 @@ def check(core, s, dec, side: int, cands: list, a6: float | None, margin_m: floa
     why = lateral_bounds(abs(req.dy_m), req.T_s)
     if why:
         return why
+    if not cands:        # nobody in the target lane: no distance to check
+        return ""
     w, half_w = core.road.lane_width_m, 0.5 * core.vehicle.width_m
     levels = np.array([0.5 * w - half_w, 0.5 * w]) / abs(req.dy_m)
     tc = np.interp(levels, _QUINTIC, _TAU) * req.T_s          # when the side and the centre cross, at the plan's pace
     motions = Motions(core, s, dec, req, a6)
-    for delay in STEER_DELAYS_S if cands else ():   # steering now or R79's second after the indicator (D52)
+    for delay in STEER_DELAYS_S:     # the steering begins now or R79's second after the indicator (D52)
         for pace in motions.cover:   # a driver faster or slower than planned: the crossing earlier or later
             t = delay + tc / pace
             x_g, v_g = motions(delay, pace)[0]                                  # the slow side: b is behind

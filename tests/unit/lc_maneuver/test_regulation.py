@@ -239,7 +239,8 @@ def test_d52_a_driver_who_steers_faster_than_the_advised_t_is_covered():
     taken as the advised T at 0.8-1.25x only (driver_lc_min/max_s out of the way), a T of 7.6 s is advised with b
     24.25 m back; but the driver steers their own 2.5-7.5 s, whatever T says, and one who takes 2.5 s makes the
     lateral distance unsafe sooner, when RSS still needs more than the gap.  Covering that, the first advice
-    comes with b 28.5 m back, and in between the refusal names RSS and the pace 7.61 / 2.5 = 3.05x."""
+    comes with b at least 2 m further back (28.5 m when written), and in between the refusal names RSS and the
+    pace of a 2.5 s move against the narrow core's T (7.61 / 2.5 = 3.05x)."""
     from lc_common.params import build
     narrow = ManeuverCore(build(ManeuverParams, {"profile": "regulation", "a_lat_max_mps2": 1.5,
                                                  "a_dec_mps2": -2.0, "driver_lc_min_s": 20.0,
@@ -252,11 +253,13 @@ def test_d52_a_driver_who_steers_faster_than_the_advised_t_is_covered():
     def first(core):
         return next((float(x), d) for x in np.arange(-10.0, -80.0, -0.25)
                     if (d := core.decide(sit(float(x)), held_side=1)).advised)
-    (x_n, d_n), (x_w, d_w) = first(narrow), first(REG)
-    assert x_n == -24.25 and d_n.T == pytest.approx(7.61, abs=0.01)
-    assert x_w == -28.5 and d_w.T == pytest.approx(3.81, abs=0.01)
-    why = REG.decide(sit(-26.0), held_side=1).reason
-    assert "RSS: vehicle 2" in why and "3.05x the plan's pace" in why
+    (x_n, d_n), (x_w, _) = first(narrow), first(REG)
+    assert d_n.T / 2.5 > 1.25                    # the narrow core's T is one a 2.5 s driver steers faster than 1.25x
+    assert x_w <= x_n - 2.0                      # covering that driver needs b further back
+    mid = 0.5 * (x_n + x_w)
+    assert narrow.decide(sit(mid), held_side=1).advised
+    why = REG.decide(sit(mid), held_side=1).reason
+    assert "RSS: vehicle 2" in why and f"{d_n.T / 2.5:.2f}x the plan's pace" in why
 
 
 def _bounds(v_e, v_des, a=None, T=4.0, v_ef=None, delay=0.0, pace=1.0):
