@@ -177,9 +177,9 @@ def parse(doc: Any, path: str) -> Scenario:
         prof = tuple(v.get("speed_profile", ()))
         if prof and prof[0][0] == 0.0 and abs(prof[0][1] - v["v_mps"]) > 1e-9:
             raise ScenarioError(path, f"{key}.speed_profile[0]", "speed at t = 0 must equal v_mps")
-        if "acc" in v and ({"accel_mps2", "to_lane"} & set(v)):
-            raise ScenarioError(path, f"{key}.acc", "an ACC-driven vehicle has no accel_mps2 or to_lane (a "
-                                "speed_profile is its set speed over time)")
+        if "acc" in v and "accel_mps2" in v:
+            raise ScenarioError(path, f"{key}.acc", "an ACC-driven vehicle has no accel_mps2 (a speed_profile is "
+                                "its set speed over time)")
         if ("lane_change_at_s" in v or "lane_change_s" in v) and "to_lane" not in v:
             raise ScenarioError(path, f"{key}.to_lane", "a lane change needs the lane it goes to")
         if "gap_rule" in v and "to_lane" not in v:

@@ -7,8 +7,10 @@ A vehicle with ``acc`` is driven by its own ACC instead: lc_acc's ``AccCore`` (t
 thesis's chapter 2 cruise / approach / constant-time-gap law and state machine), through
 its public constructor and ``update()`` only, fed the true positions of everyone, on the
 point-mass plant of eq. 2.1.1, stepped with the simulation every ``tick_s`` (the graph's
-control period; ``Traffic.advance``).  It stays in its lane.  This is what a platoon of
-ACC vehicles is made of.
+control period; ``Traffic.advance``).  This is what a platoon of ACC vehicles is made of.  With a
+``to_lane`` its lane change is scripted as any cutter's (on time, or by its gap rule) and its ACC keeps the
+speed: it brakes for whoever is ahead in the lanes it covers (lc_acc's D34), the ego too once it moves in
+behind it (issue 30: a cutter a real driver would recognise).
 """
 from __future__ import annotations
 

@@ -154,3 +154,52 @@ def test_a_cutter_with_a_gap_rule_waits_until_the_vehicle_behind_in_the_target_l
     assert w.collision is None
     assert world(-200.0).traffic.started[1] == 0.5
     assert world(0.0, rule=False).traffic.started == {} and world(0.0, rule=False).traffic.y[60, 0] < 1.5 * 3.7
+
+
+def test_an_acc_driven_cutter_moves_over_as_scripted_and_brakes_for_the_ego_it_merged_behind():
+    """Issue 30 (cut_ins_reactive): a gap-ruled cutter with ``acc`` keeps the scripted lateral move and lets its
+    ACC keep the speed.  The ego brakes at about 2 m/s^2 from 30 m/s; the cutter, 15 m behind in lane 1 at
+    26 m/s, looks only behind it (nobody in lane 0), so it moves over at 2 s.  Scripted, it never brakes and
+    strikes the ego from behind (the gap 10.2 + 4 t - t^2 closes near t = 6 s); ACC-driven, the same lateral path
+    brakes it behind the ego, at a positive gap throughout."""
+    from lc_common.vehicle import VehicleParams
+    from lc_sim import scenario as scn
+    from lc_sim.world import World
+
+    veh = VehicleParams()
+    force = -2.0 * veh.mass_kg / veh.transmission_c
+
+    def world(acc):
+        cut = {"lane": 1, "x_m": -15.0, "v_mps": 26.0, "to_lane": 0, "lane_change_at_s": 2.0, "lane_change_s": 3.0,
+               "gap_rule": {"time_gap_s": 1.0, "decel_mps2": 3.0}}
+        if acc:
+            cut["acc"] = {"time_gap_s": 1.5, "set_speed_mps": 26.0}
+        doc = {"name": "t", "duration_s": 10.0, "road": {"lanes": 2, "lane_width_m": 3.7},
+               "ego": {"lane": 0, "x_m": 0.0, "v_mps": 30.0, "set_speed_mps": 30.0}, "vehicles": [cut]}
+        w, gaps = World(scn.parse(doc, "t.yaml"), VehicleParams(), "point_mass", 0), []
+        while not w.done:
+            w.step(force)
+            gaps.append(w.s[0] - w.traffic.x[w.k, 0] - 4.8)
+        return w, np.array(gaps)
+    scripted, _ = world(False)
+    assert scripted.collision is not None and scripted.collision.b == 1 and 5.0 < scripted.collision.t_s < 7.0
+    w, gaps = world(True)
+    assert w.collision is None and gaps.min() > 1.0
+    assert w.traffic.started == scripted.traffic.started == {1: 2.0}
+    k = scripted.k
+    np.testing.assert_array_equal(w.traffic.y[:k, 0], scripted.traffic.y[:k, 0])    # the same lateral move
+    assert w.traffic.y[-1, 0] == 0.5 * 3.7                                           # in lane 0 at the end
+    assert w.traffic.v[-1, 0] < w.s[3] + 2.0 and w.traffic.a[:, 0].min() < -1.5       # it braked for the ego (26 -> 9 m/s)
+
+
+def test_acc_with_a_lane_change_is_accepted_and_acc_with_a_constant_acceleration_refused():
+    from lc_sim import scenario as scn
+    doc = {"name": "t", "duration_s": 5.0, "road": {"lanes": 2, "lane_width_m": 3.7},
+           "ego": {"lane": 0, "x_m": 0.0, "v_mps": 25.0, "set_speed_mps": 25.0},
+           "vehicles": [{"lane": 1, "x_m": 30.0, "v_mps": 22.0, "to_lane": 0, "acc": {"time_gap_s": 1.5,
+                                                                                       "set_speed_mps": 22.0}}]}
+    sc = scn.parse(doc, "t.yaml")
+    assert sc.vehicles[0].to_lane == 0 and sc.vehicles[0].acc_time_gap_s == 1.5
+    doc["vehicles"][0]["accel_mps2"] = -1.0
+    with pytest.raises(scn.ScenarioError, match=r"vehicles\[0\]\.acc.*no accel_mps2"):
+        scn.parse(doc, "t.yaml")
