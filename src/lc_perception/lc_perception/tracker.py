@@ -62,6 +62,7 @@ class Tracker:
         self.size = np.zeros((0, 2))
         self.t_ns: int | None = None
         self.next_id = 1
+        self._aq: dict[float, tuple[np.ndarray, np.ndarray]] = {}
 
     # -- one frame --------------------------------------------------------------------
     def predict(self, t_ns: int) -> None:
@@ -72,9 +73,17 @@ class Tracker:
                 raise ValueError(f"time went backwards: {t_ns} ns after {self.t_ns} ns")
             dt = (t_ns - self.t_ns) * 1e-9
             if len(self.x):
-                self.x, self.P = kf.predict(self.x, self.P, kf.transition(self.m, dt),
-                                            kf.process_noise(self.m, dt, self.p.q_long, self.p.q_lat))
+                self.x, self.P = kf.predict(self.x, self.P, *self._model_of(dt))
         self.t_ns = t_ns
+
+    def _model_of(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """A and Q for a step dt (eq. 4.2.3, 4.2.5): the same few steps every frame, so computed once each."""
+        aq = self._aq.get(dt)
+        if aq is None:
+            if len(self._aq) > 64:
+                self._aq.clear()
+            aq = self._aq[dt] = (kf.transition(self.m, dt), kf.process_noise(self.m, dt, self.p.q_long, self.p.q_lat))
+        return aq
 
     def step(self, t_ns: int, det: np.ndarray) -> None:
         """Predict to t, associate ``det`` (fields x, y, vx, vy, length, width), update, manage."""
@@ -91,7 +100,9 @@ class Tracker:
         self.misses[~hit] += 1
         keep = ~((self.misses >= self.p.n_delete) | ((self.hits < self.p.n_confirm) & (self.misses >= 1)))
         self._select(keep)
-        new = np.setdiff1d(np.arange(len(z)), cols)
+        unmatched = np.ones(len(z), dtype=bool)
+        unmatched[cols] = False
+        new = np.flatnonzero(unmatched)
         self._birth(z[new], det[new] if len(new) else det[:0])
         self._assign_lanes()
 

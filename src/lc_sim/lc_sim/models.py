@@ -77,22 +77,26 @@ def _derivative(p: VehicleParams, bicycle: bool, x: float, y: float, psi: float,
 def rk4_step(p: VehicleParams, model: str, s: np.ndarray, force_n: float, delta_rad: float, dt: float) -> np.ndarray:
     """One fixed RK4 step with the inputs held over the step (zero-order hold): s + dt/6 (k1 + 2 k2 + 2 k3 + k4)
     with k = :func:`derivative`, computed on floats element by element in numpy's order (bit for bit the array
-    formulation: tests/unit/lc_sim/test_sim_models.py)."""
+    formulation: tests/unit/lc_sim/test_sim_models.py), the six states written out (issue 28: no per-step lists)."""
     bicycle = model == "bicycle"
-    s0 = [float(v) for v in s]
-    h = 0.5 * dt
-    k1 = _derivative(p, bicycle, *s0, force_n, delta_rad)
-    k2 = _derivative(p, bicycle, *[a + h * b for a, b in zip(s0, k1)], force_n, delta_rad)
-    k3 = _derivative(p, bicycle, *[a + h * b for a, b in zip(s0, k2)], force_n, delta_rad)
-    k4 = _derivative(p, bicycle, *[a + dt * b for a, b in zip(s0, k3)], force_n, delta_rad)
+    x, y, psi, v, vy, r = s.tolist()
+    h, f = 0.5 * dt, _derivative
+    x1, y1, p1, v1, vy1, r1 = f(p, bicycle, x, y, psi, v, vy, r, force_n, delta_rad)
+    x2, y2, p2, v2, vy2, r2 = f(p, bicycle, x + h * x1, y + h * y1, psi + h * p1, v + h * v1, vy + h * vy1,
+                                r + h * r1, force_n, delta_rad)
+    x3, y3, p3, v3, vy3, r3 = f(p, bicycle, x + h * x2, y + h * y2, psi + h * p2, v + h * v2, vy + h * vy2,
+                                r + h * r2, force_n, delta_rad)
+    x4, y4, p4, v4, vy4, r4 = f(p, bicycle, x + dt * x3, y + dt * y3, psi + dt * p3, v + dt * v3, vy + dt * vy3,
+                                r + dt * r3, force_n, delta_rad)
     w = dt / 6.0
-    out = [a + w * (((b1 + 2 * b2) + 2 * b3) + b4) for a, b1, b2, b3, b4 in zip(s0, k1, k2, k3, k4)]
-    out[V] = max(out[V], 0.0)
-    if not bicycle or out[V] <= MIN_BICYCLE_SPEED_MPS:
+    v_out = max(v + w * (((v1 + 2 * v2) + 2 * v3) + v4), 0.0)
+    if not bicycle or v_out <= MIN_BICYCLE_SPEED_MPS:
         # no slip states in the kinematic regime: lateral body speed 0, yaw rate = heading rate
-        out[VY] = 0.0
-        out[R] = out[V] * math.tan(delta_rad) / p.wheelbase_m
-    return np.array(out)
+        vy_out, r_out = 0.0, v_out * math.tan(delta_rad) / p.wheelbase_m
+    else:
+        vy_out, r_out = vy + w * (((vy1 + 2 * vy2) + 2 * vy3) + vy4), r + w * (((r1 + 2 * r2) + 2 * r3) + r4)
+    return np.array((x + w * (((x1 + 2 * x2) + 2 * x3) + x4), y + w * (((y1 + 2 * y2) + 2 * y3) + y4),
+                     psi + w * (((p1 + 2 * p2) + 2 * p3) + p4), v_out, vy_out, r_out))
 
 
 def yaw_rate_gain(p: VehicleParams, model: str, v: float) -> float:
