@@ -124,38 +124,40 @@ class RssJudge:
     def _object(self, oid: int, ego: bool, x: float, y: float, vx: float, vy: float, length: float, width: float,
                 x0: float, road_len: float):
         P, W = self.ad.physics, self.ad.rss.world
+        Value, Speed, Distance = P.ParametricValue, P.Speed, P.Distance
         o = W.Object()
         o.object_id = oid
         o.object_type = W.ObjectType.EgoVehicle if ego else W.ObjectType.OtherVehicle
-        total = self.lanes * self.w
-        right_of_left = total - y                    # ad-rss: lateral from the road's left edge, to the right
+        w = self.w
+        right_of_left = self.lanes * w - y           # ad-rss: lateral from the road's left edge, to the right
         lat_lo, lat_hi = right_of_left - 0.5 * width, right_of_left + 0.5 * width
         lon_lo, lon_hi = (x - 0.5 * length - x0) / road_len, (x + 0.5 * length - x0) / road_len
+        lon_min, lon_max = min(max(lon_lo, 0.0), 1.0), min(max(lon_hi, 0.0), 1.0)
+        regions = o.occupied_regions
         for seg in range(self.lanes):                # segment seg spans [seg w, (seg + 1) w] from the left edge
-            a, b = max(lat_lo, seg * self.w), min(lat_hi, (seg + 1) * self.w)
+            a, b = max(lat_lo, seg * w), min(lat_hi, (seg + 1) * w)
             if b <= a:
                 continue
             r = W.OccupiedRegion()
             r.segment_id = seg
-            r.lat_range.minimum = P.ParametricValue((a - seg * self.w) / self.w)
-            r.lat_range.maximum = P.ParametricValue((b - seg * self.w) / self.w)
-            r.lon_range.minimum = P.ParametricValue(min(max(lon_lo, 0.0), 1.0))
-            r.lon_range.maximum = P.ParametricValue(min(max(lon_hi, 0.0), 1.0))
-            o.occupied_regions.append(r)
+            lat, lon = r.lat_range, r.lon_range
+            lat.minimum = Value((a - seg * w) / w)
+            lat.maximum = Value((b - seg * w) / w)
+            lon.minimum = Value(lon_min)
+            lon.maximum = Value(lon_max)
+            regions.append(r)
         # lateral speed in ad-rss's frame (to the right)
-        o.velocity.speed_lon_min = P.Speed(max(vx, 0.0))
-        o.velocity.speed_lon_max = P.Speed(max(vx, 0.0))
-        o.velocity.speed_lat_min = P.Speed(-vy)
-        o.velocity.speed_lat_max = P.Speed(-vy)
-        o.state.center_point.x = P.Distance(x)
-        o.state.center_point.y = P.Distance(y)
-        o.state.dimension.length = P.Distance(length)
-        o.state.dimension.width = P.Distance(width)
-        o.state.speed_range.minimum = P.Speed(max(math.hypot(vx, vy), 0.0))
-        o.state.speed_range.maximum = P.Speed(max(math.hypot(vx, vy), 0.0))
-        o.state.yaw = P.Angle(0.0)
-        o.state.yaw_rate = P.AngularVelocity(0.0)
-        o.state.steering_angle = P.Angle(0.0)
+        vel, st = o.velocity, o.state
+        vel.speed_lon_min = vel.speed_lon_max = Speed(max(vx, 0.0))
+        vel.speed_lat_min = vel.speed_lat_max = Speed(-vy)
+        st.center_point.x = Distance(x)
+        st.center_point.y = Distance(y)
+        st.dimension.length = Distance(length)
+        st.dimension.width = Distance(width)
+        st.speed_range.minimum = st.speed_range.maximum = Speed(max(math.hypot(vx, vy), 0.0))
+        st.yaw = P.Angle(0.0)
+        st.yaw_rate = P.AngularVelocity(0.0)
+        st.steering_angle = P.Angle(0.0)
         return o
 
     def scene(self, ego: dict, others: list[dict]) -> tuple:
@@ -262,10 +264,13 @@ def judge_run(series: dict, lanes: int, lane_width_m: float) -> dict | None:
     out = {}
     judges = {name: RssJudge(lanes, lane_width_m, params) for name, params in PARAMETER_SETS.items()}
     first = next(iter(judges.values()))
+    # the columns as Python floats once (the values float() of each element would give), not per tick
+    ego_cols = {f: np.asarray(ego[f], dtype=float).tolist() for f in STATE_FIELDS}
+    other_cols = {vid: {f: np.asarray(o[f], dtype=float).tolist() for f in STATE_FIELDS} for vid, o in others.items()}
     for k in range(len(t)):
-        e = {f: float(ego[f][k]) for f in STATE_FIELDS}
-        near = [{"id": vid, **{f: float(o[f][k]) for f in STATE_FIELDS}}
-                for vid, o in others.items() if np.isfinite(o["x"][k])]
+        e = {f: ego_cols[f][k] for f in STATE_FIELDS}
+        near = [{"id": vid, **{f: o[f][k] for f in STATE_FIELDS}}
+                for vid, o in other_cols.items() if math.isfinite(o["x"][k])]
         scene = first.scene(e, near)              # the same road and objects for every parameter set
         for judge in judges.values():
             judge.tick(scene)
