@@ -6,6 +6,11 @@ nothing else should run meanwhile).
 
 Last stdout line: one JSON object {"family", "n", "loop_runs_per_s", "ray": {"1": {"runs_per_s", "startup_s"},
 "2": {...}}, "speedup_2_vs_1", "ray_overhead_1_worker"} (the loop's runs/s over Ray's with one worker).
+
+``--sweep`` (issue 28's case: ``python bench/bench_sweep.py random_2lane 1000 --sweep``): only the sweep a user
+runs, 2 Ray workers with Ray's start-up included, as ``bringup/sweep.py`` does it; the last line is
+{"family", "n", "workers", "runs_per_s", "wall_s", "startup_s" (Ray up and a first run), "projected_10000_s"}
+(the goal: 10,000 runs of random_2lane in at most 600 s).
 """
 import json
 import sys
@@ -14,8 +19,24 @@ import time
 from lc_sweep import family as fm
 import lc_sweep as sw
 
-FAMILY = sys.argv[1] if len(sys.argv) > 1 else "accelerating_b"
-N = int(sys.argv[2]) if len(sys.argv) > 2 else 24
+ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
+FAMILY = ARGS[0] if ARGS else "accelerating_b"
+N = int(ARGS[1]) if len(ARGS) > 1 else 24
+
+
+def sweep_case(workers: int = 2) -> dict:
+    """The user's sweep: Ray up (timed), N runs, Ray down; runs/s over the whole of it."""
+    fam = fm.load(FAMILY)
+    items = [(i, d, dr) for i, (d, dr) in enumerate(fam.sample(N, 0))]
+    t0 = time.perf_counter()
+    runner = sw.Runner(workers, None, quiet=True)
+    runner.run(items[:1], fam.failure)
+    startup = time.perf_counter() - t0
+    runner.run(items, fam.failure)
+    runner.close()
+    wall = time.perf_counter() - t0
+    return {"family": FAMILY, "n": N, "workers": workers, "runs_per_s": round(N / wall, 3), "wall_s": round(wall, 1),
+            "startup_s": round(startup, 1), "projected_10000_s": round(10000 * wall / N)}
 
 
 def main() -> dict:
@@ -46,4 +67,4 @@ def main() -> dict:
 
 
 if __name__ == "__main__":
-    print(json.dumps(main()))
+    print(json.dumps(sweep_case() if "--sweep" in sys.argv else main()))
