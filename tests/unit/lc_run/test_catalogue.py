@@ -161,3 +161,27 @@ def test_a_change_ending_behind_b_keeps_the_floor_now_that_the_floor_aims_above_
     e = Engine("behind_b_at_the_floor", params_dir=params_with(tmp_path, "lc_acc.yaml", "floor_margin_s: 0.05", "floor_margin_s: 0.0"))
     e.run()
     assert 0.47 < outcome(e)["min_time_gap_s"] < 0.5
+
+
+def test_a_cutter_merging_behind_that_brakes_leaves_the_ego_unhurt_and_one_that_never_brakes_is_judged(tmp_path):
+    """Issue 30 (cut_ins_careful's 3 preventable collisions): a car merges behind the ego while the ego slows
+    to its set speed.  Driven by lc_acc's law (the catalogue file) it brakes behind the ego: no collision, the
+    ego's braking only its cruise law's.  Scripted at a constant speed, the same lateral move strikes the ego
+    from behind; the judges then say what the sweep said: RSS blames the cutter's lateral move (the ego's
+    response proper), R157's careful driver, keeping the speed, avoids it: 'preventable'."""
+    import copy
+    import yaml
+    from lc_sweep.row import run_one
+    from lc_sim.scenario import resolve
+    s = run(tmp_path, "cut_in_merges_behind")
+    m = s["metrics"]
+    assert m["acc_states"] == ["CRUISE"] and m["lane_changes"] == [] and m["min_accel_mps2"] > -3.5
+    (ep,) = m["rss"]["highway"]["episodes"]                      # the danger is the cutter's, and answered
+    assert ep["vehicle"] == 1 and ep["created_by"] == "other" and ep["how"] == "lateral" and ep["ego_proper"]
+    doc = yaml.safe_load(resolve("cut_in_merges_behind").read_text())
+    scripted = copy.deepcopy(doc)
+    del scripted["vehicles"][0]["acc"], scripted["expect"]
+    row = run_one(0, scripted, {}, {})
+    assert row["collision"] and row["collision_with"] == 1 and abs(row["collision_t_s"] - 8.05) < 0.05
+    assert row["rss_ego_responsible"] is False and row["rss_other_created"] >= 1
+    assert row["careful_driver_avoids"] is True and row["collision_class"] == "preventable"
