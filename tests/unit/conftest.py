@@ -14,6 +14,17 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.unit)
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _font_cache():
+    """matplotlib builds its font cache (~/.cache/matplotlib) on first use by running fc-list: on a machine
+    where nothing has drawn yet, the first unit test that draws would be refused for starting a process.  The
+    cache is the environment's, not the test's: built once here, before the refusal below applies."""
+    try:
+        import matplotlib.font_manager  # noqa: F401 - importing it loads or builds the cache
+    except ImportError:
+        pass
+
+
 @pytest.fixture(autouse=True)
 def _no_process(monkeypatch, request):
     def refuse(self, *args, **kwargs):
