@@ -4,10 +4,11 @@ description: >
   lane 15 m behind the ego, 3 m/s slower, moves into the ego's lane behind it at 2 s once its own gap rule
   allows (nobody alongside, the ego ahead is not in the target lane's rear). The ego, at 30 m/s with its
   set speed 22 m/s, slows at its cruise law's bound. Scripted (the cutter keeps 27 m/s whatever is ahead),
-  it strikes the ego from behind at 8.05 s: RSS blames the cutter's lateral move, and R157's careful
-  driver, who keeps the speed, avoids it. Here the cutter is driven by lc_acc's law (vehicles[].acc,
-  family cut_ins_reactive), as a driver who merged behind a slower car would: it brakes for the ego, and
-  the ego slows to its set speed with nobody hitting it.
+  it strikes the ego from behind at 8.05 s: RSS blames the cutter's lateral move. R157's careful driver
+  keeping its initial speed avoids it (the sweep's judge then); taking over the pedals where it perceives a
+  risk (the judge now, docs/regulation.md) it is struck too. Here the cutter is driven by lc_acc's law
+  (vehicles[].acc, family cut_ins_reactive), as a driver who merged behind a slower car would: it brakes
+  for the ego, and the ego slows to its set speed with nobody hitting it.
 duration_s: 14.0
 dt_s: 0.01
 seed: 0

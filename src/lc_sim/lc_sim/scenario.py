@@ -146,7 +146,8 @@ class Scenario:
     description: str = ""
     seed: int = 0
     lateral_model: str | None = None
-    controller: str = "stack"          # the ego's longitudinal control: the system, or R157's careful driver
+    controller: str = "stack"          # the ego's longitudinal control: the system, R157's careful driver, or the
+    #                                    system until the careful driver perceives a risk (cc_takeover)
     time_gap_s: float | None = None
     expect: dict = field(default_factory=dict)
     profile: str = "regulation"      # lc_maneuver's decision profile (issue 29): the file's, else regulation

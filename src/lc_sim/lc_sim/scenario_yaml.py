@@ -118,7 +118,7 @@ SCHEMA: dict[str, Any] = {
         "lane": (int, True, 0, 5), "x_m": (float, False, -1e4, 1e4), "v_mps": (float, True, 0.0, 60.0),
         "set_speed_mps": (float, True, 0.0, 60.0), "length_m": _of(VehicleParams, "length_m", False),
         "width_m": _of(VehicleParams, "width_m", False), "lateral_model": ("choice:point_mass|bicycle", False),
-        "time_gap_s": _TIME_GAP, "controller": ("choice:stack|cc_driver", False),
+        "time_gap_s": _TIME_GAP, "controller": ("choice:stack|cc_driver|cc_takeover", False),
     }, True),
     "vehicles": ([{
         "lane": (int, True, 0, 5), "x_m": (float, True, -1e4, 1e4), "v_mps": (float, True, 0.0, 60.0),

@@ -102,6 +102,9 @@ class World:
             from .scenario import DriverSpec
             self.cc = CcDriver(sc.lane_width_m)
             sc = replace(sc, driver=DriverSpec())
+        elif sc.controller == "cc_takeover":      # the system and the driver's steering until it perceives a risk
+            from .ccdriver import CcDriver
+            self.cc = CcDriver(sc.lane_width_m)
         if sc.driver.person:
             from .person import PersonDriver
             self.driver = PersonDriver(vehicle, sc.set_speed_mps)
@@ -147,7 +150,7 @@ class World:
         vy_map = self.ego_velocity_map()[1]
         self.drv: DriverOutput = self.driver.update(self.t, self.s[Y], self.s[PSI], self.s[V], vy_map)
         if self.cc is not None:                   # the careful driver's pedal, not the system's command
-            force_n = self._cc_force()
+            force_n = self._cc_force(force_n)
         self.a_ego = longitudinal_accel(self.p, self.s[V], force_n)
         s = rk4_step(self.p, self.model, self.s, force_n, self.drv.front_wheel_rad, self.dt)
         if not np.all(np.isfinite(s)):
@@ -165,11 +168,15 @@ class World:
             # a person can steer anywhere (a driver model keeps to its lanes): off the road the run is over
             self.failure = f"the ego left the road at t = {self.t:.2f} s (y = {self.s[Y]:.2f} m)"
 
-    def _cc_force(self) -> float:
+    def _cc_force(self, system_force_n: float) -> float:
+        """The careful driver's force; under ``cc_takeover`` the system's until the driver first perceives a risk
+        (so the run is the system's, bit for bit, up to that tick: the counterfactual starts where it diverges)."""
         tr, k = self.traffic, self.k
         others = [(int(tr.ids[j]), float(tr.x[k][j]), float(tr.y[k][j]), float(tr.v[k][j]), float(tr.length[j]))
                   for j in range(len(tr.ids))]
         a = self.cc.accel(self.t, self.dt, self.s[X], self.s[Y], self.s[V], self.sc.ego.length_m, others)
+        if self.sc.controller == "cc_takeover" and not self.cc.perceived:
+            return system_force_n
         p = self.p
         return (p.mass_kg * a + p.damping_n_s_per_m * self.s[V]) / p.transmission_c     # eq. 2.1.1 inverted
 

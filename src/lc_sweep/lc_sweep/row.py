@@ -76,15 +76,18 @@ def outcome(eng) -> dict:
             "sim_s": eng.world.t, "error": eng.world.failure}
 
 
-def careful_driver_avoids(doc: dict) -> bool | None:
-    """The same scenario with R157's careful driver at the wheel (``ego.controller: cc_driver``): does it end
-    without the ego colliding?  None when the scenario is already the careful driver's."""
+def careful_driver_avoids(doc: dict, controller: str = "cc_takeover") -> bool | None:
+    """The same scenario with R157's careful driver on the pedals: does it end without the ego colliding?
+    ``cc_takeover`` (the classification's): the system drives, and the driver steers, until the careful
+    driver first perceives a risk; from then on its response (docs/regulation.md).  ``cc_driver``: the careful
+    driver from the start, keeping its lane and its initial speed.  None when the scenario is already one of
+    them."""
     from lc_sim import scenario as scn
     from lc_run.headless import Engine
-    if doc.get("ego", {}).get("controller") == "cc_driver":
+    if doc.get("ego", {}).get("controller", "stack") != "stack":
         return None
     cc = copy.deepcopy(doc)
-    cc["ego"]["controller"] = "cc_driver"
+    cc["ego"]["controller"] = controller
     eng = Engine(scn.parse(cc, cc["name"]))
     eng.run()
     col = eng.world.collision
@@ -93,8 +96,8 @@ def careful_driver_avoids(doc: dict) -> bool | None:
 
 def collision_class(row: dict) -> str | None:
     """A collision of the ego, classified (issue 30): ``ego_responsible`` (RSS, highway set: the ego created the
-    danger with the vehicle it hit, or did not answer it properly), else ``preventable`` (R157's careful driver
-    avoids it on the same scenario), else ``unavoidable``."""
+    danger with the vehicle it hit, or did not answer it properly), else ``preventable`` (R157's careful driver,
+    taking over the pedals where it perceives the risk, avoids it on the same scenario), else ``unavoidable``."""
     if not row.get("collision"):
         return None
     if row.get("rss_ego_responsible"):
@@ -143,10 +146,11 @@ def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
     except Exception as exc:  # noqa: BLE001 - a run that cannot run is a row, never the end of the sweep
         out["error"] = f"{type(exc).__name__}: {exc}"
     row.update(out)
-    row["careful_driver_avoids"] = None
+    row["careful_driver_avoids"] = row["careful_driver_steady_avoids"] = None
     if row["collision"] and not row.get("error"):
         try:
-            row["careful_driver_avoids"] = careful_driver_avoids(doc)
+            row["careful_driver_avoids"] = careful_driver_avoids(doc, "cc_takeover")
+            row["careful_driver_steady_avoids"] = careful_driver_avoids(doc, "cc_driver")
         except Exception as exc:  # noqa: BLE001 - the baseline failing is said, the row stays
             row["error"] = f"careful driver: {type(exc).__name__}: {exc}"
     row["collision_class"] = collision_class(row)

@@ -63,6 +63,11 @@ def aggregates(rows: list[dict]) -> dict:
             "ego_responsible_collisions": own, "ego_responsible_collision_rate": own / n if n else None,
             "ego_responsible_collision_rate_upper_95": upper_bound(own, n),
             "collisions_by_class": dict(sorted(classes.items())),
+            # beside the class: the collisions not the ego's that the careful driver avoids from the start, keeping
+            # its initial speed and lane (no takeover): a different speed, not a better response, avoids some of them
+            "collisions_avoided_by_steady_careful_driver": sum(
+                1 for r in rows if r["collision"] and r.get("collision_class") != "ego_responsible"
+                and r.get("careful_driver_steady_avoids")),
             "collisions": coll, "collision_rate": coll / n if n else None,
             "collision_rate_upper_95": upper_bound(coll, n), "collisions_struck_from_behind": rear,
             "failures": fail, "failure_rate": fail / n if n else None, "failure_rate_upper_95": upper_bound(fail, n),

@@ -167,8 +167,10 @@ def test_a_cutter_merging_behind_that_brakes_leaves_the_ego_unhurt_and_one_that_
     """Issue 30 (cut_ins_careful's 3 preventable collisions): a car merges behind the ego while the ego slows
     to its set speed.  Driven by lc_acc's law (the catalogue file) it brakes behind the ego: no collision, the
     ego's braking only its cruise law's.  Scripted at a constant speed, the same lateral move strikes the ego
-    from behind; the judges then say what the sweep said: RSS blames the cutter's lateral move (the ego's
-    response proper), R157's careful driver, keeping the speed, avoids it: 'preventable'."""
+    from behind.  RSS blames the cutter's lateral move (the ego's response proper).  R157's careful driver
+    taking over the pedals never perceives a risk (it looks ahead) and is struck as the system is:
+    'unavoidable'.  Keeping its initial 30 m/s from the start it would have avoided it, which is what the sweep
+    at 12806c8 called 'preventable' (a driver ignoring the set speed, not a better response)."""
     import copy
     import yaml
     from lc_sweep.row import run_one
@@ -184,4 +186,5 @@ def test_a_cutter_merging_behind_that_brakes_leaves_the_ego_unhurt_and_one_that_
     row = run_one(0, scripted, {}, {})
     assert row["collision"] and row["collision_with"] == 1 and abs(row["collision_t_s"] - 8.05) < 0.05
     assert row["rss_ego_responsible"] is False and row["rss_other_created"] >= 1
-    assert row["careful_driver_avoids"] is True and row["collision_class"] == "preventable"
+    assert row["careful_driver_avoids"] is False and row["collision_class"] == "unavoidable"
+    assert row["careful_driver_steady_avoids"] is True

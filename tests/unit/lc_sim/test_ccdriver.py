@@ -87,6 +87,43 @@ def test_an_ego_driven_by_the_careful_driver_brakes_for_a_cut_in_and_keeps_its_l
     assert ego["ax"].min() < -7.0 and eng.world.collision is None
 
 
+def test_the_takeover_is_the_systems_run_bit_for_bit_until_the_careful_driver_perceives_then_its_response():
+    """``controller: cc_takeover`` (the sweep's 'preventable' judge): the system drives and the driver steers
+    until the careful driver first perceives a risk; from then on its pedal: 1.15 s off the accelerator, then
+    braking built up at 12.65 m/s^3.  cut_ins run 75's kind: the ego, speeding up to its set speed, closes at
+    6.6 m/s on a slower car in the next lane that moves over when the ego is 5 m behind its rear.  The cutter
+    strikes the ego's side at 7.22 s whoever is on the pedals: the careful driver perceives it at 6.6 s and is
+    still reacting.  (Keeping its initial 22 m/s from the start, ``cc_driver``, it is not there yet, and avoids
+    it: the other judge, tests/unit/lc_sweep.)"""
+    from lc_sim import scenario as scn
+    from lc_run.headless import Engine
+    doc = {"name": "takeover", "duration_s": 8.0, "profile": "regulation", "road": {"lanes": 2, "lane_width_m": W},
+           "ego": {"lane": 0, "v_mps": 22.0, "set_speed_mps": 24.0},
+           "vehicles": [{"lane": 1, "x_m": 45.0, "v_mps": 17.0, "to_lane": 0, "lane_change_at_s": 6.0,
+                         "lane_change_s": 2.4}],
+           "driver": {"lane_change": "never"}}
+    runs = {}
+    for ctrl in ("stack", "cc_takeover"):
+        d = yaml.safe_load(yaml.safe_dump(doc))
+        d["ego"]["controller"] = ctrl
+        eng = Engine(scn.parse(d, "takeover"))
+        eng.run()
+        runs[ctrl] = eng
+    sys_s, cc_s = runs["stack"].series(), runs["cc_takeover"].series()
+    (t_seen, vid), *_ = runs["cc_takeover"].world.cc.perceived
+    assert vid == 1 and 6.0 < t_seen < 8.0
+    t = cc_s["t"]
+    n = int(np.searchsorted(t, t_seen))                         # the ticks before the perception
+    for f in ("x", "y", "vx", "ax"):
+        np.testing.assert_array_equal(cc_s["ego"][f][:n], sys_s["ego"][f][:n])
+    assert sys_s["ego"]["ax"][:n].max() > 0.1                   # (the system was accelerating: not a trivial copy)
+    after = (t > t_seen + 0.05) & (t < t_seen + 1.15 - 0.05)
+    assert np.abs(cc_s["ego"]["ax"][after]).max() < 0.05         # then off the accelerator, whatever the system says
+    assert sys_s["ego"]["ax"][after].min() < -1.0                # (where the system brakes)
+    hit_sys, hit_cc = runs["stack"].world.collision, runs["cc_takeover"].world.collision
+    assert hit_sys is not None and hit_cc is not None and hit_sys.t_s == hit_cc.t_s == pytest.approx(7.22, abs=0.02)
+
+
 def test_the_new_keys_are_refused_where_they_make_no_sense():
     from lc_sim import scenario as scn
     base = {"name": "x", "duration_s": 5.0, "road": {"lanes": 2, "lane_width_m": W},

@@ -168,15 +168,37 @@ def test_a_collision_is_classified_by_rss_and_the_careful_driver():
     row = sw.run_one(0, steer_in, {}, {})
     assert row["collision"] and row["collision_from"] == "side"
     assert row["rss_ego_responsible"] is True and row["collision_class"] == "ego_responsible"
-    assert row["careful_driver_avoids"] is True          # keeping its lane, nobody hits it
+    assert row["careful_driver_avoids"] is False         # taking over the pedals only: the driver still steers in
+    assert row["careful_driver_steady_avoids"] is True   # keeping its lane from the start, nobody hits it
     cut = dict(base, name="cut", ego={"lane": 0, "v_mps": 30.0, "set_speed_mps": 30.0},
                vehicles=[{"lane": 1, "x_m": 14.8, "v_mps": 20.0, "to_lane": 0, "lane_change_at_s": 0.2,
                           "lateral": {"vy_mps": 3.0}}])
     row = sw.run_one(1, cut, {}, {})
     assert row["collision"] and row["rss_ego_responsible"] is False
     assert row["careful_driver_avoids"] is False and row["collision_class"] == "unavoidable"
+    assert row["careful_driver_steady_avoids"] is False
     agg = sw.aggregates([dict(row, invalid=False, failure=True, handed_time_gap=False)])
     assert agg["collisions_by_class"] == {"unavoidable": 1} and agg["ego_responsible_collisions"] == 0
+    assert agg["collisions_avoided_by_steady_careful_driver"] == 0
+
+
+def test_preventable_means_the_careful_driver_taking_over_where_it_perceives_the_risk_avoids_it():
+    """The classification's careful driver takes over the pedals where it perceives the risk (cc_takeover), not
+    from the start at the initial speed.  The ego speeds up to its set speed beside a slower car in the next
+    lane, which moves over into its side: the careful driver, from that state, hits it too ('unavoidable');
+    keeping its initial speed it would not have been there (counted apart: the speed the driver set, not the
+    response, made the difference)."""
+    base = {"duration_s": 8.0, "profile": "regulation", "road": {"lanes": 2, "lane_width_m": 3.7},
+            "driver": {"lane_change": "never"}}
+    passing = dict(base, name="passing", ego={"lane": 0, "v_mps": 22.0, "set_speed_mps": 24.0},
+                   vehicles=[{"lane": 1, "x_m": 45.0, "v_mps": 17.0, "to_lane": 0, "lane_change_at_s": 6.0,
+                              "lane_change_s": 2.4}])
+    row = sw.run_one(0, passing, {}, {})
+    assert row["collision"] and row["collision_from"] == "side" and row["rss_ego_responsible"] is False
+    assert row["careful_driver_avoids"] is False and row["careful_driver_steady_avoids"] is True
+    assert row["collision_class"] == "unavoidable"
+    agg = sw.aggregates([dict(row, invalid=False, failure=True, handed_time_gap=False)])
+    assert agg["collisions_by_class"] == {"unavoidable": 1} and agg["collisions_avoided_by_steady_careful_driver"] == 1
 
 
 def test_a_histogram_of_one_value_up_to_rounding_gets_one_bin_not_a_crash():
