@@ -71,6 +71,14 @@ def test_a_sweep_on_ray_gives_the_same_table_with_one_and_two_workers(tmp_path):
         assert (out / "runs.csv").read_text().count("\n") == 7
     assert tables[0] == tables[1]
     assert [r["run"] for r in tables[0]] == list(range(6))
+    # a range of the same sweep (--first): its rows are those rows, so sweeps of consecutive ranges add up
+    out = tmp_path / "tail"
+    proc = sweep("--family", "accelerating_b", "--n", "4", "--first", "2", "--seed", "5", "--out", str(out))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert pq.read_table(out / "runs.parquet").drop(["wall_s"]).to_pylist() == tables[0][2:]
+    assert json.loads((out / "sweep.json").read_text())["first"] == 2
+    proc = sweep("--family", "accelerating_b", "--n", "4", "--first", "-1", "--out", str(tmp_path / "bad"))
+    assert proc.returncode == 2 and "--first -1" in proc.stderr and not (tmp_path / "bad").exists()
     assert all(r["error"] is None and r["sim_s"] == pytest.approx(8.0) for r in tables[0])
     # the rows are the runs: the drawn b and the outcome of its run
     doc0 = fm.load("accelerating_b").sample(1, 5)[0][0]

@@ -77,6 +77,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="sweep.py", description=__doc__.split("\n\n")[0])
     ap.add_argument("--family", required=True, help="family NAME (bringup/families) or PATH")
     ap.add_argument("--n", type=int, required=True, help="number of sampled runs")
+    ap.add_argument("--first", type=int, default=0,
+                    help="run only runs FIRST .. FIRST+N-1 of the sweep (default 0): sweeps of consecutive ranges, "
+                         "on other machines or days, are the rows of one sweep of their total")
     ap.add_argument("--out", required=True, help="output directory (created; must be empty)")
     ap.add_argument("--workers", type=int, default=2, help="Ray workers of the local instance (default 2)")
     ap.add_argument("--ray-address", help="an existing Ray cluster (ray start --head ...) instead of a local one")
@@ -89,6 +92,9 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.n < 1 or args.n > 1_000_000:
         print(f"sweep: --n {args.n}: must be 1..1000000", file=sys.stderr)
+        return 2
+    if args.first < 0 or args.first > 1_000_000:
+        print(f"sweep: --first {args.first}: must be 0..1000000", file=sys.stderr)
         return 2
     if args.workers < 1 or args.workers > 1024:
         print(f"sweep: --workers {args.workers}: must be 1..1024", file=sys.stderr)
@@ -123,19 +129,19 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     try:
-        docs = fam.sample(args.n, args.seed)
-        rows = runner.run([(i, d, dr) for i, (d, dr) in enumerate(docs)], fam.failure, total=args.n)
+        items = fam.runs(args.first, args.n, args.seed)
+        rows = runner.run(items, fam.failure, total=args.n)
         wall = time.perf_counter() - t0
         search_rows, search_info, search_docs = (search(fam, args.n, args.seed, runner) if args.search
                                                  else (None, None, None))
     finally:
         runner.close()
-    by_run = {i: d for i, (d, _) in enumerate(docs)}
+    by_run = {i: d for i, d, _ in items}
     write_table(rows, out)
     agg = aggregates(rows)
     failures = write_failures(rows, by_run, fam, out, args.seed)
     summary = {"family": fam.name, "family_file": fam.path, "profile": fam.base.get("profile", "regulation"),
-               "code": code_version, "n": args.n, "seed": args.seed,
+               "code": code_version, "n": args.n, "first": args.first, "seed": args.seed,
                "workers": args.workers, "ray_address": args.ray_address, "wall_s": wall,
                "runs_per_s": args.n / wall if wall > 0 else None,
                "simulated_s": float(sum(r["sim_s"] or 0.0 for r in rows)), **agg, "failure_files": failures}
@@ -150,7 +156,8 @@ def main(argv: list[str] | None = None) -> int:
     (out / "sweep.json").write_text(json.dumps(summary, indent=1))
     classes = ", ".join(f"{n} {c}" for c, n in agg["collisions_by_class"].items())
     of = f"of {agg['collisions']} collisions" + (f" ({classes})" if classes else "")
-    title = (f"{fam.name} ({summary['profile']}): {args.n} runs (seed {args.seed}), "
+    which = f"runs {args.first}-{args.first + args.n - 1}" if args.first else f"{args.n} runs"
+    title = (f"{fam.name} ({summary['profile']}): {which} (seed {args.seed}), "
              f"{agg['ego_responsible_collisions']} ego-responsible collisions (rate <= "
              f"{agg['ego_responsible_collision_rate_upper_95']:.2g} at 95 %) {of}, {agg['failures']} failures")
     write_plot(rows, out, title, search_rows)

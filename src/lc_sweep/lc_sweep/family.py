@@ -180,6 +180,12 @@ class Family:
             out.append((doc, drawn))
         return out
 
+    def runs(self, first: int, n: int, seed: int) -> list[tuple[int, dict, dict]]:
+        """Runs ``first`` .. ``first + n - 1`` of the sweep of this family and seed, as ``(index, doc, drawn)``:
+        the same documents as in a sweep of ``first + n`` runs, so sweeps of consecutive ranges add up to one
+        (drawing is cheap; running is what is split)."""
+        return [(first + k, d, dr) for k, (d, dr) in enumerate(self.sample(first + n, seed)[first:])]
+
     def continuous(self) -> dict[str, tuple[float, float]]:
         """The parameters drawn from a uniform or normal distribution, with their ranges (the search's space)."""
         return {k: self.support(k) for k, d in self.params.items() if "uniform" in d or "normal" in d}

@@ -18,7 +18,7 @@ from harness import REPO
 
 SWEEP = REPO / "bringup" / "sweep.py"
 FAMILIES = ("random_2lane", "random_3lane", "cut_ins", "accelerating_b", "accelerating_b_reactive", "r157_cut_in", "cut_ins_careful",
-            "random_2lane_signal")
+            "random_2lane_signal", "cut_ins_reactive")
 
 
 def sweep(*args, timeout=600):
@@ -38,6 +38,18 @@ def test_shipped_families_draw_valid_scenarios_deterministically(name):
                 lo, hi = d["uniform"]
                 assert lo <= drawn[key] <= hi
     assert [d["name"] for d, _ in a][:2] == [f"{name}_00000", f"{name}_00001"]
+
+
+def test_a_range_of_runs_is_those_runs_of_the_whole_sweep():
+    """sweep --first K --n N: runs K .. K+N-1 of the sweep of K+N runs (the same documents and names), so two
+    sweeps of consecutive ranges are one sweep's rows."""
+    fam = fm.load("random_2lane")
+    whole = fam.sample(7, 3)
+    tail = fam.runs(4, 3, 3)
+    assert [i for i, _, _ in tail] == [4, 5, 6]
+    assert [(d, dr) for _, d, dr in tail] == whole[4:]
+    assert tail[0][1]["name"] == "random_2lane_00004"
+    assert [(i, d, dr) for i, (d, dr) in enumerate(whole)] == fam.runs(0, 4, 3) + fam.runs(4, 3, 3)
 
 
 def test_r157s_grid_draws_its_cells_and_a_cut_in_at_the_drawn_lateral_speed():
