@@ -41,6 +41,16 @@ PLAN_CLOCK_S_HI = 0.95
 # lc_mpc); while it is advised, lc_acc's approach and following laws brake no harder where that suffices
 ADVISED_BRAKE_MPS2 = 1.8
 ADVISED_TIME_GAP_S = 0.6    # lc_mpc's least time gap to its leads under regulation (h_min_s, D50)
+# ISO 15622 (ACC): decelerations beyond 3.5 m/s^2 belong to emergencies (issue 30, class 5).  A tick's braking is
+# answered by a threat when, at the tick or within THREAT_LOOKBACK_S before it (braking raises the TTC it answers;
+# the look-back covers R79's t_B and the braking's build-up), a vehicle in the ego's path (or entering it within
+# THREAT_LOOKAHEAD_S) was at a TTC below THREAT_TTC_S, or keeping the time-gap floor behind it (the thesis's
+# TIV, section 3.2) needed more than the comfort bound (brake_need_mps2)
+COMFORT_DECEL_MPS2 = 3.5
+THREAT_TTC_S = 1.5
+THREAT_TIME_GAP_S = 0.5
+THREAT_LOOKBACK_S = 1.0
+THREAT_LOOKAHEAD_S = 1.0
 
 
 def s_rear_m(v_rear_mps: float, v_ego_mps: float) -> float:

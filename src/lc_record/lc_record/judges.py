@@ -10,6 +10,9 @@ closed forms (lc_common.rules) that lc_maneuver's regulation profile applies to 
 * ``r171``: the lateral acceleration (R79 Annex 8's 0.5 Hz low-pass) and jerk (0.5 s moving average) peaks
   over the change (6.2.3), the deceleration the target lane's nearest rear vehicle would need from the side's
   crossing to the end (6.2.4), and the ego's strongest deceleration during the change (6.2.4.3).
+
+Per run, ``hard_braking``: the ego's deceleration beyond ISO 15622's 3.5 m/s^2 where no vehicle in its path was
+at a TTC below 1.5 s (issue 30, class 5: a following car is the one at risk from such braking).
 """
 from __future__ import annotations
 
@@ -118,3 +121,65 @@ def totals(changes: list[dict]) -> dict:
             "r79_min_margin_m": min(margins) if margins else None,
             "r171_violations": len(bad171),
             "r171_violated": sorted({v for c in bad171 for v in c["judges"]["r171"]["violated"]})}
+
+
+
+def _within(t: np.ndarray, mask: np.ndarray, before_s: float, after_s: float) -> np.ndarray:
+    """Per tick k: is ``mask`` true at some tick of [t_k - before_s, t_k + after_s]?"""
+    count = np.concatenate(([0], np.cumsum(mask)))
+    lo = np.searchsorted(t, t - before_s - 1e-9)
+    hi = np.searchsorted(t, t + after_s + 1e-9)
+    return count[hi] > count[lo]
+
+
+def path_threat(series: dict, lane_width_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per tick, over the vehicles ahead of the ego in its path: the least TTC (s, inf when none closes; 0 for one
+    whose rear is beside the ego's front) and the largest deceleration that keeps ``rules.THREAT_TIME_GAP_S``
+    behind it (``rules.brake_need_mps2``).  In the path, by ground truth, now or within
+    ``rules.THREAT_LOOKAHEAD_S``: a vehicle whose centre is in a lane the ego's body is in (its own lane, and the
+    one it is moving into), or whose body overlaps the ego's laterally (a car moving over in front of it)."""
+    t, ego, others = series["t"], series["ego"], series["others"]
+    ttc, need = np.full(len(t), np.inf), np.zeros(len(t))
+    front = ego["x"] + 0.5 * ego["length"]
+    lo = np.floor((ego["y"] - 0.5 * ego["width"]) / lane_width_m)
+    hi = np.floor((ego["y"] + 0.5 * ego["width"]) / lane_width_m)
+    brake_need = np.frompyfunc(rules.brake_need_mps2, 4, 1)
+    for o in others.values():
+        with np.errstate(invalid="ignore"):
+            touching = ((o["lane"] >= lo) & (o["lane"] <= hi)) | \
+                (np.abs(o["y"] - ego["y"]) < 0.5 * (o["width"] + ego["width"]))
+            in_path = _within(t, touching, 0.0, rules.THREAT_LOOKAHEAD_S) & (o["x"] > ego["x"])
+            gap = np.maximum(o["x"] - 0.5 * o["length"] - front, 0.0)
+            closing = ego["vx"] - o["vx"]
+            mine = np.flatnonzero(in_path & (closing > 0.0))
+        ttc[mine] = np.minimum(ttc[mine], gap[mine] / closing[mine])
+        if mine.size:
+            got = brake_need(gap[mine], ego["vx"][mine], o["vx"][mine], rules.THREAT_TIME_GAP_S).astype(float)
+            need[mine] = np.maximum(need[mine], got)
+    return ttc, need
+
+
+def hard_braking(series: dict, lane_width_m: float) -> dict:
+    """The ego's braking beyond ``rules.COMFORT_DECEL_MPS2`` (ground truth ``ax``) at ticks no threat answers
+    (``path_threat``: a TTC below ``rules.THREAT_TTC_S``, or the time-gap floor needing more than the comfort
+    bound, at the tick or within ``rules.THREAT_LOOKBACK_S`` before it): ``unthreatened_decel_mps2`` the strongest
+    such deceleration (None: none), ``t_s`` its first tick, ``unthreatened_s`` the time spent so; over all braking
+    beyond the bound, ``hard_s`` the time spent there."""
+    out = {"unthreatened_decel_mps2": None, "t_s": None, "unthreatened_s": 0.0, "hard_s": 0.0}
+    t = series["t"]
+    if len(t) < 2:
+        return out
+    ax = series["ego"]["ax"]
+    hard = ax < -rules.COMFORT_DECEL_MPS2
+    if not hard.any():
+        return out
+    ttc, need = path_threat(series, lane_width_m)
+    threat = (ttc < rules.THREAT_TTC_S) | (need > rules.COMFORT_DECEL_MPS2)
+    free = hard & ~_within(t, threat, rules.THREAT_LOOKBACK_S, 0.0)
+    dt = np.diff(t, append=t[-1])
+    out["hard_s"] = float(dt[hard].sum())
+    if free.any():
+        out["unthreatened_decel_mps2"] = float(-ax[free].min())
+        out["t_s"] = float(t[np.flatnonzero(free)[0]])
+        out["unthreatened_s"] = float(dt[free].sum())
+    return out

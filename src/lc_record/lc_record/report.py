@@ -18,11 +18,10 @@ STATE_ORDER = ["CRUISE", "APPROACH", "FOLLOW", "LANE_CHANGE"]
 
 
 def judged_line(m: dict) -> str:
-    """The judges' verdict on the run's lane changes (lc_record.judges), one line for the report's title."""
+    """The judges' verdict on the run's lane changes (lc_record.judges) and on its hard braking, one line for the
+    report's title."""
     changes = m.get("lane_changes") or []
-    if not changes:
-        return "Judged on ground truth: no lane change"
-    parts = []
+    parts = [] if changes else ["no lane change"]
     for c in changes:
         j = c.get("judges", {})
         r79, r171 = j.get("r79"), j.get("r171", {})
@@ -36,6 +35,10 @@ def judged_line(m: dict) -> str:
         bad = r171.get("violated") or []
         w += "; R171 " + ("ok" if not bad else "VIOLATED: " + ", ".join(bad))
         parts.append(f"change at {c['start_s']:.1f} s: {w}")
+    b = m.get("braking") or {}
+    if b.get("unthreatened_decel_mps2") is not None:
+        parts.append(f"braking {b['unthreatened_decel_mps2']:.1f} m/s^2 from {b['t_s']:.1f} s with no threat in the "
+                     f"path (ISO 15622: 3.5)")
     return "Judged on ground truth: " + " | ".join(parts)
 
 

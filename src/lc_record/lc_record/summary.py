@@ -9,7 +9,7 @@ import numpy as np
 from lc_common import contract as c
 
 from .bag import read_bag
-from .judges import totals
+from .judges import hard_braking, totals
 from .rss import judge_run
 from .lanechanges import lane_change_metrics
 
@@ -230,6 +230,7 @@ def build_summary(sc, series: dict | None, stats_dir: Path, wall_s: float, sim_c
         m["lane_changes"] = lane_change_metrics(series, nodes.get("lc_acc", {}).get("transitions"),
                                                 nodes.get("lc_mpc", {}).get("changes"), sc.lane_width_m)
         m["judges"] = totals(m["lane_changes"])
+        m["braking"] = hard_braking(series, sc.lane_width_m)
         m["rss"] = judge_run(series, sc.lanes, sc.lane_width_m)   # None without ad-rss (pip install '.[judges]')
     collision = sim.get("collision")
     expectations = check_expectations(sc.expect, m, collision) if series_ok else {}

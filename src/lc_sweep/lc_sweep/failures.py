@@ -68,6 +68,10 @@ def failure_kinds(row: dict, failure: dict) -> list[str]:
     # ACC's gap policy (ISO 15622), which RSS's b_min of 6 m/s^2 after 0.5 s judges stricter
     if row.get("rss_ego_lateral"):
         kinds.append("rss")
+    # ISO 15622: braking beyond its 3.5 m/s^2 that no vehicle in the ego's path called for (lc_record.judges.
+    # hard_braking; issue 30, class 5): the car behind is the one at risk
+    if row.get("unthreatened_decel_mps2") is not None:
+        kinds.append("braking")
     if row.get("error"):
         kinds.append("error")
     return kinds

@@ -6,7 +6,7 @@ import copy
 import json
 import time
 
-from lc_record.judges import totals
+from lc_record.judges import hard_braking, totals
 from lc_record.lanechanges import lane_change_metrics
 from lc_record.rss import judge_run
 from lc_record.summary import metrics
@@ -47,6 +47,7 @@ def outcome(eng) -> dict:
     in_manoeuvre = [d for c in lcs if (d := c["judges"]["r171"]["decel_manoeuvre_mps2"]) is not None]
     nb = [c[k] for c in lcs for k in ("min_ttc_s", "min_time_gap_s")]
     rss = judge_run(s, eng.sc.lanes, eng.sc.lane_width_m) or {}
+    braking = hard_braking(s, eng.sc.lane_width_m)
     hw, df = rss.get("highway", {}), rss.get("default", {})
     col = eng.world.collision
     other = None if col is None or col.a != 0 else int(col.b)
@@ -72,6 +73,7 @@ def outcome(eng) -> dict:
             "rss_other_created": hw.get("other_created"),
             "rss_ego_improper": hw.get("ego_improper"), "rss_default_ego_created": df.get("ego_created"),
             "rss_ego_responsible": rss_ego_responsible,
+            "unthreatened_decel_mps2": braking["unthreatened_decel_mps2"], "hard_brake_s": braking["hard_s"],
             **_seen(eng, stats),
             "sim_s": eng.world.t, "error": eng.world.failure}
 
@@ -135,7 +137,8 @@ def run_one(index: int, doc: dict, drawn: dict, failure: dict) -> dict:
            "first_maneuver_state": None, "maneuver_states": "", "final_lane": None, "r79_violations": 0,
            "r79_min_margin_m": None, "r171_violated": "", "r171_system": "", "r171_decel_manoeuvre_mps2": None, "lc_min_ttc_s": None,
            "lc_min_time_gap_s": None, "rss_ego_created": None, "rss_ego_lateral": None, "rss_other_created": None, "rss_ego_improper": None,
-           "rss_default_ego_created": None, "rss_ego_responsible": None, "steer_onset_s": None, "lc_seen_s": None,
+           "rss_default_ego_created": None, "rss_ego_responsible": None,
+           "unthreatened_decel_mps2": None, "hard_brake_s": None, "steer_onset_s": None, "lc_seen_s": None,
            "lc_seen_delay_s": None, "sim_s": None, "error": None}
     try:
         from lc_sim import scenario as scn

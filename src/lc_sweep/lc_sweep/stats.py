@@ -83,6 +83,7 @@ def aggregates(rows: list[dict]) -> dict:
             # of them, the runs that braked beyond R171's 2 m/s^2 in R79's manoeuvre (moving over, not before)
             "r171_manoeuvre_decel_runs": sum(1 for r in rows if (r.get("r171_decel_manoeuvre_mps2") or 0.0)
                                              > rules.R171_DECEL_MPS2),
+            "unthreatened_braking_runs": sum(1 for r in rows if r.get("unthreatened_decel_mps2") is not None),
             "rss_ego_created_runs": sum(1 for r in rows if r.get("rss_ego_created")),
             "rss_ego_lateral_runs": sum(1 for r in rows if r.get("rss_ego_lateral")),
             "rss_other_created_runs": sum(1 for r in rows if r.get("rss_other_created")),

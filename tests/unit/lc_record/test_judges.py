@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from lc_common import rules
-from lc_record.judges import totals
+from lc_record.judges import hard_braking, path_threat, totals
 from lc_record.lanechanges import lane_change_metrics
 
 from run_cases import TRANSITIONS, W, series
@@ -74,3 +74,73 @@ def test_a_change_that_never_reached_the_line_has_no_r79_check():
                                     {"t_s": 6.0, "event": "E14", "state": "FOLLOW"}], None, W)
     assert rc["judges"]["r79"] is None and totals([rc])["r79_checked"] == 0
     assert rc["judges"]["r171"]["decel_manoeuvre_mps2"] is None      # no manoeuvre: it never reached the line
+
+
+# -- hard braking (ISO 15622's 3.5 m/s^2; issue 30, class 5) -------------------------------------------------
+def _road(v_ego: float, others: dict, brake: tuple[float, float], decel: float = 5.0):
+    """A hand-built run of 5 s at 0.05 s: the ego in lane 0 (y 1.85) at ``v_ego``, braking at ``decel`` over
+    [brake) (the judge reads each tick's figures as they are, so the positions need not follow the speeds);
+    ``others``: id -> (bumper gap ahead of the ego, speed, y(t) or a constant y)."""
+    t = np.round(np.arange(0.0, 5.0 + 1e-9, 0.05), 10)
+    ego = np.zeros(len(t), dtype=[(k, "f8") for k in ("x", "y", "vx", "vy", "ax", "length", "width")] + [("lane", "i4")])
+    ego["x"], ego["y"], ego["vx"], ego["length"], ego["width"], ego["lane"] = 25 * t, 1.85, v_ego, 4.8, 1.8, 0
+    ego["ax"] = np.where((t >= brake[0] - 1e-9) & (t < brake[1] - 1e-9), -decel, 0.0)
+    out = {}
+    for vid, (gap, v, y) in others.items():
+        y = np.broadcast_to(np.asarray(y(t) if callable(y) else y, float), t.shape).copy()
+        gap = np.broadcast_to(np.asarray(gap(t) if callable(gap) else gap, float), t.shape)
+        out[vid] = {"x": ego["x"] + 4.8 + gap, "y": y, "vx": np.full_like(t, v), "lane": np.floor(y / W),
+                    "length": np.full_like(t, 4.8), "width": np.full_like(t, 1.8)}
+    return {"t": t, "ego": ego, "others": out}
+
+
+def test_braking_beyond_the_comfort_bound_with_nothing_closing_in_the_path_is_unthreatened():
+    """A lead 40 m ahead at the ego's speed (TTC infinite, the floor kept without braking): all of the 1 s of
+    braking at 5 m/s^2 is unthreatened; at 3.5 m/s^2, the bound itself, nothing is hard."""
+    got = hard_braking(_road(25.0, {1: (40.0, 25.0, 1.85)}, (2.0, 3.0)), W)
+    assert got["unthreatened_decel_mps2"] == pytest.approx(5.0) and got["t_s"] == pytest.approx(2.0)
+    assert got["unthreatened_s"] == pytest.approx(1.0) and got["hard_s"] == pytest.approx(1.0)
+    got = hard_braking(_road(25.0, {1: (40.0, 25.0, 1.85)}, (2.0, 3.0), decel=3.5), W)
+    assert got == {"unthreatened_decel_mps2": None, "t_s": None, "unthreatened_s": 0.0, "hard_s": 0.0}
+
+
+def test_a_lead_the_floor_needs_more_than_the_comfort_bound_for_is_a_threat_and_so_is_a_short_ttc():
+    """20 m behind a lead 10 m/s slower at 25 m/s: TTC 2.0 s (above 1.5) but keeping 0.5 s behind it needs
+    brake_need(20, 25, 15, 0.5) = 4.17 m/s^2 > 3.5: threatened.  At 2 m/s, 2 m behind a lead at 0.5 m/s: the
+    floor needs only 0.68 m/s^2, but the TTC is 1.33 s < 1.5: threatened too.  The same leads at the ego's
+    speed: unthreatened."""
+    assert rules.brake_need_mps2(20.0, 25.0, 15.0, 0.5) == pytest.approx(100.0 / (12.5 + np.sqrt(131.25)))
+    assert rules.brake_need_mps2(20.0, 25.0, 15.0, 0.5) > 3.5
+    assert hard_braking(_road(25.0, {1: (20.0, 15.0, 1.85)}, (2.0, 3.0)), W)["unthreatened_decel_mps2"] is None
+    ttc, need = path_threat(_road(25.0, {1: (20.0, 15.0, 1.85)}, (2.0, 3.0)), W)
+    assert ttc[0] == pytest.approx(2.0) and need[0] == pytest.approx(rules.brake_need_mps2(20.0, 25.0, 15.0, 0.5))
+    assert rules.brake_need_mps2(2.0, 2.0, 0.5, 0.5) < 1.0
+    assert hard_braking(_road(2.0, {1: (2.0, 0.5, 1.85)}, (2.0, 3.0)), W)["unthreatened_decel_mps2"] is None
+    assert hard_braking(_road(2.0, {1: (2.0, 2.0, 1.85)}, (2.0, 3.0)), W)["unthreatened_decel_mps2"] == 5.0
+
+
+def test_the_threat_answers_braking_for_one_second_after_it():
+    """The lead closes (need 4.17 m/s^2) only while 1.0 <= t < 1.5 s; the braking over 2-3 s is answered up to
+    1.45 + 1.0 s, unthreatened from 2.5 s: 0.5 s of it."""
+    def gap(t):
+        return np.where((t >= 1.0 - 1e-9) & (t < 1.5 - 1e-9), 20.0, 60.0)
+    s = _road(25.0, {1: (gap, 25.0, 1.85)}, (2.0, 3.0))
+    s["others"][1]["vx"] = np.where((s["t"] >= 1.0 - 1e-9) & (s["t"] < 1.5 - 1e-9), 15.0, 25.0)
+    got = hard_braking(s, W)
+    assert got["t_s"] == pytest.approx(2.5) and got["unthreatened_s"] == pytest.approx(0.5)
+    assert got["hard_s"] == pytest.approx(1.0)
+
+
+def test_a_car_moving_over_in_front_of_the_ego_is_in_its_path_a_second_before_it_arrives():
+    """A car 15 m ahead, 10 m/s slower, in lane 1, moves over at 1.85 m/s from 3.0 s: its centre enters lane 0
+    at 4.0 s and its body the ego's (|dy| < 1.8) at 4.03 s, so it is in the path from 3.0 s (1 s before).  The
+    ego's braking over 3.2-4.0 s answers it (the floor needs brake_need(15, 25, 15, 0.5) > 3.5); the same car
+    staying in lane 1 is not in the path, and the same braking is unthreatened."""
+    def y(t):
+        return np.clip(5.55 - 1.85 * (t - 3.0), 1.85, 5.55)
+    assert rules.brake_need_mps2(15.0, 25.0, 15.0, 0.5) > 3.5
+    ttc, _ = path_threat(_road(25.0, {1: (15.0, 15.0, y)}, (3.2, 4.0)), W)
+    t = np.round(np.arange(0.0, 5.0 + 1e-9, 0.05), 10)
+    assert np.isinf(ttc[t < 2.95]).all() and np.isfinite(ttc[t >= 3.0]).all()
+    assert hard_braking(_road(25.0, {1: (15.0, 15.0, y)}, (3.2, 4.0)), W)["unthreatened_decel_mps2"] is None
+    assert hard_braking(_road(25.0, {1: (15.0, 15.0, 5.55)}, (3.2, 4.0)), W)["unthreatened_decel_mps2"] == 5.0

@@ -131,6 +131,9 @@ def test_the_judges_and_every_neighbour_of_a_change_are_failure_kinds():
     # R171's bounds on what the system does fail a run; the driver's lateral steering is a column, not a failure
     assert sw.failure_kinds(dict(row, r171_system="decel"), {}) == ["r171"]
     assert sw.failure_kinds(dict(row, r171_system="", r171_violated="lat_accel"), {}) == []
+    # ISO 15622's bound: braking beyond 3.5 m/s^2 that nothing in the path called for (issue 30, class 5)
+    assert sw.failure_kinds(dict(row, unthreatened_decel_mps2=5.3), {}) == ["braking"]
+    assert sw.failure_kinds(dict(row, unthreatened_decel_mps2=None, hard_brake_s=1.2), {}) == []
 
 
 def test_a_family_may_draw_the_profile_and_the_row_says_which(tmp_path):
@@ -243,5 +246,7 @@ def test_r171_braking_is_counted_for_the_procedure_and_apart_for_the_manoeuvre()
             "profile": "regulation", **{k: 1.0 for k in ("min_gap_m", "min_ttc_s", "min_time_gap_s",
             "max_accel_mps2", "min_accel_mps2", "max_jerk_mps3", "lc_time_s", "r79_min_margin_m",
             "lc_min_time_gap_s", "wall_s")}}
+    rows[1]["unthreatened_decel_mps2"] = 4.2
     agg = sw.aggregates([dict(base, **r, run=k) for k, r in enumerate(rows)])
     assert agg["r171_violation_runs"] == 3 and agg["r171_manoeuvre_decel_runs"] == 1
+    assert agg["unthreatened_braking_runs"] == 1
