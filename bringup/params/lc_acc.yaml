@@ -35,6 +35,7 @@ lc_acc:
       drift_comfort_only: false    # D49: true = that lead is braked for only down to the comfort bound (class 5's rule); false = the emergency bound
       advised_brake_bound: true    # D51: while a change is advised, approach/follow brake at most 1.8 m/s^2 where that keeps 0.6 s to the lead (thesis: false)
       floor_jerk_mps3: 25.0        # build-up of braking beyond the comfort bound when the floor needs it [m/s^3]
+      release_jerk_mps3: 25.0      # D54: braking beyond the comfort bound is released this fast, up to it (0 = the comfort jerk) [m/s^3]
       floor_lambda_per_s: 1.0      # lambda of the floor's law [1/s]
       floor_margin_s: 0.05         # the floor's law aims this far above the floor (its braking builds up above it) [s]
       cut_in_horizon_s: 1.0        # a vehicle whose body is (or within this time, at its lateral speed, will be) in the ego's lane is a lead (D43) [s]

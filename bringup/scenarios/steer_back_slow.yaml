@@ -3,7 +3,8 @@ description: 'Run 9 of the 10,000-run random_2lane sweep (seed 0), kept as a reg
   at 29 m/s on vehicle a (30 m ahead, 13 m/s slower); lc_maneuver advises S7 then S3 while lc_acc brakes at the
   emergency bound for a, so the advised change cannot happen; the advice turns to abort and the driver steers back
   at about 3 m/s with a large wheel angle. Before D44 the bicycle model went unstable there (yaw rate 14.9 rad/s)
-  and threw the ego into b: a collision. With the kinematic model below 5 m/s the ego ends behind a in its lane.'
+  and threw the ego into b: a collision. With the kinematic model below 5 m/s the ego ends behind a in its lane.
+  Since D54 the emergency braking is released once a is no longer closed on, and the ego stays above 14 m/s.'
 duration_s: 12.0
 dt_s: 0.01
 seed: 297856

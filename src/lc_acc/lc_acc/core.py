@@ -116,6 +116,11 @@ class AccParams:
                                       "change starts within R171 6.2.4.3's 2 m/s^2; false = the thesis's laws")
     floor_jerk_mps3: float = param(25.0, "m/s^3", 1.0, 100.0, "how fast braking beyond the comfort bound builds up "
                                    "when the floor needs it (an emergency brake's build-up, about 0.3 s to -8 m/s^2)")
+    release_jerk_mps3: float = param(0.0, "m/s^3", 0.0, 100.0, "D54: braking beyond the comfort bound is released "
+                                     "this fast, up to the bound, once the law asks for less (as it built up; "
+                                     "shipped 25); 0 = at the comfort jerk, as before D54 and in the ACC-driven "
+                                     "traffic, which held -8 m/s^2 for 1-2 s after the threat had gone (issue 30's "
+                                     "class 5)")
     floor_lambda_per_s: float = param(1.0, "1/s", 0.05, 10.0, "lambda of the floor's law: the spacing error to "
                                       "the floor decays at this rate, so a time gap above the floor stays above it")
     floor_margin_s: float = param(0.05, "s", 0.0, 0.5, "the floor's law aims this far above floor_time_gap_s, so "

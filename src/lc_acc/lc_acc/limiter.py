@@ -10,7 +10,8 @@ def limit_accel(a: float, a_prev: float, v: float, p, dt: float, emergency: bool
                 degraded: bool) -> float:
     """``a`` within [a_min, a_max] (down to the emergency bound in an emergency or when the time-gap floor needs
     it), its change from ``a_prev`` within the speed-dependent jerk bound; braking builds up faster in an
-    emergency (4x, not as a step) and as fast as brakes do for the floor (``floor_jerk_mps3``).  Blind
+    emergency (4x, not as a step) and as fast as brakes do for the floor (``floor_jerk_mps3``), and braking beyond
+    the comfort bound is released as fast (``release_jerk_mps3``, D54) up to it.  Blind
     (``degraded``): never above 0, comfort second."""
     lo = p.emergency_a_min_mps2 if emergency or floored else p.a_min_mps2
     a = min(max(a, lo), p.a_max_mps2)
@@ -21,6 +22,9 @@ def limit_accel(a: float, a_prev: float, v: float, p, dt: float, emergency: bool
         a = max(a, a_prev - p.floor_jerk_mps3 * dt)    # braking builds up as fast as brakes do
     elif emergency and a < a_prev:
         a = max(a, a_prev - 4.0 * j)  # braking may build up faster, but not as a step
+    elif a > a_prev and a_prev < p.a_min_mps2 and p.release_jerk_mps3 > 0:
+        # D54: braking beyond the comfort bound ends as fast as it built up, up to the bound; then comfort
+        a = min(a, max(min(a_prev + p.release_jerk_mps3 * dt, p.a_min_mps2), a_prev + j))
     else:
         a = rate_limit(a, a_prev, j)
     if degraded:

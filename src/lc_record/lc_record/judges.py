@@ -136,18 +136,17 @@ def path_threat(series: dict, lane_width_m: float) -> tuple[np.ndarray, np.ndarr
     """Per tick, over the vehicles ahead of the ego in its path: the least TTC (s, inf when none closes; 0 for one
     whose rear is beside the ego's front) and the largest deceleration that keeps ``rules.THREAT_TIME_GAP_S``
     behind it (``rules.brake_need_mps2``).  In the path, by ground truth, now or within
-    ``rules.THREAT_LOOKAHEAD_S``: a vehicle whose centre is in a lane the ego's body is in (its own lane, and the
-    one it is moving into), or whose body overlaps the ego's laterally (a car moving over in front of it)."""
+    ``rules.THREAT_LOOKAHEAD_S``: a vehicle whose body reaches into a lane the ego's body is in (its own lane, and
+    the one it is moving into): a car moving over in front of it, or one over the line, as lc_acc's D43 sees it."""
     t, ego, others = series["t"], series["ego"], series["others"]
     ttc, need = np.full(len(t), np.inf), np.zeros(len(t))
     front = ego["x"] + 0.5 * ego["length"]
-    lo = np.floor((ego["y"] - 0.5 * ego["width"]) / lane_width_m)
-    hi = np.floor((ego["y"] + 0.5 * ego["width"]) / lane_width_m)
+    lo = np.floor((ego["y"] - 0.5 * ego["width"]) / lane_width_m) * lane_width_m        # the ego's lanes' span
+    hi = (np.floor((ego["y"] + 0.5 * ego["width"]) / lane_width_m) + 1.0) * lane_width_m
     brake_need = np.frompyfunc(rules.brake_need_mps2, 4, 1)
     for o in others.values():
         with np.errstate(invalid="ignore"):
-            touching = ((o["lane"] >= lo) & (o["lane"] <= hi)) | \
-                (np.abs(o["y"] - ego["y"]) < 0.5 * (o["width"] + ego["width"]))
+            touching = (o["y"] + 0.5 * o["width"] > lo) & (o["y"] - 0.5 * o["width"] < hi)
             in_path = _within(t, touching, 0.0, rules.THREAT_LOOKAHEAD_S) & (o["x"] > ego["x"])
             gap = np.maximum(o["x"] - 0.5 * o["length"] - front, 0.0)
             closing = ego["vx"] - o["vx"]

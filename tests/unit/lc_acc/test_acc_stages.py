@@ -191,6 +191,30 @@ def test_the_limiter_bounds_the_command_and_its_jerk():
     assert limit_accel(0.1, 0.2, 25.0, P, DT, False, False, True) == 0.0   # blind: never above 0
 
 
+def test_d54_braking_beyond_the_comfort_bound_is_released_as_fast_as_it_built_up_then_at_the_comfort_jerk():
+    """From -8 m/s^2 with the law asking 0 at 25 m/s: at release_jerk (25 m/s^3) per tick up to -3.5, then at the
+    comfort jerk (2.5 m/s^3); a law still asking -5 in an emergency is not released past it; released at 0 (before D54, and the
+    traffic's default), the comfort jerk from -8 on, 1.8 s to reach -3.5 instead of 0.18 s."""
+    from dataclasses import replace
+    fast = replace(P, release_jerk_mps3=25.0)
+    j_high = P.jerk_high_speed_mps3 * DT
+    a, seq = -8.0, []
+    for _ in range(int(round(0.5 / DT))):
+        a = limit_accel(0.0, a, 25.0, fast, DT, False, False, False)
+        seq.append(a)
+    k = next(i for i, x in enumerate(seq) if x >= P.a_min_mps2 - 1e-12)     # the tick it reaches the bound
+    assert seq[:k] == pytest.approx([-8.0 + 25.0 * DT * (i + 1) for i in range(k)])
+    assert k == math.ceil(4.5 / (25.0 * DT)) - 1 and seq[k] == P.a_min_mps2
+    assert np.diff(seq[k:]) == pytest.approx([j_high] * (len(seq) - k - 1))
+    # in an emergency, not past what the law asks, and held while it asks it; outside one, toward the bound
+    assert limit_accel(-5.0, -5.5, 25.0, fast, DT, True, False, False) == -5.0
+    assert limit_accel(-8.0, -8.0, 25.0, fast, DT, True, False, False) == -8.0
+    assert limit_accel(-5.0, -5.5, 25.0, fast, DT, False, False, False) == pytest.approx(-5.5 + 25.0 * DT)
+    slow = replace(P, release_jerk_mps3=0.0)
+    assert AccParams().release_jerk_mps3 == 0.0
+    assert limit_accel(0.0, -8.0, 25.0, slow, DT, False, False, False) == pytest.approx(-8.0 + j_high)
+
+
 def _approach(gap_m: float, v: float, v_lead: float, advised: bool, bound: bool = True, seconds: float = 4.0):
     """AccCore closing on a lead of constant speed (the ego's speed follows the command exactly): the commands and
     the least time gap.  ``advised``: a change is advised all along (the advice's v_Ef reaches lc_acc)."""

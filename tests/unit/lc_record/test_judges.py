@@ -132,15 +132,15 @@ def test_the_threat_answers_braking_for_one_second_after_it():
 
 
 def test_a_car_moving_over_in_front_of_the_ego_is_in_its_path_a_second_before_it_arrives():
-    """A car 15 m ahead, 10 m/s slower, in lane 1, moves over at 1.85 m/s from 3.0 s: its centre enters lane 0
-    at 4.0 s and its body the ego's (|dy| < 1.8) at 4.03 s, so it is in the path from 3.0 s (1 s before).  The
-    ego's braking over 3.2-4.0 s answers it (the floor needs brake_need(15, 25, 15, 0.5) > 3.5); the same car
+    """A car 15 m ahead, 10 m/s slower, in lane 1, moves over at 1.85 m/s from 3.0 s: its body (1.8 m wide)
+    reaches into lane 0 (y < 3.7 + 0.9) after 3.51 s, the tick 3.55 s, so it is in the path from 2.55 s (1 s
+    before).  The ego's braking over 3.2-4.0 s answers it (the floor needs brake_need(15, 25, 15, 0.5) > 3.5); the same car
     staying in lane 1 is not in the path, and the same braking is unthreatened."""
     def y(t):
         return np.clip(5.55 - 1.85 * (t - 3.0), 1.85, 5.55)
     assert rules.brake_need_mps2(15.0, 25.0, 15.0, 0.5) > 3.5
     ttc, _ = path_threat(_road(25.0, {1: (15.0, 15.0, y)}, (3.2, 4.0)), W)
     t = np.round(np.arange(0.0, 5.0 + 1e-9, 0.05), 10)
-    assert np.isinf(ttc[t < 2.95]).all() and np.isfinite(ttc[t >= 3.0]).all()
+    assert np.isinf(ttc[t < 2.525]).all() and np.isfinite(ttc[t > 2.525]).all()
     assert hard_braking(_road(25.0, {1: (15.0, 15.0, y)}, (3.2, 4.0)), W)["unthreatened_decel_mps2"] is None
     assert hard_braking(_road(25.0, {1: (15.0, 15.0, 5.55)}, (3.2, 4.0)), W)["unthreatened_decel_mps2"] == 5.0

@@ -195,15 +195,21 @@ def test_diagnostics_are_counted_every_time_and_published_once_per_key_per_simul
     assert book.counts == {"k": 6}
 
 
-def test_run_9_of_the_random_2lane_sweep_steers_back_at_walking_pace_without_a_collision():
+def test_run_9_of_the_random_2lane_sweep_steers_back_at_walking_pace_without_a_collision(tmp_path):
     """steer_back_slow (random_2lane run 9 of 10,000): advised while lc_acc brakes at the emergency bound for a,
-    aborted, steered back at 2-3 m/s.  Before D44 the bicycle model blew up there and the ego hit b."""
+    aborted, steered back at 2-3 m/s.  Before D44 the bicycle model blew up there and the ego hit b.  With D54
+    the braking beyond the comfort bound ends once a is no longer closed on, and the ego stays above 14 m/s; with
+    the comfort-jerk release of before (release_jerk_mps3: 0) it falls below 5 m/s, D44's kinematic regime: both
+    without a collision and back in lane 0."""
+    from harness import params_with
     from lc_run.headless import Engine
-    e = Engine("steer_back_slow")
-    e.run()
-    s = e.series()
-    assert e.world.collision is None and e.world.failure is None
-    assert s["ego"]["vx"].min() < 5.0                   # the kinematic regime of D44 is where this happens
-    assert s["ego"]["lane"][-1] == 0 and abs(s["ego"]["y"][-1] - 1.85) < 0.1
-    summary = e.summary(Path(tempfile.mkdtemp()) / "stats", 0.0)
-    assert all(v["ok"] for v in summary["expectations"].values()), summary["expectations"]
+    before = params_with(tmp_path / "before", "lc_acc.yaml", "release_jerk_mps3: 25.0", "release_jerk_mps3: 0.0")
+    for pd, slowest in ((None, (14.0, 30.0)), (before, (0.0, 5.0))):
+        e = Engine("steer_back_slow", params_dir=pd)
+        e.run()
+        s = e.series()
+        assert e.world.collision is None and e.world.failure is None
+        assert slowest[0] < s["ego"]["vx"].min() < slowest[1]
+        assert s["ego"]["lane"][-1] == 0 and abs(s["ego"]["y"][-1] - 1.85) < 0.1
+        summary = e.summary(Path(tempfile.mkdtemp()) / "stats", 0.0)
+        assert all(v["ok"] for v in summary["expectations"].values()), summary["expectations"]

@@ -40,7 +40,9 @@ def test_an_unsignalled_change_into_an_unsafe_gap_ends_no_closer_than_the_signal
     emergency bound to get there (the signalled run needs only the comfort bound): kept to the comfort bound, as
     issue 30's class 5 rule keeps braking for a target-lane car before the ego has left its lane
     (drift_comfort_only), the ego goes in at 0.17 s, nearly as close as with D49 off, so D49 keeps the emergency
-    bound (docs/thesis-deviations.md)."""
+    bound (docs/thesis-deviations.md).  D54 releases that braking once the floor asks for less: the ego goes in at
+    0.545 s instead of 0.97 s (above the floor, RSS's verdict no worse than the signalled run's); with the release
+    of before (release_jerk_mps3: 0) D49's run is again no closer than the signalled one."""
     import numpy as np
     from harness import params_with
     from lc_sweep.row import outcome
@@ -48,15 +50,21 @@ def test_an_unsignalled_change_into_an_unsafe_gap_ends_no_closer_than_the_signal
     for name, pd in (("unsafe_signal", None), ("unsignalled_unsafe", None),
                      ("off", params_with(tmp_path / "off", "lc_acc.yaml", "drift_vy_mps: 0.3", "drift_vy_mps: 0.0")),
                      ("comfort", params_with(tmp_path / "comfort", "lc_acc.yaml", "drift_comfort_only: false",
-                                             "drift_comfort_only: true"))):
+                                             "drift_comfort_only: true")),
+                     ("d49", params_with(tmp_path / "d49", "lc_acc.yaml", "release_jerk_mps3: 25.0",
+                                         "release_jerk_mps3: 0.0"))):
         eng = Engine(name if name in ("unsafe_signal", "unsignalled_unsafe") else "unsignalled_unsafe", params_dir=pd)
         eng.run()
         fig[name] = outcome(eng)
         s = eng.series()
         a_min[name] = float((np.diff(s["ego"]["vx"]) / np.diff(s["t"])).min())
     sig, uns, off, comfort = fig["unsafe_signal"], fig["unsignalled_unsafe"], fig["off"], fig["comfort"]
-    assert uns["min_time_gap_s"] >= sig["min_time_gap_s"] and uns["lc_min_time_gap_s"] >= sig["lc_min_time_gap_s"]
-    assert uns["rss_ego_improper"] <= sig["rss_ego_improper"] and uns["rss_ego_created"] <= sig["rss_ego_created"]
+    d49 = fig["d49"]
+    assert d49["min_time_gap_s"] >= sig["min_time_gap_s"] and d49["lc_min_time_gap_s"] >= sig["lc_min_time_gap_s"]
+    assert uns["min_time_gap_s"] >= 0.5 and uns["hard_brake_s"] < d49["hard_brake_s"]
+    assert uns["unthreatened_decel_mps2"] is None and d49["unthreatened_decel_mps2"] > 5.0
+    for run in (uns, d49):
+        assert run["rss_ego_improper"] <= sig["rss_ego_improper"] and run["rss_ego_created"] <= sig["rss_ego_created"]
     assert off["min_time_gap_s"] < 0.15 < sig["min_time_gap_s"]
     assert a_min["unsignalled_unsafe"] < -7.5 and -3.6 < a_min["unsafe_signal"] and -3.6 < a_min["comfort"]
     assert comfort["min_time_gap_s"] < 0.2 < 0.5 < uns["min_time_gap_s"]
