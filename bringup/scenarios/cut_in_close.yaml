@@ -19,6 +19,7 @@ driver: {lane_change: never}
 sensor: {noise_pos_m: 0.1, noise_vel_mps: 0.05}
 expect:
   no_collision: true
+  no_unthreatened_braking: true   # D54: the braking ends with the threat (docs/regulation.md, hard braking)
   min_time_gap_s: 0.5
   min_ttc_s: 1.0
   min_accel_mps2: -8.0

@@ -38,6 +38,7 @@ sensor:
   noise_vel_mps: 0.1315231171412748
 expect:
   no_collision: true
+  no_unthreatened_braking: true   # D54: the braking ends with the threat (docs/regulation.md, hard braking)
   min_ttc_s: 1.0
   min_time_gap_s: 0.5
   max_accel_mps2: 3.0

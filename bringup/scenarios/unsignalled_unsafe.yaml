@@ -29,5 +29,6 @@ driver:
   signal: never
 expect:
   no_collision: true
+  no_unthreatened_braking: true   # D54: the braking ends with the threat (docs/regulation.md, hard braking)
   lane_changes: 1
   final_lane: 1

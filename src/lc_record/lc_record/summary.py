@@ -200,6 +200,9 @@ def check_expectations(expect: dict, m: dict, collision) -> dict:
         elif key in ("r79_violations", "r171_violations"):     # at most this many changes break the rule
             got = m.get("judges", {}).get(key)
             ok = got is not None and got <= want
+        elif key == "no_unthreatened_braking":                 # lc_record.judges.hard_braking
+            got = m.get("braking", {}).get("unthreatened_decel_mps2")
+            ok = "braking" in m and (got is None) == bool(want)
         else:
             got, ok = None, False
         res[key] = {"expected": want, "actual": got, "ok": bool(ok)}

@@ -176,6 +176,7 @@ SCHEMA: dict[str, Any] = {
         "min_ttc_s": (float, False, 0.0, 100.0), "min_time_gap_s": (float, False, 0.0, 10.0),
         "lane_changes": (int, False, 0, 100), "lane_change_min_time_gap_s": (float, False, 0.0, 10.0),
         "r79_violations": (int, False, 0, 100), "r171_violations": (int, False, 0, 100),
+        "no_unthreatened_braking": (bool, False),
     }, False),
 }
 # expectations of a run under the other profile (run_highway --profile): the same keys as expect

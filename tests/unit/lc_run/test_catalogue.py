@@ -188,3 +188,21 @@ def test_a_cutter_merging_behind_that_brakes_leaves_the_ego_unhurt_and_one_that_
     assert row["rss_ego_responsible"] is False and row["rss_other_created"] >= 1
     assert row["careful_driver_avoids"] is False and row["collision_class"] == "unavoidable"
     assert row["careful_driver_steady_avoids"] is True
+
+
+def test_the_emergency_braking_ends_with_the_threat_and_the_expectation_catches_it_going_on(tmp_path):
+    """D54 (issue 30, class 5 on this plant): cut_in_close's cutter has no closing speed left by 3.6 s.  Released
+    at the comfort jerk, as before D54, the braking went on beyond 3.5 m/s^2 until 4.85 s and the ego fell to
+    13 m/s behind a car at 21 m/s; the catalogue's expectation ``no_unthreatened_braking`` fails on that run
+    (with the braking it names) and holds on the shipped one, which keeps the floor."""
+    from lc_run.headless import Engine
+    shipped = run(tmp_path / "shipped", "cut_in_close")
+    assert shipped["expectations"]["no_unthreatened_braking"] == {"expected": True, "actual": None, "ok": True}
+    assert shipped["metrics"]["braking"]["hard_s"] < 0.65 and shipped["metrics"]["min_time_gap_s"] >= 0.5
+    e = Engine("cut_in_close", params_dir=params_with(tmp_path, "lc_acc.yaml", "release_jerk_mps3: 25.0",
+                                                      "release_jerk_mps3: 0.0"))
+    e.run()
+    before = e.summary(tmp_path / "stats", 0.0)
+    got = before["expectations"]["no_unthreatened_braking"]
+    assert not got["ok"] and 5.0 < got["actual"] < 5.5
+    assert before["metrics"]["braking"]["hard_s"] > 1.8 and e.series()["ego"]["vx"].min() < 13.5
