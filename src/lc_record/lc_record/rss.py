@@ -38,6 +38,8 @@ from lc_common import rules
 RANGE_M = 150.0          # vehicles further along the road than this are not in the world model
 STATE_FIELDS = ("x", "y", "vx", "vy", "length", "width")   # what scene() reads of each vehicle [m, m/s]
 ACCEL_TOL_MPS2 = 0.1     # the ego's acceleration may exceed the restriction by this (one tick's lag)
+LAT_STILL_MPS = 0.1      # a lateral speed toward the other below this is no lateral move (lane keeping wanders at
+                         # a few cm/s): the ego is not the creator of a lateral danger it did not move into
 
 
 @dataclass(frozen=True)
@@ -242,7 +244,8 @@ class RssJudge:
         elif prev[1]:                        # laterally safe the tick before: a lateral move made it dangerous
             rel = np.sign(o["y"][k0] - ego["y"][k0]) or 1.0
             ego_toward, other_toward = ego["vy"][k0] * rel, -o["vy"][k0] * rel
-            by, how = ("ego" if ego_toward >= other_toward else "other"), "lateral"
+            by = "ego" if ego_toward >= other_toward and ego_toward >= LAT_STILL_MPS else "other"
+            how = "lateral"
         else:                                # longitudinally: the rear vehicle must keep the safe distance
             by, how = ("other" if o["x"][k0] < ego["x"][k0] else "ego"), "longitudinal"
         # the ego's proper response: within the restriction from one response time after the blame time

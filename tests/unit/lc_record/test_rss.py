@@ -107,3 +107,19 @@ def test_the_profiles_closed_form_is_ad_rss_s_highway_distance(v_r, v_f):
     j.tick(j.scene(car(80.0, 1.85, v_f, i=0), [car(0.0, 1.85, v_r)]))
     assert j.rows[-1]["by"][1][3] == pytest.approx(
         rules.rss_lon_safe_m(v_r, v_f, rules.RSS_HIGHWAY_OTHER, rules.RSS_HIGHWAY_EGO), rel=1e-3, abs=0.01)
+
+
+def test_a_car_closing_in_sideways_on_an_ego_holding_its_lane_is_not_the_egos_doing():
+    """sumo_traffic run 241: a SUMO car 20 m behind in the next lane comes to 0.15 m of the ego's side while the
+    lateral speed it reports points away (SUMO's sublane model moves cars sideways by position); the ego holds
+    its lane centre.  Neither moves toward the other by its speed: before the LAT_STILL_MPS rule the tie was the
+    ego's.  The same approach with the ego drifting toward it at 0.3 m/s is the ego's."""
+    t = np.round(np.arange(0.0, 4.0 + 1e-9, DT), 10)
+    oy = np.interp(t, [0.0, 1.0, 3.0, 4.0], [1.85, 1.85, 3.60, 3.60])     # its body 0.05 m from the ego's side
+    for ego_vy, creator in ((0.0, "other"), (0.3, "ego")):
+        s = run(lambda t: np.full_like(t, 5.55), lambda t: 20.0, lambda t: 0.0,
+                lambda t: -20.0 + 20.0 * t, lambda t: oy, 20.0, t_end=4.0)
+        s["others"][1]["vy"] = np.full_like(t, -0.07)                     # reported away from the ego
+        s["ego"]["vy"] = np.full_like(t, -ego_vy)                         # toward it (it is to the right)
+        e = only(judge_run(s, 2, W)["highway"]["episodes"])
+        assert (e["created_by"], e["how"], e["vehicle"]) == (creator, "lateral", 1), ego_vy
