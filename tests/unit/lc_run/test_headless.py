@@ -211,5 +211,7 @@ def test_run_9_of_the_random_2lane_sweep_steers_back_at_walking_pace_without_a_c
         assert e.world.collision is None and e.world.failure is None
         assert slowest[0] < s["ego"]["vx"].min() < slowest[1]
         assert s["ego"]["lane"][-1] == 0 and abs(s["ego"]["y"][-1] - 1.85) < 0.1
-        summary = e.summary(Path(tempfile.mkdtemp()) / "stats", 0.0)
-        assert all(v["ok"] for v in summary["expectations"].values()), summary["expectations"]
+        expectations = e.summary(Path(tempfile.mkdtemp()) / "stats", 0.0)["expectations"]
+        # the file's D54 expectation holds only with D54; every other one with both
+        assert expectations.pop("no_unthreatened_braking")["ok"] == (pd is None)
+        assert all(v["ok"] for v in expectations.values()), expectations
