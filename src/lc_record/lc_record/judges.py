@@ -12,7 +12,8 @@ closed forms (lc_common.rules) that lc_maneuver's regulation profile applies to 
   crossing to the end (6.2.4), and the ego's strongest deceleration during the change (6.2.4.3).
 
 Per run, ``hard_braking``: the ego's deceleration beyond ISO 15622's 3.5 m/s^2 where no vehicle in its path was
-at a TTC below 1.5 s (issue 30, class 5: a following car is the one at risk from such braking).
+at a TTC below 1.5 s nor needed more than 3.5 m/s^2 to keep 0.5 s behind (issue 30, class 5: a following car is
+the one at risk from such braking).
 """
 from __future__ import annotations
 
@@ -121,7 +122,6 @@ def totals(changes: list[dict]) -> dict:
             "r79_min_margin_m": min(margins) if margins else None,
             "r171_violations": len(bad171),
             "r171_violated": sorted({v for c in bad171 for v in c["judges"]["r171"]["violated"]})}
-
 
 
 def _within(t: np.ndarray, mask: np.ndarray, before_s: float, after_s: float) -> np.ndarray:
